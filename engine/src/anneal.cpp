@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <barrier>
 #include <cmath>
 #include <string>
 #include <thread>
@@ -48,6 +47,64 @@ ColourOrder colour_order(const SiteGraph& graph) {
   return order;
 }
 
+// Bounds of −ln(u) over buckets of uniforms u = k·2^−32 (k a 32-bit
+// integer), bucketed by the top bucket_bits bits of k: for u in
+// [b/B, (b+1)/B), −ln(u) lies in (−ln((b+1)/B), −ln(b/B)]. The bounds are
+// widened by 1e-9 so that z < lo ⇒ std::exp(−z) > u and z ≥ hi ⇒
+// std::exp(−z) ≤ u hold despite the rounding of log and exp.
+struct AcceptTable {
+  static constexpr int bucket_bits = 10;
+  static constexpr std::size_t buckets = std::size_t{1} << bucket_bits;
+  double lo[buckets];
+  double hi[buckets];
+};
+
+const AcceptTable& accept_table() {
+  static const AcceptTable table = [] {
+    AcceptTable t{};
+    const double B = static_cast<double>(AcceptTable::buckets);
+    for (std::size_t b = 0; b < AcceptTable::buckets; ++b) {
+      t.lo[b] = -std::log(static_cast<double>(b + 1) / B) - 1e-9;
+      t.hi[b] = b == 0 ? INFINITY : -std::log(static_cast<double>(b) / B) + 1e-9;
+    }
+    return t;
+  }();
+  return table;
+}
+
+// A barrier for the colour-class phases, which last only tens of
+// microseconds on meshes of some ten thousand sites: waiting threads spin
+// briefly (a futex sleep and wake-up costs about as much as a phase) and then
+// sleep, so that a machine with more threads than free cores still progresses.
+class PhaseBarrier {
+ public:
+  explicit PhaseBarrier(std::size_t threads) : threads_(threads) {}
+
+  void arrive_and_wait() {
+    const std::uint32_t generation = generation_.load(std::memory_order_acquire);
+    if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == threads_) {
+      arrived_.store(0, std::memory_order_relaxed);
+      generation_.fetch_add(1, std::memory_order_release);
+      generation_.notify_all();
+      return;
+    }
+    for (int i = 0; i < spin_limit; ++i) {
+      if (generation_.load(std::memory_order_acquire) != generation) return;
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+    }
+    while (generation_.load(std::memory_order_acquire) == generation)
+      generation_.wait(generation, std::memory_order_acquire);
+  }
+
+ private:
+  static constexpr int spin_limit = 4000;
+  const std::size_t threads_;
+  std::atomic<std::size_t> arrived_{0};
+  std::atomic<std::uint32_t> generation_{0};
+};
+
 // Which clique kinds the graph has: the Metropolis loop skips the counts of
 // an absent kind (a mesh has triangles only).
 enum class Kinds { triples, pairs, both };
@@ -69,68 +126,89 @@ class Sweeper {
   BlockResult run(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
     if (o_.update == SiteUpdate::heat_bath) return heat_bath(sites, count, sweep, inv_t);
     switch (kinds_) {
-      case Kinds::triples: return metropolis<Kinds::triples>(sites, count, sweep, inv_t);
-      case Kinds::pairs: return metropolis<Kinds::pairs>(sites, count, sweep, inv_t);
-      default: return metropolis<Kinds::both>(sites, count, sweep, inv_t);
+      case Kinds::triples:
+        return C_ == 2 ? metropolis<Kinds::triples, true>(sites, count, sweep, inv_t)
+                       : metropolis<Kinds::triples, false>(sites, count, sweep, inv_t);
+      case Kinds::pairs:
+        return C_ == 2 ? metropolis<Kinds::pairs, true>(sites, count, sweep, inv_t)
+                       : metropolis<Kinds::pairs, false>(sites, count, sweep, inv_t);
+      default:
+        return C_ == 2 ? metropolis<Kinds::both, true>(sites, count, sweep, inv_t)
+                       : metropolis<Kinds::both, false>(sites, count, sweep, inv_t);
     }
   }
 
  private:
-  template <Kinds K>
+  // Two: C = 2, where the proposal is always the other label.
+  template <Kinds K, bool Two>
   BlockResult metropolis(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
-    BlockResult out;
+    // Everything the loop reads lives in locals: the label stores are char
+    // stores, which may alias any member, so the compiler would reload them.
     Label* const x = x_.data();
-    const unsigned C = static_cast<unsigned>(C_);
+    const SiteIndex* const rowstart = rowstart_;
+    const SiteIndex* const column = column_;
+    const NeighbourCliques* const cliques = cliques_;
+    const double two_beta = two_beta_, two_beta2 = two_beta2_;
+    const unsigned C = Two ? 2u : static_cast<unsigned>(C_);
+    const std::uint64_t key = stream_key(o_.seed, static_cast<std::uint64_t>(sweep));
+    const AcceptTable& table = accept_table();
+    const double* const unary = energy_.unary_row(0);
+    double delta_sum = 0.0;
+    std::size_t changes = 0;
     for (std::size_t i = 0; i < count; ++i) {
       const SiteIndex s = sites[i];
-      const std::uint64_t r = random_bits(o_.seed, static_cast<std::uint64_t>(sweep), s);
+      const std::uint64_t r = stream_bits(key, s);
       const unsigned cur = x[s];
-      unsigned prop = cur + 1 + below(r, C - 1);  // < 2C: a subtraction, not a division
-      prop -= prop >= C ? C : 0;
-      // Σ_t n_st ([x_t = prop] − [x_t = cur]), for both clique counts n.
-      std::int64_t d3 = 0, d2 = 0;
-      for (SiteIndex e = rowstart_[s], end = rowstart_[s + 1]; e < end; ++e) {
-        const unsigned t = x[column_[e]];
-        const std::int64_t sel = std::int64_t{t == prop} - std::int64_t{t == cur};
-        if constexpr (K != Kinds::pairs) d3 += sel * cliques_[e].triples;
-        if constexpr (K != Kinds::triples) d2 += sel * cliques_[e].pairs;
+      unsigned prop;
+      if constexpr (Two) {
+        prop = cur ^ 1u;  // the same label as below(r, 1) = 0 gives
+      } else {
+        prop = cur + 1 + below(r, C - 1);  // < 2C: a subtraction, not a division
+        prop -= prop >= C ? C : 0;
       }
-      const double* u = energy_.unary_row(s);
+      // Σ_t n_st ([x_t = prop] − [x_t = cur]), for both clique counts n.
+      std::int32_t d3 = 0, d2 = 0;
+      for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
+        const unsigned t = x[column[e]];
+        const std::int32_t sel = std::int32_t{t == prop} - std::int32_t{t == cur};
+        if constexpr (K != Kinds::pairs) d3 += sel * cliques[e].triples;
+        if constexpr (K != Kinds::triples) d2 += sel * cliques[e].pairs;
+      }
+      const double* u = unary + static_cast<std::size_t>(s) * C;
       double delta = u[prop] - u[cur];
-      if constexpr (K != Kinds::pairs) delta -= two_beta_ * static_cast<double>(d3);
-      if constexpr (K != Kinds::triples) delta -= two_beta2_ * static_cast<double>(d2);
-      // Downhill always, uphill with probability e^{−Δ/T}; the high 32 bits
-      // give the uniform, the low 32 bits chose the label.
-      const double uniform = static_cast<double>(r >> 32) * 0x1.0p-32;
-      const bool accept = delta <= 0.0 || uniform < exp_neg(delta * inv_t, uniform);
+      if constexpr (K != Kinds::pairs) delta -= two_beta * static_cast<double>(d3);
+      if constexpr (K != Kinds::triples) delta -= two_beta2 * static_cast<double>(d2);
+      // Downhill always, uphill with probability e^{−Δ/T}: accept when
+      // uniform < e^{−z}, z = Δ/T, i.e. when z < −ln(uniform). The high 32
+      // bits give the uniform (the low 32 chose the label); its top bits pick
+      // a bucket of uniforms whose −ln lies in [lo, hi), so only a z inside
+      // that interval (about one proposal in a thousand) needs std::exp. The
+      // decisions are exactly those of `uniform < std::exp(−z)`, without a
+      // data-dependent branch in the common case.
+      const std::uint64_t bits = r >> 32;
+      const double z = delta * inv_t;
+      const std::size_t bucket = static_cast<std::size_t>(bits >> (32 - AcceptTable::bucket_bits));
+      // (A downhill move, z ≤ 0 < lo, is accepted by the first test, except
+      // in the top bucket, where std::exp(−z) ≥ 1 > uniform decides it.)
+      const double lo = table.lo[bucket], hi = table.hi[bucket];
+      bool accept = z < lo;
+      if ((z >= lo) & (z < hi)) [[unlikely]]
+        accept = static_cast<double>(bits) * 0x1.0p-32 < std::exp(-z);
       x[s] = static_cast<Label>(accept ? prop : cur);
-      out.delta += accept ? delta : 0.0;
-      out.changes += accept;
+      delta_sum += accept ? delta : 0.0;
+      changes += accept;
     }
-    return out;
-  }
-
-  // Whether uniform < e^{−z} (z > 0) decided as std::exp would, but mostly
-  // without it (exp was a third of the sweep time): the Taylor sums bound
-  // 1 − z + z²/2 − z³/6 ≤ e^{−z} ≤ 1 / (1 + z + z²/2 + z³/6 + z⁴/24), and exp
-  // is called only when uniform lies between the bounds (a few percent of the
-  // uphill proposals). The 1e-12 margins cover the rounding of the bounds.
-  // Returns a value that compares with uniform like e^{−z} does.
-  static double exp_neg(double z, double uniform) {
-    const double upper_inv = 1.0 + z * (1.0 + z * 0.5 * (1.0 + z * (1.0 / 3.0) * (1.0 + z * 0.25)));
-    if (uniform * upper_inv > 1.0 + 1e-12) return 0.0;  // uniform > 1 / upper_inv ≥ e^{−z}: reject
-    const double lower = 1.0 - z * (1.0 - z * 0.5 * (1.0 - z * (1.0 / 3.0)));
-    if (uniform < lower - 1e-12) return 1.0;  // uniform < lower ≤ e^{−z}: accept
-    return std::exp(-z);
+    return BlockResult{delta_sum, changes};
   }
 
   BlockResult heat_bath(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
     BlockResult out;
     std::vector<double> local(static_cast<std::size_t>(C_)), weight(static_cast<std::size_t>(C_));
     std::vector<long> agree3(static_cast<std::size_t>(C_)), agree2(static_cast<std::size_t>(C_));
+    const std::uint64_t key = stream_key(o_.seed, static_cast<std::uint64_t>(sweep));
     for (std::size_t i = 0; i < count; ++i) {
       const SiteIndex s = sites[i];
-      const std::uint64_t r = random_bits(o_.seed, static_cast<std::uint64_t>(sweep), s);
+      const std::uint64_t r = stream_bits(key, s);
       const Label cur = x_[s];
       const double* u = energy_.unary_row(s);
       std::fill(agree3.begin(), agree3.end(), 0);
@@ -226,7 +304,7 @@ OptimizeResult anneal(const Energy& energy, Labeling x, const AnnealOptions& o) 
           sweeper.run(order.sites.data() + blocks[b].first, blocks[b].second - blocks[b].first, sweep, inv_t);
     }
   };
-  auto work = [&](std::barrier<>& sync) {
+  auto work = [&](PhaseBarrier& sync) {
     for (;;) {
       sync.arrive_and_wait();  // sweep start (parameters set by thread 0)
       if (stop) return;
@@ -236,7 +314,7 @@ OptimizeResult anneal(const Energy& energy, Labeling x, const AnnealOptions& o) 
       }
     }
   };
-  std::barrier<> sync(static_cast<std::ptrdiff_t>(threads));
+  PhaseBarrier sync(threads);
   std::vector<std::jthread> pool;
   for (std::size_t t = 1; t < threads; ++t) pool.emplace_back([&] { work(sync); });
 

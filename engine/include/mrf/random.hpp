@@ -18,9 +18,21 @@ constexpr std::uint64_t mix64(std::uint64_t x) {
   return x;
 }
 
+/// The key of stream (seed, a), e.g. (seed, sweep): a random 64-bit start state.
+constexpr std::uint64_t stream_key(std::uint64_t seed, std::uint64_t a) {
+  return mix64(mix64(seed ^ 0x9e3779b97f4a7c15ULL) + a * 0xd1b54a32d192ed03ULL);
+}
+
+/// Draw b of the stream with key `key`: SplitMix64's output for the state
+/// key + (b + 1)·γ, so a stream is a SplitMix64 sequence started at a random
+/// state, and a draw costs one mix64 once the key is known.
+constexpr std::uint64_t stream_bits(std::uint64_t key, std::uint64_t b) {
+  return mix64(key + (b + 1) * 0x9e3779b97f4a7c15ULL);
+}
+
 /// 64 random bits keyed by (seed, a, b), e.g. (seed, sweep, site).
 constexpr std::uint64_t random_bits(std::uint64_t seed, std::uint64_t a, std::uint64_t b) {
-  return mix64(mix64(seed ^ 0x9e3779b97f4a7c15ULL) + mix64(a * 0xd1b54a32d192ed03ULL + b));
+  return stream_bits(stream_key(seed, a), b);
 }
 
 /// Uniform double in [0, 1) from the high 53 bits of r.
