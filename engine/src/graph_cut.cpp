@@ -1,97 +1,159 @@
 #include <mrf/graph_cut.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <string>
 #include <vector>
 
-#include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/boykov_kolmogorov_max_flow.hpp>
+#include <boost/graph/compressed_sparse_row_graph.hpp>
 
 #include <mrf/error.hpp>
 
 namespace mrf {
 namespace {
 
-using Traits = boost::adjacency_list_traits<boost::vecS, boost::vecS, boost::directedS>;
-using FlowGraph = boost::adjacency_list<
-    boost::vecS, boost::vecS, boost::directedS,
-    boost::property<boost::vertex_index_t, long,
-                    boost::property<boost::vertex_color_t, boost::default_color_type,
-                                    boost::property<boost::vertex_distance_t, long,
-                                                    boost::property<boost::vertex_predecessor_t,
-                                                                    Traits::edge_descriptor>>>>,
-    boost::property<boost::edge_capacity_t, double,
-                    boost::property<boost::edge_residual_capacity_t, double,
-                                    boost::property<boost::edge_reverse_t, Traits::edge_descriptor>>>>;
-
-// A binary energy Σ_s E_s(b_s) + Σ E_st(b_s, b_t), b ∈ {0, 1}, with submodular
-// pair terms, minimised by one s–t cut: b_s = 0 on the source side.
-class BinaryCut {
+// The flow network of a binary energy Σ_s E_s(b_s) + Σ E_st(b_s, b_t) on the
+// site graph, b ∈ {0, 1}, with submodular pair terms: one s–t cut minimises
+// it, b_s = 0 on the source side. Its topology (sites, source, sink; every
+// site linked to both terminals; both directions of every neighbour pair) is
+// built once per optimizer run in a compressed sparse row graph and only the
+// capacities change between cuts: building an adjacency list per cut, with a
+// heap allocation per vertex, cost more than the max-flow itself.
+class FlowNetwork {
  public:
-  explicit BinaryCut(std::size_t n) : cost0_(n, 0.0), cost1_(n, 0.0) {}
+  using Graph = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, boost::no_property,
+                                                   boost::no_property, SiteIndex, std::uint32_t>;
+  using Vertex = boost::graph_traits<Graph>::vertex_descriptor;
+  using Edge = boost::graph_traits<Graph>::edge_descriptor;
 
-  void add_unary(std::size_t s, double e0, double e1) {
+  explicit FlowNetwork(const SiteGraph& sites) : n_(sites.size()) {
+    const NeighbourGraph& g = sites.neighbours();
+    const std::size_t neighbour_edges = boost::num_edges(g);
+    if (2 * n_ + n_ + neighbour_edges + 2 >= std::numeric_limits<std::uint32_t>::max() / 2)
+      throw Error("graph too large for the cut-based optimizers");
+    // Rows in vertex order: site s → [source, sink, its neighbours in
+    // NeighbourGraph order]; the source → every site; the sink → every site.
+    const Vertex source = static_cast<Vertex>(n_), sink = source + 1;
+    std::vector<std::pair<Vertex, Vertex>> edges;
+    edges.reserve(4 * n_ + neighbour_edges);
+    row_.resize(n_ + 1);
+    for (SiteIndex s = 0; s < n_; ++s) {
+      row_[s] = static_cast<std::uint32_t>(edges.size());
+      edges.emplace_back(s, source);
+      edges.emplace_back(s, sink);
+      for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) edges.emplace_back(s, boost::target(e, g));
+    }
+    row_[n_] = static_cast<std::uint32_t>(edges.size());
+    for (SiteIndex s = 0; s < n_; ++s) edges.emplace_back(source, s);
+    for (SiteIndex s = 0; s < n_; ++s) edges.emplace_back(sink, s);
+    graph_ = Graph(boost::edges_are_sorted, edges.begin(), edges.end(), n_ + 2);
+    edges = {};
+
+    // Edge k of the list is edge index k of the graph.
+    const std::size_t m = boost::num_edges(graph_);
+    reverse_.resize(m);
+    for (SiteIndex s = 0; s < n_; ++s) {
+      const std::uint32_t to_source = row_[s], to_sink = row_[s] + 1;
+      const std::uint32_t from_source = row_[n_] + s, from_sink = row_[n_] + static_cast<std::uint32_t>(n_) + s;
+      reverse_[to_source] = Edge(source, from_source);
+      reverse_[from_source] = Edge(s, to_source);
+      reverse_[to_sink] = Edge(sink, from_sink);
+      reverse_[from_sink] = Edge(s, to_sink);
+      // Neighbour rows are sorted by target: the reverse of s → t is found
+      // by a binary search in t's row.
+      std::uint32_t k = row_[s] + 2;
+      for (auto [e, end] = boost::out_edges(s, g); e != end; ++e, ++k) {
+        const SiteIndex t = boost::target(*e, g);
+        const auto first = boost::out_edges(t, g).first;
+        std::uint32_t lo = 0, hi = static_cast<std::uint32_t>(boost::out_degree(t, g));
+        while (lo < hi) {
+          const std::uint32_t mid = (lo + hi) / 2;
+          if (boost::target(*(first + mid), g) < s) lo = mid + 1; else hi = mid;
+        }
+        reverse_[k] = Edge(t, row_[t] + 2 + lo);
+      }
+    }
+    capacity_.resize(m);
+    residual_.resize(m);
+    colour_.resize(n_ + 2);
+    distance_.resize(n_ + 2);
+    predecessor_.resize(n_ + 2);
+    cost0_.resize(n_);
+    cost1_.resize(n_);
+  }
+
+  // Starts a new energy: all terms zero.
+  void clear() {
+    std::fill(capacity_.begin(), capacity_.end(), 0.0);
+    std::fill(cost0_.begin(), cost0_.end(), 0.0);
+    std::fill(cost1_.begin(), cost1_.end(), 0.0);
+  }
+
+  void add_unary(SiteIndex s, double e0, double e1) {
     cost0_[s] += e0;
     cost1_[s] += e1;
   }
-  // E(0,0) = a, E(0,1) = b, E(1,0) = c, E(1,1) = d with b + c ≥ a + d:
+
+  // The k-th neighbour edge of s (in NeighbourGraph order), to t, with
+  // E(0,0) = a, E(0,1) = b, E(1,0) = c, E(1,1) = d and b + c ≥ a + d:
   // E = a + (c − a) b_s + (d − c) b_t + (b + c − a − d) (1 − b_s) b_t.
-  void add_pair(std::size_t s, std::size_t t, double a, double b, double c, double d) {
+  void add_pair(SiteIndex s, std::uint32_t k, SiteIndex t, double a, double b, double c, double d) {
     cost1_[s] += c - a;
     cost1_[t] += d - c;
     const double w = b + c - a - d;
-    if (w > 0.0) pairs_.push_back({s, t, w});
+    if (w > 0.0) capacity_[row_[s] + 2 + k] += w;  // cut when b_s = 0, b_t = 1
   }
 
   // Returns b (true = label 1).
-  std::vector<bool> solve() const {
-    const std::size_t n = cost0_.size();
-    FlowGraph g(n + 2);
-    const auto source = static_cast<Traits::vertex_descriptor>(n), sink = source + 1;
-    auto cap = boost::get(boost::edge_capacity, g);
-    auto rev = boost::get(boost::edge_reverse, g);
-    auto link = [&](std::size_t u, std::size_t v, double cuv, double cvu) {
-      const auto e1 = boost::add_edge(u, v, g).first, e2 = boost::add_edge(v, u, g).first;
-      cap[e1] = cuv;
-      cap[e2] = cvu;
-      rev[e1] = e2;
-      rev[e2] = e1;
-    };
-    for (std::size_t s = 0; s < n; ++s) {
-      // Paying cost1 means s is on the sink side: edge source→s is cut.
+  std::vector<bool> solve() {
+    for (SiteIndex s = 0; s < n_; ++s) {
+      // Paying cost1 means s is on the sink side: edge source → s is cut.
       const double m = std::min(cost0_[s], cost1_[s]);
-      if (cost1_[s] > m) link(source, s, cost1_[s] - m, 0.0);
-      if (cost0_[s] > m) link(s, sink, cost0_[s] - m, 0.0);
+      capacity_[row_[n_] + s] = cost1_[s] - m;
+      capacity_[row_[s] + 1] = cost0_[s] - m;
     }
-    for (const Pair& p : pairs_) link(p.s, p.t, p.w, 0.0);  // cut when b_s = 0, b_t = 1
-    boost::boykov_kolmogorov_max_flow(g, source, sink);
+    const auto edge_index = boost::get(boost::edge_index, graph_);
+    const auto vertex_index = boost::get(boost::vertex_index, graph_);
+    auto colour = boost::make_iterator_property_map(colour_.begin(), vertex_index);
+    const Vertex source = static_cast<Vertex>(n_), sink = source + 1;
+    boost::boykov_kolmogorov_max_flow(graph_, boost::make_iterator_property_map(capacity_.begin(), edge_index),
+                                      boost::make_iterator_property_map(residual_.begin(), edge_index),
+                                      boost::make_iterator_property_map(reverse_.begin(), edge_index),
+                                      boost::make_iterator_property_map(predecessor_.begin(), vertex_index), colour,
+                                      boost::make_iterator_property_map(distance_.begin(), vertex_index), vertex_index,
+                                      source, sink);
     // The source side is what the source tree reaches in the residual graph.
-    auto colour = boost::get(boost::vertex_color, g);
     const auto source_colour = boost::get(colour, source);
-    std::vector<bool> b(n);
-    for (std::size_t s = 0; s < n; ++s) b[s] = boost::get(colour, s) != source_colour;
+    std::vector<bool> b(n_);
+    for (SiteIndex s = 0; s < n_; ++s) b[s] = boost::get(colour, s) != source_colour;
     return b;
   }
 
  private:
-  struct Pair {
-    std::size_t s, t;
-    double w;
-  };
+  std::size_t n_;
+  Graph graph_;
+  std::vector<std::uint32_t> row_;  // n + 1: first edge of each site's row; row_[n] = the source's
+  std::vector<Edge> reverse_, predecessor_;
+  std::vector<double> capacity_, residual_;
+  std::vector<boost::default_color_type> colour_;
+  std::vector<long> distance_;
   std::vector<double> cost0_, cost1_;
-  std::vector<Pair> pairs_;
 };
 
-// Calls f(s, t, w_st) once per unordered neighbour pair.
+// Calls f(s, k, t, w_st) once per unordered neighbour pair s < t, k the
+// position of t among the neighbours of s.
 template <class F>
 void for_each_pair(const Energy& energy, F&& f) {
   const NeighbourGraph& g = energy.graph().neighbours();
-  for (SiteIndex s = 0; s < energy.graph().size(); ++s)
-    for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) {
-      const SiteIndex t = boost::target(e, g);
+  for (SiteIndex s = 0; s < energy.graph().size(); ++s) {
+    std::uint32_t k = 0;
+    for (auto [e, end] = boost::out_edges(s, g); e != end; ++e, ++k) {
+      const SiteIndex t = boost::target(*e, g);
       if (t <= s) continue;
-      f(s, t, 2.0 * (energy.beta() * g[e].triples + energy.beta2() * g[e].pairs));
+      f(s, k, t, 2.0 * (energy.beta() * g[*e].triples + energy.beta2() * g[*e].pairs));
     }
+  }
 }
 
 }  // namespace
@@ -111,10 +173,13 @@ OptimizeResult minimize_exact(const Energy& energy) {
   OptimizeResult result;
   result.labels.assign(n, 0);
   if (C == 2) {
-    BinaryCut cut(n);
+    FlowNetwork cut(energy.graph());
+    cut.clear();
     for (SiteIndex s = 0; s < n; ++s) cut.add_unary(s, energy.unary(s, 0), energy.unary(s, 1));
     // −w δ(x_s, x_t) = w [x_s ≠ x_t] − w; the constant does not move the minimum.
-    for_each_pair(energy, [&](SiteIndex s, SiteIndex t, double w) { cut.add_pair(s, t, 0.0, w, w, 0.0); });
+    for_each_pair(energy, [&](SiteIndex s, std::uint32_t k, SiteIndex t, double w) {
+      cut.add_pair(s, k, t, 0.0, w, w, 0.0);
+    });
     const std::vector<bool> b = cut.solve();
     for (std::size_t s = 0; s < n; ++s) result.labels[s] = b[s] ? 1 : 0;
   }
@@ -131,16 +196,17 @@ OptimizeResult alpha_expansion(const Energy& energy, Labeling x, const Expansion
   const int C = energy.labels();
   OptimizeResult result;
   double current = energy.total(x);
+  FlowNetwork cut(energy.graph());
   for (int cycle = 1; cycle <= o.max_cycles; ++cycle) {
     bool improved = false;
     std::size_t changes = 0;
     for (int alpha = 0; alpha < C; ++alpha) {
       // b_s = 1: s takes alpha; b_s = 0: s keeps x_s.
-      BinaryCut cut(n);
+      cut.clear();
       for (SiteIndex s = 0; s < n; ++s) cut.add_unary(s, energy.unary(s, x[s]), energy.unary(s, static_cast<Label>(alpha)));
-      for_each_pair(energy, [&](SiteIndex s, SiteIndex t, double w) {
+      for_each_pair(energy, [&](SiteIndex s, std::uint32_t k, SiteIndex t, double w) {
         const int a = x[s], b = x[t];
-        cut.add_pair(s, t, -w * (a == b), -w * (a == alpha), -w * (alpha == b), -w);
+        cut.add_pair(s, k, t, -w * (a == b), -w * (a == alpha), -w * (alpha == b), -w);
       });
       const std::vector<bool> move = cut.solve();
       Labeling y = x;
