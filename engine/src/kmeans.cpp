@@ -1,10 +1,11 @@
 #include <mrf/kmeans.hpp>
 
 #include <algorithm>
-#include <array>
+#include <cstdint>
 #include <limits>
 #include <numeric>
 #include <set>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -24,67 +25,76 @@ std::size_t count_distinct_rows(const Eigen::MatrixXd& y, std::size_t enough) {
   return seen.size();
 }
 
-// One Lloyd step on scalar observations: assignment and per-cluster sums in
-// one pass, with the comparisons and summation order of the generic path.
-// The sums live in registers for small C: accumulating into sum[best] in
-// memory chains every point through a store-to-load forward. Adding 0.0 to
-// the other clusters' sums leaves them unchanged.
-template <int K>
-bool lloyd_step_fixed(const double* y, Eigen::Index n, const double* centre, int* assign, double* sum,
-                      std::size_t* count) {
-  std::array<double, K> cen{}, acc{};
-  std::array<std::size_t, K> cnt{};
-  for (int c = 0; c < K; ++c) cen[c] = centre[c];
-  bool changed = false;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    int best = 0;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (int c = 0; c < K; ++c) {  // selects, not branches: the winner is unpredictable
-      const double r = y[i] - cen[c];
-      const double dd = r * r;
-      const bool closer = dd < best_d;
-      best_d = closer ? dd : best_d;
-      best = closer ? c : best;
-    }
-    changed |= assign[i] != best;
-    assign[i] = best;
-    for (int c = 0; c < K; ++c) {
-      acc[c] += best == c ? y[i] : 0.0;
-      cnt[c] += best == c;
-    }
+// Lloyd's iterations on scalar observations, on the sorted values: with the
+// centres in increasing order the clusters are intervals of the sorted
+// values, split where a value becomes closer to the next centre, so an
+// iteration costs C binary searches and prefix-sum differences instead of a
+// pass over all n values. centre: C values, updated in place; returns the
+// iterations made and fills assign (n cluster indices into centre).
+int lloyd_1d(const double* y, std::size_t n, int C, double* centre, int max_iterations, std::vector<int>& assign) {
+  std::vector<std::pair<double, std::uint32_t>> sorted(n);  // (value, row): contiguous keys sort fastest
+  for (std::size_t i = 0; i < n; ++i) sorted[i] = {y[i], static_cast<std::uint32_t>(i)};
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<std::uint32_t> order(n);
+  std::vector<double> v(n), prefix(n + 1, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    v[k] = sorted[k].first;
+    order[k] = sorted[k].second;
+    prefix[k + 1] = prefix[k] + v[k];
   }
-  for (int c = 0; c < K; ++c) sum[c] = acc[c], count[c] = cnt[c];
-  return changed;
-}
+  sorted = {};
 
-bool lloyd_step_1d(const double* y, Eigen::Index n, int C, const double* centre, int* assign, double* sum,
-                   std::size_t* count) {
-  switch (C) {
-    case 1: return lloyd_step_fixed<1>(y, n, centre, assign, sum, count);
-    case 2: return lloyd_step_fixed<2>(y, n, centre, assign, sum, count);
-    case 3: return lloyd_step_fixed<3>(y, n, centre, assign, sum, count);
-    case 4: return lloyd_step_fixed<4>(y, n, centre, assign, sum, count);
-    case 5: return lloyd_step_fixed<5>(y, n, centre, assign, sum, count);
-    case 6: return lloyd_step_fixed<6>(y, n, centre, assign, sum, count);
-    case 7: return lloyd_step_fixed<7>(y, n, centre, assign, sum, count);
-    case 8: return lloyd_step_fixed<8>(y, n, centre, assign, sum, count);
-    default: break;
-  }
-  bool changed = false;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    int best = 0;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (int c = 0; c < C; ++c) {
-      const double r = y[i] - centre[c];
-      const double dd = r * r;
-      if (dd < best_d) best_d = dd, best = c;
+  const std::size_t K = static_cast<std::size_t>(C);
+  std::vector<int> by_centre(K), last_order(K, -1);  // cluster indices by increasing centre
+  std::vector<std::size_t> begin(K + 1), last(K + 1, n + 1);  // range of by_centre[j] in v
+  int iterations = 0;
+  for (int it = 0; it < max_iterations; ++it) {
+    std::iota(by_centre.begin(), by_centre.end(), 0);
+    std::sort(by_centre.begin(), by_centre.end(), [&](int a, int b) {
+      return centre[a] < centre[b] || (centre[a] == centre[b] && a < b);
+    });
+    // A value goes to the nearer centre; at equal distance to the lower
+    // cluster index (the rule of a scan over clusters in index order).
+    begin[0] = 0;
+    begin[K] = n;
+    for (std::size_t j = 1; j < K; ++j) {
+      const int a = by_centre[j - 1], b = by_centre[j];
+      const auto first = v.begin() + static_cast<std::ptrdiff_t>(begin[j - 1]);
+      begin[j] = static_cast<std::size_t>(std::partition_point(first, v.end(), [&](double value) {
+                                            const double ra = value - centre[a], rb = value - centre[b];
+                                            return ra * ra < rb * rb || (ra * ra == rb * rb && a < b);
+                                          }) - v.begin());
     }
-    changed |= assign[i] != best;
-    assign[i] = best;
-    sum[best] += y[i];
-    ++count[best];
+    iterations = it + 1;
+    bool changed = begin != last || by_centre != last_order;
+    last = begin;
+    last_order = by_centre;
+    for (std::size_t j = 0; j < K; ++j) {
+      const int c = by_centre[j];
+      const std::size_t count = begin[j + 1] - begin[j];
+      if (count > 0) {
+        centre[c] = (prefix[begin[j + 1]] - prefix[begin[j]]) / static_cast<double>(count);
+        continue;
+      }
+      // Empty cluster: restart it at the value farthest from its centre (an
+      // end of some cluster's interval).
+      double far = v[0], far_d = -1.0;
+      for (std::size_t i = 0; i < K; ++i) {
+        if (begin[i + 1] == begin[i]) continue;
+        for (const double end_value : {v[begin[i]], v[begin[i + 1] - 1]}) {
+          const double r = end_value - centre[by_centre[i]];
+          if (r * r > far_d) far_d = r * r, far = end_value;
+        }
+      }
+      centre[c] = far;
+      changed = true;
+    }
+    if (!changed) break;
   }
-  return changed;
+  assign.assign(n, 0);
+  for (std::size_t j = 0; j < K; ++j)
+    for (std::size_t k = begin[j]; k < begin[j + 1]; ++k) assign[order[k]] = by_centre[j];
+  return iterations;
 }
 
 }  // namespace
@@ -138,26 +148,26 @@ KMeansResult kmeans(const Eigen::MatrixXd& y, int C, const KMeansOptions& option
   KMeansResult result;
   result.labels.assign(static_cast<std::size_t>(n), 0);
   std::vector<int> assign(static_cast<std::size_t>(n), -1);
-  for (int it = 0; it < options.max_iterations; ++it) {
+  if (y1) {
+    std::vector<double> centre(static_cast<std::size_t>(C));
+    for (int c = 0; c < C; ++c) centre[c] = centres(c, 0);
+    result.iterations = lloyd_1d(y1, static_cast<std::size_t>(n), C, centre.data(), options.max_iterations, assign);
+    for (int c = 0; c < C; ++c) centres(c, 0) = centre[c];
+  }
+  for (int it = 0; !y1 && it < options.max_iterations; ++it) {
     bool changed = false;
     Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(C, d);
     std::vector<std::size_t> counts(static_cast<std::size_t>(C), 0);
-    if (y1) {
-      std::vector<double> sum1(static_cast<std::size_t>(C), 0.0);
-      changed = lloyd_step_1d(y1, n, C, centres.data(), assign.data(), sum1.data(), counts.data());
-      for (int c = 0; c < C; ++c) sums(c, 0) = sum1[c];
-    } else {
-      for (Eigen::Index i = 0; i < n; ++i) {
-        int best = 0;
-        double best_d = std::numeric_limits<double>::infinity();
-        for (int c = 0; c < C; ++c) {
-          const double dd = (y.row(i) - centres.row(c)).squaredNorm();
-          if (dd < best_d) best_d = dd, best = c;
-        }
-        if (assign[i] != best) assign[i] = best, changed = true;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      int best = 0;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (int c = 0; c < C; ++c) {
+        const double dd = (y.row(i) - centres.row(c)).squaredNorm();
+        if (dd < best_d) best_d = dd, best = c;
       }
-      for (Eigen::Index i = 0; i < n; ++i) sums.row(assign[i]) += y.row(i), ++counts[assign[i]];
+      if (assign[i] != best) assign[i] = best, changed = true;
     }
+    for (Eigen::Index i = 0; i < n; ++i) sums.row(assign[i]) += y.row(i), ++counts[assign[i]];
     result.iterations = it + 1;
     for (int c = 0; c < C; ++c) {
       if (counts[c] > 0) {
