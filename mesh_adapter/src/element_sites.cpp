@@ -27,26 +27,36 @@ struct SortedEdge {
 };
 
 std::vector<SortedEdge> sorted_edges(const SurfaceMesh& mesh) {
-  std::vector<SortedEdge> edges;
-  edges.reserve(mesh.number_of_edges());
+  // Counting sort on the smaller vertex, then each vertex's few edges sorted
+  // by (larger vertex, edge index): linear, unlike a comparison sort of all
+  // edges. The edge index breaks ties, which only a multigraph could have.
+  const std::size_t nv = mesh.number_of_vertices();
+  std::vector<std::uint32_t> start(nv + 1, 0);
+  for (const auto e : mesh.edges())
+    ++start[std::min(mesh.vertex(e, 0).idx(), mesh.vertex(e, 1).idx()) + 1];
+  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<SortedEdge> edges(mesh.number_of_edges());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
   for (const auto e : mesh.edges()) {
     const std::uint32_t a = mesh.vertex(e, 0).idx(), b = mesh.vertex(e, 1).idx();
-    edges.push_back({std::min(a, b), std::max(a, b), e});
+    edges[fill[std::min(a, b)]++] = {std::min(a, b), std::max(a, b), e};
   }
-  // The edge index breaks ties, which only a multigraph could have.
-  std::sort(edges.begin(), edges.end(), [](const SortedEdge& x, const SortedEdge& y) {
-    return std::tie(x.low, x.high, x.edge) < std::tie(y.low, y.high, y.edge);
-  });
+  const auto less = [](const SortedEdge& x, const SortedEdge& y) {
+    return std::tie(x.high, x.edge) < std::tie(y.high, y.edge);
+  };
+  for (std::size_t v = 0; v < nv; ++v) std::sort(edges.begin() + start[v], edges.begin() + start[v + 1], less);
   return edges;
 }
 
 SiteGraph face_site_graph(const SurfaceMesh& mesh) {
+  // One pair per interior edge, in edge index order (the order of the
+  // pairs does not change the model).
   std::vector<Pair> pairs;
   pairs.reserve(mesh.number_of_edges());
-  for (const SortedEdge& e : sorted_edges(mesh)) {
-    if (mesh.is_border(e.edge)) continue;
-    const SiteIndex f = mesh.face(mesh.halfedge(e.edge, 0)).idx();
-    const SiteIndex g = mesh.face(mesh.halfedge(e.edge, 1)).idx();
+  for (const auto e : mesh.edges()) {
+    if (mesh.is_border(e)) continue;
+    const SiteIndex f = mesh.face(mesh.halfedge(e, 0)).idx();
+    const SiteIndex g = mesh.face(mesh.halfedge(e, 1)).idx();
     if (f != g) pairs.push_back({std::min(f, g), std::max(f, g)});  // f == g: a face glued to itself
   }
   return SiteGraph(mesh.number_of_faces(), std::move(pairs), {});
