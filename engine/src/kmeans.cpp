@@ -1,6 +1,8 @@
 #include <mrf/kmeans.hpp>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numeric>
@@ -23,6 +25,69 @@ std::size_t count_distinct_rows(const Eigen::MatrixXd& y, std::size_t enough) {
     seen.insert(row);
   }
   return seen.size();
+}
+
+// One Lloyd step on scalar observations: assignment and per-cluster sums in
+// one pass, with the comparisons and summation order of the generic path.
+// The sums live in registers for small C: accumulating into sum[best] in
+// memory chains every point through a store-to-load forward. Adding 0.0 to
+// the other clusters' sums leaves them unchanged.
+template <int K>
+bool lloyd_step_fixed(const double* y, Eigen::Index n, const double* centre, int* assign, double* sum,
+                      std::size_t* count) {
+  std::array<double, K> cen{}, acc{};
+  std::array<std::size_t, K> cnt{};
+  for (int c = 0; c < K; ++c) cen[c] = centre[c];
+  bool changed = false;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    int best = 0;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < K; ++c) {  // selects, not branches: the winner is unpredictable
+      const double r = y[i] - cen[c];
+      const double dd = r * r;
+      const bool closer = dd < best_d;
+      best_d = closer ? dd : best_d;
+      best = closer ? c : best;
+    }
+    changed |= assign[i] != best;
+    assign[i] = best;
+    for (int c = 0; c < K; ++c) {
+      acc[c] += best == c ? y[i] : 0.0;
+      cnt[c] += best == c;
+    }
+  }
+  for (int c = 0; c < K; ++c) sum[c] = acc[c], count[c] = cnt[c];
+  return changed;
+}
+
+bool lloyd_step_1d(const double* y, Eigen::Index n, int C, const double* centre, int* assign, double* sum,
+                   std::size_t* count) {
+  switch (C) {
+    case 1: return lloyd_step_fixed<1>(y, n, centre, assign, sum, count);
+    case 2: return lloyd_step_fixed<2>(y, n, centre, assign, sum, count);
+    case 3: return lloyd_step_fixed<3>(y, n, centre, assign, sum, count);
+    case 4: return lloyd_step_fixed<4>(y, n, centre, assign, sum, count);
+    case 5: return lloyd_step_fixed<5>(y, n, centre, assign, sum, count);
+    case 6: return lloyd_step_fixed<6>(y, n, centre, assign, sum, count);
+    case 7: return lloyd_step_fixed<7>(y, n, centre, assign, sum, count);
+    case 8: return lloyd_step_fixed<8>(y, n, centre, assign, sum, count);
+    default: break;
+  }
+  bool changed = false;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    int best = 0;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < C; ++c) {
+      const double r = y[i] - centre[c];
+      const double dd = r * r;
+      if (dd < best_d) best_d = dd, best = c;
+    }
+    changed |= assign[i] != best;
+    assign[i] = best;
+    sum[best] += y[i];
+    ++count[best];
+  }
+  return changed;
 }
 
 // Lloyd's iterations on scalar observations, on the sorted values: with the
@@ -149,9 +214,37 @@ KMeansResult kmeans(const Eigen::MatrixXd& y, int C, const KMeansOptions& option
   result.labels.assign(static_cast<std::size_t>(n), 0);
   std::vector<int> assign(static_cast<std::size_t>(n), -1);
   if (y1) {
+    // Passes over all values while they are cheaper than sorting (measured:
+    // a sort costs about 9 log2(n) passes of one cluster); a run still going
+    // then switches to the sorted iterations, so it costs at most about twice
+    // the cheaper of the two (ski rental).
+    const int switch_at = static_cast<int>(9.0 * std::log2(static_cast<double>(n) + 2.0) / C) + 1;
     std::vector<double> centre(static_cast<std::size_t>(C));
     for (int c = 0; c < C; ++c) centre[c] = centres(c, 0);
-    result.iterations = lloyd_1d(y1, static_cast<std::size_t>(n), C, centre.data(), options.max_iterations, assign);
+    bool changed = true;
+    for (int it = 0; changed && it < std::min(switch_at, options.max_iterations); ++it) {
+      std::vector<double> sum(static_cast<std::size_t>(C), 0.0);
+      std::vector<std::size_t> count(static_cast<std::size_t>(C), 0);
+      changed = lloyd_step_1d(y1, n, C, centre.data(), assign.data(), sum.data(), count.data());
+      result.iterations = it + 1;
+      for (int c = 0; c < C; ++c) {
+        if (count[c] > 0) {
+          centre[c] = sum[c] / static_cast<double>(count[c]);
+          continue;
+        }
+        Eigen::Index far = 0;  // empty cluster: restart at the value farthest from its centre
+        double far_d = -1.0;
+        for (Eigen::Index i = 0; i < n; ++i) {
+          const double r = y1[i] - centre[assign[i]];
+          if (r * r > far_d) far_d = r * r, far = i;
+        }
+        centre[c] = y1[far];
+        changed = true;
+      }
+    }
+    if (changed && result.iterations < options.max_iterations)
+      result.iterations += lloyd_1d(y1, static_cast<std::size_t>(n), C, centre.data(),
+                                    options.max_iterations - result.iterations, assign);
     for (int c = 0; c < C; ++c) centres(c, 0) = centre[c];
   }
   for (int it = 0; !y1 && it < options.max_iterations; ++it) {
