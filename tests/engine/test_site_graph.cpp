@@ -55,6 +55,36 @@ TEST(SiteGraph, TorusGridIsSixRegular) {
   }
 }
 
+// Large graphs are built on several threads, in contiguous ranges of sites:
+// the neighbour graph must not depend on how many.
+TEST(SiteGraph, ThreadCountDoesNotChangeTheNeighbourGraph) {
+  const int w = 480, h = 400;  // 192,000 sites: above the one-thread limit
+  std::vector<Triple> triangles = test::torus_grid_triangles(w, h);
+  std::vector<Pair> pairs;
+  for (SiteIndex s = 0; s + 7 < static_cast<SiteIndex>(w * h); s += 5) pairs.push_back({s, s + 7});
+  const SiteGraph one(static_cast<std::size_t>(w) * h, pairs, triangles, 1);
+  for (unsigned threads : {2u, 3u, 0u}) {
+    const SiteGraph many(static_cast<std::size_t>(w) * h, pairs, triangles, threads);
+    const NeighbourGraph& a = one.neighbours();
+    const NeighbourGraph& b = many.neighbours();
+    ASSERT_EQ(boost::num_edges(a), boost::num_edges(b)) << threads;
+    EXPECT_EQ(a.m_forward.m_rowstart, b.m_forward.m_rowstart) << threads;
+    EXPECT_EQ(a.m_forward.m_column, b.m_forward.m_column) << threads;
+    std::size_t differing = 0;
+    for (std::size_t e = 0; e < boost::num_edges(a); ++e) {
+      const NeighbourCliques& x = a.m_forward.m_edge_properties[e];
+      const NeighbourCliques& y = b.m_forward.m_edge_properties[e];
+      differing += x.triples != y.triples || x.pairs != y.pairs;
+    }
+    EXPECT_EQ(differing, 0u) << threads;
+  }
+  // And the graph is the expected one: every site has its 6 grid neighbours,
+  // plus the extra pairs.
+  std::size_t degree_sum = 0;
+  for (SiteIndex s = 0; s < one.size(); ++s) degree_sum += one.degree(s);
+  EXPECT_EQ(degree_sum, 6u * w * h + 2 * pairs.size());
+}
+
 TEST(SiteGraph, RejectsBadCliquesNamingThem) {
   try {
     SiteGraph(3, {}, {{0, 1, 2}, {0, 1, 3}});

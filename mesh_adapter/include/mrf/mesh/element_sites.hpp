@@ -64,10 +64,12 @@ std::vector<std::array<std::uint32_t, 2>> edge_vertex_pairs(const SurfaceMesh& m
 ///   triangles (4 for an interior edge, 2 for a border edge); isolated
 ///   vertices have no edge and so no site.
 ///
-/// Cliques are listed in face order (edge kind) or edge-site order (face kind).
-/// \param mesh  mesh without removed elements (as read_mesh returns it)
+/// Cliques are listed in face order (edge kind) or mesh edge index order (face kind).
+/// \param mesh     mesh without removed elements (as read_mesh returns it)
+/// \param threads  threads for the neighbour graph of large meshes; 0 = all cores
+///                 (the same graph for any count)
 /// \returns site_count(mesh, kind)-site graph
 /// \throws mrf::Error if the mesh has garbage or more than 2^32 - 1 elements
-SiteGraph site_graph(const SurfaceMesh& mesh, SiteKind kind);
+SiteGraph site_graph(const SurfaceMesh& mesh, SiteKind kind, unsigned threads = 0);
 
 }  // namespace mrf::mesh

@@ -15,9 +15,10 @@ namespace mrf::mesh {
 /// vertices it shares an edge with, while in a polygon the fan's diagonals add
 /// neighbours too. An interior edge lies in two cliques, a border edge in one.
 ///
-/// \param mesh  mesh without removed elements (as read_mesh returns it)
+/// \param mesh     mesh without removed elements (as read_mesh returns it)
+/// \param threads  threads for the neighbour graph of large meshes; 0 = all cores
 /// \returns #V-site graph with #T = sum over faces of (k - 2) triples, in face order
 /// \throws mrf::Error if the mesh has garbage (removed, uncollected elements)
-SiteGraph vertex_site_graph(const SurfaceMesh& mesh);
+SiteGraph vertex_site_graph(const SurfaceMesh& mesh, unsigned threads = 0);
 
 }  // namespace mrf::mesh
