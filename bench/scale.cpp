@@ -2,11 +2,12 @@
 // pipeline without the attribute (site graph, k-means, filter, estimation,
 // 50 annealing sweeps) on 1 and 2 threads, and the memory it adds.
 //
-//   bench_scale [MESH] [LEVELS] [C]     (default: dino.off, 4 levels = 1.0M vertices, 3)
+//   bench_scale [MESH] [LEVELS] [C] [REPEATS]  (default: dino.off, 4 levels = 1.0M vertices, 3, best of 3)
 
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -40,27 +41,32 @@ int main(int argc, char** argv) {
   std::printf("%s, %d Loop levels: %zu vertices, %zu faces; peak RSS with the mesh %.1f MB\n", path.c_str(), levels,
               n, static_cast<std::size_t>(mesh.number_of_faces()), rss_mesh);
 
-  double seconds[2] = {0, 0};
+  // Best of `repeats` per thread count: one run is about a second, and other
+  // processes on the machine can take a core away from it.
+  const int repeats = argc > 4 ? std::stoi(argv[4]) : 3;
+  double seconds[2] = {INFINITY, INFINITY};
   mrf::Labeling labels[2];
   for (int threads = 1; threads <= 2; ++threads) {
-    const double t0 = now();
-    const mrf::SiteGraph graph = mrf::mesh::vertex_site_graph(mesh);
-    const double t1 = now();
-    mrf::LabelOptions o;
-    o.labels = C;
-    o.seed = 1;
-    o.optimizer.schedule.threads = threads;
-    const mrf::LabelResult r = mrf::label(graph, y, o);
-    const double t2 = now();
-    seconds[threads - 1] = t2 - t0;
-    labels[threads - 1] = r.labels;
-    std::printf("%d thread(s): site graph %.3f s, kmeans %.3f, filter %.3f, estimate %.3f, anneal %.3f -> total %.3f s"
-                " (%.1f M site updates/s)\n",
-                threads, t1 - t0, r.seconds.kmeans, r.seconds.filter, r.seconds.estimate, r.seconds.anneal, t2 - t0,
-                static_cast<double>(n) * 50 / r.seconds.anneal / 1e6);
-    if (threads == 1)
-      std::printf("peak RSS %.1f MB: %.0f bytes per vertex beyond the mesh\n", peak_rss_mb(),
-                  (peak_rss_mb() - rss_mesh) * 1024 * 1024 / static_cast<double>(n));
+    for (int rep = 0; rep < repeats; ++rep) {
+      const double t0 = now();
+      const mrf::SiteGraph graph = mrf::mesh::vertex_site_graph(mesh, static_cast<unsigned>(threads));
+      const double t1 = now();
+      mrf::LabelOptions o;
+      o.labels = C;
+      o.seed = 1;
+      o.optimizer.schedule.threads = threads;
+      const mrf::LabelResult r = mrf::label(graph, y, o);
+      const double t2 = now();
+      if (t2 - t0 >= seconds[threads - 1]) continue;
+      seconds[threads - 1] = t2 - t0;
+      labels[threads - 1] = r.labels;
+      std::printf("%d thread(s): site graph %.3f s, kmeans %.3f, filter %.3f, estimate %.3f, anneal %.3f -> total "
+                  "%.3f s (%.1f M site updates/s)\n",
+                  threads, t1 - t0, r.seconds.kmeans, r.seconds.filter, r.seconds.estimate, r.seconds.anneal, t2 - t0,
+                  static_cast<double>(n) * 50 / r.seconds.anneal / 1e6);
+    }
+    std::printf("after the %d-thread runs: peak RSS %.1f MB: %.0f bytes per vertex beyond the mesh\n", threads,
+                peak_rss_mb(), (peak_rss_mb() - rss_mesh) * 1024 * 1024 / static_cast<double>(n));
   }
   std::printf("2-thread speed-up %.2fx, labels identical: %s\n", seconds[0] / seconds[1],
               labels[0] == labels[1] ? "yes" : "NO");

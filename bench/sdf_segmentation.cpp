@@ -5,14 +5,17 @@
 //
 // 1. CGAL::sdf_values once (cone 2π/3, 25 rays, postprocessed), timed;
 // 2. meshmrf: face site graph + mrf::label with the SDF as #F x 1
-//    observations, default options (the paper's annealing), C labels, timed;
-//    regions = mrf::find_regions on the face site graph;
+//    observations, C labels: the paper's annealing and the CLI's default
+//    optimizer (auto), each on 1 and 2 threads; regions = mrf::find_regions
+//    on the face site graph;
 // 3. CGAL::segmentation_from_sdf_values(mesh, sdf, segments, C) (its k-means
 //    on log-normalised SDF, then α-expansion graph cut, default λ = 0.26),
 //    timed; its return value is the segment count.
-// One run, wall-clock seconds; not a test.
+// One run, wall-clock seconds, best of 5 per timing; not a test.
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -53,39 +56,73 @@ int main(int argc, char** argv) {
   const double sdf_seconds = now() - t;
   line("CGAL::sdf_values (shared input):", sdf_seconds);
 
-  // meshmrf.
-  t = now();
-  const mrf::SiteGraph graph = site_graph(mesh, SiteKind::face);
-  const double graph_seconds = now() - t;
+  // Each timing is the best of `repeats` runs: the labellings take tens of
+  // milliseconds, where scheduling noise on a shared machine matters.
+  constexpr int repeats = 5;
+  auto best_of = [&](auto&& run) {
+    double best = INFINITY;
+    for (int r = 0; r < repeats; ++r) {
+      const double start = now();
+      run();
+      best = std::min(best, now() - start);
+    }
+    return best;
+  };
+
+  // meshmrf: the face site graph, then mrf::label on the SDF values.
+  mrf::SiteGraph graph(0, {}, {});
+  const double graph_seconds = best_of([&] { graph = site_graph(mesh, SiteKind::face); });
   Eigen::MatrixXd y(static_cast<Eigen::Index>(sdf.size()), 1);
   for (std::size_t i = 0; i < sdf.size(); ++i) y(static_cast<Eigen::Index>(i), 0) = sdf[i];
-  mrf::LabelOptions options;
-  options.labels = C;
-  t = now();
-  const mrf::LabelResult result = mrf::label(graph, y, options);
-  const double label_seconds = now() - t;
-  const double meshmrf_seconds = graph_seconds + label_seconds;
-  const std::size_t meshmrf_regions = mrf::find_regions(graph, result.labels).count();
-  const std::size_t kmeans_regions = mrf::find_regions(graph, result.kmeans_labels).count();
+  line("meshmrf face site graph (" + std::to_string(graph.pairs().size()) + " pairs):", graph_seconds);
+
+  struct Variant {
+    std::string name;
+    mrf::Optimizer optimizer;
+    int threads;
+  };
+  const std::vector<Variant> variants = {
+      {"paper anneal, 1 thread", mrf::Optimizer::anneal, 1},
+      {"paper anneal, 2 threads", mrf::Optimizer::anneal, 2},
+      {"CLI default (auto), 1 thread", mrf::Optimizer::automatic, 1},
+      {"CLI default (auto), 2 threads", mrf::Optimizer::automatic, 2},
+  };
+  std::vector<double> totals;
+  std::vector<std::size_t> regions;
+  std::size_t kmeans_regions = 0;
+  std::vector<std::string> warnings;
+  for (const Variant& v : variants) {
+    mrf::LabelOptions options;
+    options.labels = C;
+    options.optimizer.method = v.optimizer;
+    options.optimizer.schedule.threads = v.threads;
+    mrf::LabelResult result;
+    const double label_seconds = best_of([&] { result = mrf::label(graph, y, options); });
+    char note[200];
+    std::snprintf(note, sizeof note, "  (k-means %.3f, filter %.3f, estimate %.3f, %s %.3f; beta2 %.3g)",
+                  result.seconds.kmeans, result.seconds.filter, result.seconds.estimate,
+                  std::string(mrf::to_string(result.optimizer)).c_str(), result.seconds.anneal, result.model.beta2);
+    line("meshmrf label, " + v.name + ":", label_seconds, note);
+    totals.push_back(graph_seconds + label_seconds);
+    regions.push_back(mrf::find_regions(graph, result.labels).count());
+    kmeans_regions = mrf::find_regions(graph, result.kmeans_labels).count();
+    warnings = result.warnings;
+  }
 
   // CGAL.
   std::vector<std::size_t> segment(mesh.number_of_faces());
   const auto segment_map = boost::make_iterator_property_map(segment.begin(), get(boost::face_index, mesh));
-  t = now();
-  const std::size_t cgal_segments = CGAL::segmentation_from_sdf_values(mesh, sdf_map, segment_map, C);
-  const double cgal_seconds = now() - t;
-
-  char note[160];
-  std::snprintf(note, sizeof note, "  (k-means %.3f, filter %.3f, estimate %.3f, anneal %.3f; beta2 %.3g)",
-                result.seconds.kmeans, result.seconds.filter, result.seconds.estimate, result.seconds.anneal,
-                result.model.beta2);
-  line("meshmrf face site graph (" + std::to_string(graph.pairs().size()) + " pairs):", graph_seconds);
-  line("meshmrf label (C = " + std::to_string(C) + "):", label_seconds, note);
-  line("meshmrf total (graph + label):", meshmrf_seconds);
+  std::size_t cgal_segments = 0;
+  const double cgal_seconds =
+      best_of([&] { cgal_segments = CGAL::segmentation_from_sdf_values(mesh, sdf_map, segment_map, C); });
   line("CGAL::segmentation_from_sdf_values (C = " + std::to_string(C) + "):", cgal_seconds);
-  std::printf("%-44s %8.3f\n", "time ratio meshmrf / CGAL:", meshmrf_seconds / cgal_seconds);
-  std::printf("regions: meshmrf %zu (its k-means alone: %zu), CGAL %zu segments\n", meshmrf_regions,
-              kmeans_regions, cgal_segments);
-  for (const std::string& w : result.warnings) std::printf("meshmrf warning: %s\n", w.c_str());
+
+  std::printf("\n%-34s %10s %10s %8s\n", "meshmrf (graph + label)", "seconds", "CGAL/ours", "regions");
+  for (std::size_t i = 0; i < variants.size(); ++i)
+    std::printf("%-34s %10.4f %9.1fx %8zu\n", variants[i].name.c_str(), totals[i], cgal_seconds / totals[i],
+                regions[i]);
+  std::printf("%-34s %10.4f %9.1fx %8zu\n", "CGAL segmentation_from_sdf_values", cgal_seconds, 1.0, cgal_segments);
+  std::printf("(meshmrf's k-means alone: %zu regions)\n", kmeans_regions);
+  for (const std::string& w : warnings) std::printf("meshmrf warning: %s\n", w.c_str());
   return 0;
 }
