@@ -136,8 +136,8 @@ Eigen::VectorXd compute_attribute(const SurfaceMesh& mesh, const AttributeSpec& 
       o.window = spec.radius;
       o.threads = spec.threads;
       out.estimator =
-          "roughness after Lavoue 2007: window mean of max(0, |k|max - |k|max of the Taubin-smoothed mesh), "
-          "1-ring normal-cycle curvature";
+          "roughness after Lavoue 2007: window median of the relative change of the barycentric-cell "
+          "normal-cycle tensor under Taubin smoothing";
       out.neighbourhood = ball ? "ball" : "1-ring";
       out.smoothing_iterations = o.smoothing.iterations;
       out.smoothing_lambda = o.smoothing.lambda;

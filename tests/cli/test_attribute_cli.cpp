@@ -100,7 +100,12 @@ TEST(AttributeCli, RoughnessLocalisesNoisedHalf) {
   }
   write_off(dir / "noised.off", m);
   if (const char* keep = std::getenv("MESHMRF_KEEP")) write_off(keep, m);
-  const test::Run r = test::run_cli(dir, "label '" + (dir / "noised.off") + "' -k 2 -q -a roughness::0.05 --labels '" +
+  // The paper's estimation (section 6, as for its Figure 6 roughness labelling), pinned so that
+  // the test measures the roughness map, not a change of the default estimation: the
+  // Gaussian-mixture EM estimation fits the long upper tail of the rough class with a broad
+  // Gaussian and labels more of the clean vertices next to the cut rough (1.000 / 0.918 here).
+  const test::Run r = test::run_cli(dir, "label '" + (dir / "noised.off") +
+                                             "' -k 2 -q --estimation paper -a roughness::0.05 --labels '" +
                                              (dir / "l.txt") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Eigen::MatrixXd l = read_matrix_file(dir / "l.txt");
@@ -112,9 +117,9 @@ TEST(AttributeCli, RoughnessLocalisesNoisedHalf) {
   const double noisy_share = static_cast<double>(noisy_1) / noisy_n, clean_share = static_cast<double>(clean_0) / clean_n;
   std::printf("roughness localisation: %.4f of noised vertices in the rough label, %.4f of clean ones in the smooth label\n",
               noisy_share, clean_share);
-  // Issue #3 asks for 0.95 on both sides; the paper's pipeline reaches 0.84 /
-  // 0.95 here (the rough side's heavy tail fits a Gaussian badly). These bounds
-  // guard what is reached until the estimation improves.
-  EXPECT_GE(noisy_share, 0.8);
+  // Issue #3: >= 95 % of the noised vertices in one label and >= 95 % of the
+  // clean ones in the other (measured 0.9804 / 0.9835; the misplaced vertices
+  // are those adjacent to the other half).
+  EXPECT_GE(noisy_share, 0.95);
   EXPECT_GE(clean_share, 0.95);
 }

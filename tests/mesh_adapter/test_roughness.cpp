@@ -44,9 +44,23 @@ TEST(Roughness, NearZeroOnCleanSphereAndMonotoneInNoise) {
     std::cout << "[roughness icosphere(5), noise " << a << " edge] mean = " << means.back()
               << ", max = " << r.roughness.maxCoeff() << "\n";
   }
-  EXPECT_LT(means[0], 0.02);  // curvature is 1: a clean sphere is not rough
+  // R is a relative change of the curvature tensor: on the clean sphere only
+  // Taubin's tangential drift of the vertices changes it, by about 2 %.
+  EXPECT_LT(means[0], 0.03);
   for (std::size_t i = 1; i < means.size(); ++i) EXPECT_GT(means[i], means[i - 1] * 1.2) << i;
-  EXPECT_GT(means[1], 5 * means[0]);
+  EXPECT_GT(means[1], 20 * means[0]);
+}
+
+TEST(Roughness, DimensionlessUnderScaling) {
+  const SurfaceMesh clean = icosphere(4, 1.0);
+  const SurfaceMesh m = test::add_noise(clean, 0.1 * mean_edge_length(clean), 5, [](std::size_t) { return true; });
+  const RoughnessResult base = roughness(m, {.window = 0.05});
+  ASSERT_GT(base.roughness.mean(), 0.1);
+  for (const double s : {1e-3, 1e3}) {
+    const RoughnessResult r = roughness(test::scaled(m, s), {.window = 0.05});
+    EXPECT_LT((r.roughness - base.roughness).cwiseAbs().maxCoeff(), 1e-9 * base.roughness.maxCoeff()) << s;
+    EXPECT_DOUBLE_EQ(r.window_radius, s * base.window_radius);
+  }
 }
 
 TEST(Roughness, LocalisesNoiseOnHalfTheSphere) {
