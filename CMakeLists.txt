@@ -14,6 +14,18 @@ option(MESHMRF_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 # Folder holding CGAL's sample meshes (data/meshes of libcgal-demo); the test
 # and demo scripts extract it into _data/ of the source tree.
 set(MESHMRF_DATA_DIR "${PROJECT_SOURCE_DIR}/_data/meshes" CACHE PATH "Sample mesh folder")
+# libFuzzer targets of every parser (tests/fuzz/, run by tests/fuzz/run.sh):
+# clang only; everything in the build is then compiled with AddressSanitizer,
+# UndefinedBehaviorSanitizer and fuzzer coverage, so use a build folder of its own.
+option(MESHMRF_BUILD_FUZZERS "Build the libFuzzer targets (clang; instruments the whole build)" OFF)
+if(MESHMRF_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MESHMRF_BUILD_FUZZERS needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_subdirectory(engine)
 add_subdirectory(mesh_adapter)
@@ -26,6 +38,9 @@ if(MESHMRF_BUILD_TESTS)
 endif()
 if(MESHMRF_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(MESHMRF_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # --- Installation: headers, libraries and the CMake package `meshmrf` -------

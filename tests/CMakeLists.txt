@@ -9,6 +9,7 @@ function(meshmrf_test_suite name dir)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${name} PRIVATE
     MESHMRF_DATA_DIR="${MESHMRF_DATA_DIR}"
+    MESHMRF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     MESHMRF_CLI="$<$<TARGET_EXISTS:meshmrf>:$<TARGET_FILE:meshmrf>>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
@@ -29,3 +30,22 @@ foreach(mode find_package subdirectory)
                    -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
   set_tests_properties(package.${mode} PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE)
 endforeach()
+
+# The unit tests once more, built with g++ -fsanitize=address,undefined in a
+# sub-build (tests/sanitize/run_sanitized.cmake). Excluded there: the tests
+# that check speed or statistics over many large runs (10 to 50 times slower
+# under the sanitizers, and exercising no code the others do not).
+# Opt-in until its cost in CI is measured on an idle machine (a second full
+# build of the project at -O1 with the sanitizers, on 2 cores).
+option(MESHMRF_SANITIZER_TEST "Also build and run the unit tests under ASan + UBSan (ctest sanitizers.unit_tests)" OFF)
+if(MESHMRF_SANITIZER_TEST AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND TARGET meshmrf)
+  set(MESHMRF_SANITIZER_EXCLUDE
+      "TextIo.MillionRowsAreFast:Fields/DerinElliottRecovery.*:AttributeCli.RoughnessLocalisesNoisedHalf")
+  add_test(NAME sanitizers.unit_tests
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sanitized
+                   -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER} -DDATA=${MESHMRF_DATA_DIR}
+                   -DJOBS=2 -DEXCLUDE=${MESHMRF_SANITIZER_EXCLUDE}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/sanitize/run_sanitized.cmake)
+  # Started first (highest cost), so that the rest of the suite runs beside it.
+  set_tests_properties(sanitizers.unit_tests PROPERTIES TIMEOUT 3600 COST 10000)
+endif()

@@ -2,28 +2,42 @@
 
 #include <charconv>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <mrf/error.hpp>
+#include <mrf/memory_limit.hpp>
 
 namespace mrf {
 
 SiteGraph read_clique_file(const std::string& path, std::size_t sites) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw Error(path + ": read error");
+  return read_clique_data(text.view(), path, sites);
+}
+
+SiteGraph read_clique_data(std::string_view text, const std::string& name, std::size_t sites) {
+  // The site graph costs more than 16 bytes per site (row starts, offsets).
+  check_fits_in_memory(name + ": a graph of " + std::to_string(sites) + " sites", sites, 16);
   std::vector<Pair> pairs;
   std::vector<Triple> triples;
-  std::string line;
   std::size_t line_no = 0;
   std::vector<unsigned long long> ids;
-  while (std::getline(in, line)) {
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == ',' || c == '\r'; };
+  for (std::size_t start = 0; start < text.size();) {
+    std::size_t stop = text.find('\n', start);
+    if (stop == std::string_view::npos) stop = text.size();
+    const std::string_view line = text.substr(start, stop - start);
+    start = stop + 1;
     ++line_no;
-    const std::string where = path + ":" + std::to_string(line_no) + ": ";
+    const std::string where = name + ":" + std::to_string(line_no) + ": ";
     ids.clear();
     const char* p = line.data();
     const char* end = p + line.size();
-    auto blank = [](char c) { return c == ' ' || c == '\t' || c == ',' || c == '\r'; };
     while (p < end && blank(*p)) ++p;
     if (p == end || *p == '#') continue;
     while (p < end) {
@@ -31,9 +45,9 @@ SiteGraph read_clique_file(const std::string& path, std::size_t sites) {
       unsigned long long v = 0;
       const auto [next, ec] = std::from_chars(p, end, v);
       if (ec != std::errc() || (next < end && !blank(*next) && *next != '#')) {
-        const char* stop = p;
-        while (stop < end && !blank(*stop)) ++stop;
-        throw Error(where + "'" + std::string(p, stop) + "' is not a site index");
+        const char* token_end = p;
+        while (token_end < end && !blank(*token_end)) ++token_end;
+        throw Error(where + quote_input(std::string_view(p, static_cast<std::size_t>(token_end - p))) + " is not a site index");
       }
       if (v >= sites)
         throw Error(where + "site " + std::to_string(v) + " out of range (" + std::to_string(sites) + " sites)");
@@ -51,7 +65,6 @@ SiteGraph read_clique_file(const std::string& path, std::size_t sites) {
     else
       triples.push_back({static_cast<SiteIndex>(ids[0]), static_cast<SiteIndex>(ids[1]), static_cast<SiteIndex>(ids[2])});
   }
-  if (in.bad()) throw Error(path + ": read error");
   return SiteGraph(sites, std::move(pairs), std::move(triples));
 }
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include <mrf/error.hpp>
+#include <mrf/memory_limit.hpp>
 
 namespace mrf {
 namespace {
@@ -41,6 +42,7 @@ FileBytes read_whole_file(const std::string& path) {
   if (!file) throw Error(path + ": cannot open (" + errno_text(errno) + ")");
   std::size_t capacity = fs::file_size(path, ec);
   if (ec) capacity = 0;
+  check_fits_in_memory(path + ": a file of " + std::to_string(capacity) + " bytes", capacity, 1);
   capacity += 1 << 16;  // room to notice growth, or to read a file without a size
   FileBytes bytes{std::make_unique_for_overwrite<char[]>(capacity), 0};
   while (true) {
@@ -121,13 +123,13 @@ struct LineParser {
     const char* token_end = begin;
     while (!ends_token(token_end, end)) ++token_end;
     const std::string token(begin, token_end);
-    if (ec == std::errc::invalid_argument || stop != token_end) fail("not a number: '" + token + "'");
+    if (ec == std::errc::invalid_argument || stop != token_end) fail("not a number: " + quote_input(token));
     if (ec == std::errc::result_out_of_range) {
       bool overflow = false;
       value = parse_out_of_range(std::string(start, token_end), overflow);
-      if (overflow) fail("value out of range: '" + token + "'");
+      if (overflow) fail("value out of range: " + quote_input(token));
     }
-    if (!std::isfinite(value)) fail("NaN or infinite value: '" + token + "'");
+    if (!std::isfinite(value)) fail("NaN or infinite value: " + quote_input(token));
     out.push_back(value);
     return token_end;
   }
@@ -135,12 +137,11 @@ struct LineParser {
 
 }  // namespace
 
-Eigen::MatrixXd read_matrix_file(const std::string& path, std::optional<std::size_t> expected_rows,
-                                 std::string_view row_noun) {
-  const FileBytes data = read_whole_file(path);
-  const char* p = data.data.get();
-  const char* const end = p + data.size;
-  if (data.size >= 3 && std::memcmp(p, "\xEF\xBB\xBF", 3) == 0) p += 3;
+namespace {
+
+Eigen::MatrixXd parse_matrix(const char* p, const char* const end, const std::string& path,
+                             std::optional<std::size_t> expected_rows, std::string_view row_noun) {
+  if (end - p >= 3 && std::memcmp(p, "\xEF\xBB\xBF", 3) == 0) p += 3;
 
   LineParser parser{path};
   std::vector<double> values;
@@ -156,8 +157,10 @@ Eigen::MatrixXd read_matrix_file(const std::string& path, std::optional<std::siz
       if (rows == 0) {
         columns = count;
         first_line = parser.line_number;
-        // At most one row per remaining line: reserve once instead of regrowing.
-        values.reserve(columns * (1 + count_lines(line_end, end)));
+        // At most one row per remaining line: reserve once instead of regrowing,
+        // unless that bound (comment lines count in it) exceeds the memory.
+        const std::size_t bound = 1 + count_lines(line_end, end);
+        if (columns > 0 && bound <= memory_budget() / sizeof(double) / columns) values.reserve(columns * bound);
       } else if (count != columns) {
         parser.fail("line " + std::to_string(parser.line_number) + " has " + std::to_string(count) +
                     " columns, expected " + std::to_string(columns) + " as on line " +
@@ -175,6 +178,19 @@ Eigen::MatrixXd read_matrix_file(const std::string& path, std::optional<std::siz
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   return Eigen::Map<const RowMajor>(values.data(), static_cast<Eigen::Index>(rows),
                                     static_cast<Eigen::Index>(columns));
+}
+
+}  // namespace
+
+Eigen::MatrixXd read_matrix_file(const std::string& path, std::optional<std::size_t> expected_rows,
+                                 std::string_view row_noun) {
+  const FileBytes data = read_whole_file(path);
+  return parse_matrix(data.data.get(), data.data.get() + data.size, path, expected_rows, row_noun);
+}
+
+Eigen::MatrixXd read_matrix_data(std::string_view text, const std::string& name,
+                                 std::optional<std::size_t> expected_rows, std::string_view row_noun) {
+  return parse_matrix(text.data(), text.data() + text.size(), name, expected_rows, row_noun);
 }
 
 void write_labels_file(const std::string& path, std::span<const std::uint8_t> labels) {
@@ -269,6 +285,14 @@ void check_writable(const std::string& path) {
   if (::access(folder.c_str(), W_OK | X_OK) != 0)
     throw Error(path + ": folder '" + folder.string() + "' is not writable (" + errno_text(errno) +
                 ")");
+  // access() says yes to root everywhere, and knows nothing of read-only mounts
+  // or file systems that take no new files (/proc): create a file and remove it.
+  std::string probe = (folder / ("." + fs::path(path).filename().string() + ".check.XXXXXX")).string();
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0)
+    throw Error(path + ": folder '" + folder.string() + "' is not writable (" + errno_text(errno) + ")");
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 void check_distinct(const std::string& output, const std::string& input) {

@@ -16,10 +16,10 @@
 #include <unordered_map>
 #include <utility>
 
-#include <CGAL/IO/OFF/File_scanner_OFF.h>
 #include <CGAL/exceptions.h>
 
 #include <mrf/error.hpp>
+#include <mrf/memory_limit.hpp>
 
 namespace mrf::mesh {
 namespace {
@@ -34,74 +34,54 @@ struct Soup {
   std::vector<std::pair<std::string, std::vector<double>>> vertex_properties;
   /// Per-face scalar properties (PLY only), each with #faces values.
   std::vector<std::pair<std::string, std::vector<double>>> face_properties;
+  /// Problems that did not stop reading.
+  std::vector<std::string> warnings;
 };
 
 std::string read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open");
-  std::ostringstream data;
-  data << in.rdbuf();
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  std::string data;
+  if (!ec) {
+    check_fits_in_memory(path + ": a file of " + std::to_string(size) + " bytes", size, 1);
+    data.resize(static_cast<std::size_t>(size));
+    in.read(data.data(), static_cast<std::streamsize>(size));
+    data.resize(static_cast<std::size_t>(in.gcount()));
+  }
+  // Whatever is left (the size was unknown, or the file grew): read to the end.
+  std::ostringstream rest;
+  if (in && in.peek() != std::char_traits<char>::eof()) {
+    rest << in.rdbuf();
+    data += std::move(rest).str();
+  }
   if (in.bad()) throw Error(path + ": read error");
-  return std::move(data).str();
+  return data;
 }
 
 bool is_space(char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; }
 
-// ---------------------------------------------------------------------------
-// OFF, through CGAL's scanner (it knows COFF, NOFF, 4OFF, STOFF and binary OFF).
-// We drive it ourselves rather than calling CGAL::IO::read_OFF so that a failure
-// can name the vertex or face, and so that no allocation trusts the header counts.
+// A piece of the input quoted in a message: at most 40 characters, and any byte
+// that is not printable ASCII shown as '?', so that messages stay one line.
+std::string printable(std::string_view text) {
+  std::string s;
+  for (const char c : text.substr(0, 40)) s += c >= 0x20 && c < 0x7f ? c : '?';
+  if (text.size() > 40) s += "...";
+  return s;
+}
+std::string quoted(std::string_view text) { return quote_input(text); }
 
-Soup read_off(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open");
-  const auto invalid = [&](const std::string& why) {
-    return Error(path + ": not a valid OFF file (" + why + ")");
-  };
-  CGAL::File_scanner_OFF scanner(in, /*verbose=*/false);
-  if (!in) throw invalid("bad header");
-  if (scanner.skel()) throw invalid("SKEL files are not supported");
+// Least memory one vertex and one face of a file cost while reading: the
+// point (or index list) in the soup plus its halfedge-mesh record.
+constexpr std::uint64_t bytes_per_vertex = 2 * 3 * sizeof(double);
+constexpr std::uint64_t bytes_per_face = sizeof(std::vector<std::int64_t>);
 
-  Soup soup;
-  const std::size_t n = scanner.size_of_vertices();
-  const std::size_t reserve_cap = 1 << 20;  // the header count is not trusted
-  soup.points.reserve(std::min(n, reserve_cap));
-  for (std::size_t i = 0; i < n; ++i) {
-    double x = 0, y = 0, z = 0, w = 1;
-    // An ASCII record is read as a whole line, colours and normals included; a
-    // binary one is finished by skip_to_next_vertex. scan_color is not called:
-    // it indexes the line's numbers without bounds checks.
-    scanner.scan_vertex(x, y, z, w);
-    scanner.skip_to_next_vertex(i);
-    if (!in) throw invalid("cannot read vertex " + std::to_string(i) + " of " + std::to_string(n));
-    if (w != 1) x /= w, y /= w, z /= w;
-    soup.points.push_back({x, y, z});
-  }
-
-  const std::size_t m = scanner.size_of_facets();
-  soup.faces.reserve(std::min(m, reserve_cap));
-  for (std::size_t f = 0; f < m; ++f) {
-    std::size_t size = 0;
-    scanner.scan_facet(size, f);
-    if (!in) throw invalid("cannot read face " + std::to_string(f) + " of " + std::to_string(m));
-    std::vector<std::int64_t> face;
-    for (std::size_t j = 0; j < size; ++j) {
-      std::size_t index = 0;
-      scanner.scan_facet_vertex_index(index, j + 1, f);
-      // The scanner reports an out-of-range index by failbit alone; bad input
-      // sets badbit, a truncated binary file eofbit as well.
-      if (in.rdstate() == std::ios::failbit)
-        throw Error(path + ": face " + std::to_string(f) + " has a vertex index out of range [0, " +
-                    std::to_string(n) + ")");
-      if (!in)
-        throw invalid("cannot read vertex " + std::to_string(j) + " of face " + std::to_string(f));
-      face.push_back(static_cast<std::int64_t>(index));
-    }
-    scanner.skip_to_next_facet(f);
-    if (!in) throw invalid("cannot read face " + std::to_string(f) + " of " + std::to_string(m));
-    soup.faces.push_back(std::move(face));
-  }
-  return soup;
+// Refuses header counts that cannot fit in memory before anything is allocated.
+void check_header_counts(const std::string& path, std::uint64_t vertices, std::uint64_t faces) {
+  check_fits_in_memory(path + ": header declares " + std::to_string(vertices) + " vertices", vertices,
+                       bytes_per_vertex);
+  check_fits_in_memory(path + ": header declares " + std::to_string(faces) + " faces", faces, bytes_per_face);
 }
 
 // ---------------------------------------------------------------------------
@@ -127,6 +107,193 @@ std::vector<std::string_view> split_words(std::string_view line) {
     while (i < line.size() && !is_space(line[i])) ++i;
     words.push_back(line.substr(start, i - start));
   }
+}
+
+// ---------------------------------------------------------------------------
+// OFF, parsed here: ASCII and binary, with the ST, C, N, 4 and n prefixes of
+// the keyword (COFF, NOFF, 4OFF, STCNOFF...). CGAL's File_scanner_OFF, used
+// before, computes a halfedge count from the header counts in int arithmetic
+// (overflow for counts in the billions), takes a negative binary vertex count
+// as a huge one, and converts face entries read as doubles to size_t (negative
+// or huge ones are undefined behaviour; fuzzing found the first and the last).
+
+Soup read_off(const std::string& path, std::string_view bytes) {
+  const auto invalid = [&](const std::string& why) {
+    return Error(path + ": not a valid OFF file (" + why + ")");
+  };
+  std::size_t pos = 0;
+  // Skips white space and '#' comments (to the end of their line).
+  const auto skip = [&] {
+    while (pos < bytes.size()) {
+      if (is_space(bytes[pos])) ++pos;
+      else if (bytes[pos] == '#')
+        while (pos < bytes.size() && bytes[pos] != '\n') ++pos;
+      else break;
+    }
+  };
+  const auto token = [&] {
+    skip();
+    const std::size_t start = pos;
+    while (pos < bytes.size() && !is_space(bytes[pos]) && bytes[pos] != '#') ++pos;
+    return bytes.substr(start, pos - start);
+  };
+  const auto unsigned_count = [&](std::string_view t, const char* what) {
+    std::uint64_t value = 0;
+    const auto [stop, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
+    if (t.empty() || ec != std::errc() || stop != t.data() + t.size())
+      throw invalid(std::string("header: bad ") + what + " count " + quoted(t));
+    return value;
+  };
+
+  // Keyword: [ST][C][N][4][n]OFF.
+  const std::string_view keyword = token();
+  std::size_t k = 0;
+  const bool textures = keyword.substr(k).starts_with("ST") && (k += 2, true);
+  const bool colours = keyword.substr(k).starts_with("C") && (k += 1, true);
+  const bool normals = keyword.substr(k).starts_with("N") && (k += 1, true);
+  const bool homogeneous = keyword.substr(k).starts_with("4") && (k += 1, true);
+  const bool dimensional = keyword.substr(k).starts_with("n") && (k += 1, true);
+  (void)textures;  // texture coordinates follow the point; like CGAL, binary ones are not read
+  if (keyword.substr(k) == "SKEL") throw invalid("SKEL files are not supported");
+  if (keyword.substr(k) != "OFF") throw invalid("no OFF keyword, found " + quoted(keyword));
+
+  const std::size_t after_keyword = pos;
+  skip();
+  const std::size_t word_start = pos;
+  while (pos < bytes.size() && std::isalnum(static_cast<unsigned char>(bytes[pos]))) ++pos;
+  const bool binary = bytes.substr(word_start, pos - word_start) == "BINARY";  // then the rest of its line
+  if (binary) {
+    while (pos < bytes.size() && bytes[pos] != '\n') ++pos;
+    pos = std::min(pos + 1, bytes.size());
+  } else {
+    pos = after_keyword;
+  }
+
+  // The record being read, for messages, built only when one is needed.
+  const char* record_kind = nullptr;  // "vertex", "face", or the header
+  std::uint64_t record_index = 0, record_count = 0;
+  const auto where = [&] {
+    return record_kind ? std::string(record_kind) + " " + std::to_string(record_index) + " of " +
+                             std::to_string(record_count)
+                       : std::string("header");
+  };
+
+  // Big-endian 32-bit words of binary OFF.
+  const auto word = [&] {
+    if (bytes.size() - pos < 4) throw invalid("cannot read " + where() + ": unexpected end of file");
+    std::uint32_t raw = 0;
+    for (int b = 0; b < 4; ++b) raw = raw << 8 | static_cast<unsigned char>(bytes[pos + b]);
+    pos += 4;
+    return raw;
+  };
+  const auto binary_count = [&](const char* what) {
+    const auto value = static_cast<std::int32_t>(word());
+    if (value < 0) throw invalid("header: negative " + std::string(what) + " count " + std::to_string(value));
+    return static_cast<std::uint64_t>(value);
+  };
+  const auto binary_float = [&] { return double(std::bit_cast<float>(word())); };
+
+  std::uint64_t dimension = 3;
+  if (dimensional) dimension = binary ? binary_count("dimension") : unsigned_count(token(), "dimension");
+  if (dimension != 3) throw invalid("dimension " + std::to_string(dimension) + "; only 3 is supported");
+  const std::uint64_t n = binary ? binary_count("vertex") : unsigned_count(token(), "vertex");
+  const std::uint64_t m = binary ? binary_count("face") : unsigned_count(token(), "face");
+  if (binary) binary_count("edge");
+  else unsigned_count(token(), "edge");
+  check_header_counts(path, n, m);
+
+  // ASCII records are lines: the next one that is not blank or a comment,
+  // without its trailing comment. Numbers past those read (normals, colours,
+  // texture coordinates) are ignored.
+  const auto record = [&] {
+    skip();
+    if (pos >= bytes.size()) throw invalid("cannot read " + where() + ": unexpected end of file");
+    const std::size_t start = pos;
+    while (pos < bytes.size() && bytes[pos] != '\n') ++pos;
+    std::string_view line = bytes.substr(start, pos - start);
+    return line.substr(0, line.find('#'));
+  };
+
+  Soup soup;
+  // The header counts are not trusted: a vertex takes at least 6 bytes of the
+  // file ("0 0 0" and a line end) and a face 2, so no more are reserved.
+  const std::uint64_t left = bytes.size() - pos;
+  soup.points.reserve(std::min(n, left / 6 + 1));
+  const std::size_t coordinates = homogeneous ? 4 : 3;
+  record_kind = "vertex", record_count = n;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    record_index = i;
+    std::array<double, 4> p{0, 0, 0, 1};
+    if (binary) {
+      for (std::size_t c = 0; c < coordinates; ++c) p[c] = binary_float();
+      if (normals)
+        for (std::size_t c = 0; c < coordinates; ++c) binary_float();
+      if (colours) {
+        const std::uint32_t entries = word();
+        if (entries > 4) throw invalid(where() + ": " + std::to_string(entries) + " colour entries, at most 4");
+        for (std::uint32_t c = 0; c < entries; ++c) binary_float();
+      }
+    } else {
+      const auto words = split_words(record());
+      if (words.size() < coordinates)
+        throw invalid("cannot read " + where() + ": " + std::to_string(words.size()) + " numbers, expected " +
+                      std::to_string(coordinates));
+      for (std::size_t c = 0; c < coordinates; ++c)
+        if (!parse_double(words[c], p[c])) throw invalid(where() + ": not a number: " + quoted(words[c]));
+    }
+    if (p[3] != 1) p[0] /= p[3], p[1] /= p[3], p[2] /= p[3];
+    soup.points.push_back({p[0], p[1], p[2]});
+  }
+
+  soup.faces.reserve(std::min(m, left / 2 + 1));
+  record_kind = "face", record_count = m;
+  for (std::uint64_t f = 0; f < m; ++f) {
+    record_index = f;
+    std::vector<std::int64_t> face;
+    if (binary) {
+      const std::uint32_t size = word();
+      if (size > (bytes.size() - pos) / 4)
+        throw invalid("cannot read " + where() + ": " + std::to_string(size) + " vertices, past the end of the file");
+      for (std::uint32_t j = 0; j < size; ++j) face.push_back(static_cast<std::int32_t>(word()));
+      const std::uint32_t entries = word();
+      if (entries > 4) throw invalid(where() + ": " + std::to_string(entries) + " colour entries, at most 4");
+      for (std::uint32_t c = 0; c < entries; ++c) word();
+    } else {
+      const auto words = split_words(record());
+      std::uint64_t size = 0;
+      const auto [stop, ec] = std::from_chars(words[0].data(), words[0].data() + words[0].size(), size);
+      if (ec != std::errc() || stop != words[0].data() + words[0].size())
+        throw invalid(where() + ": bad vertex count " + quoted(words[0]));
+      if (size > words.size() - 1)
+        throw invalid("cannot read " + where() + ": " + std::to_string(size) + " vertices, " +
+                      std::to_string(words.size() - 1) + " numbers on its line");
+      for (std::size_t j = 1; j <= size; ++j) {
+        std::int64_t index = 0;
+        const std::string_view w = words[j];
+        const auto [end, err] = std::from_chars(w.data(), w.data() + w.size(), index);
+        if (end != w.data() + w.size() || (err != std::errc() && err != std::errc::result_out_of_range))
+          throw invalid(where() + ": " + quoted(w) + " is not a vertex index");
+        if (err == std::errc::result_out_of_range) index = w[0] == '-' ? -1 : std::numeric_limits<std::int64_t>::max();
+        face.push_back(index);
+      }
+    }
+    soup.faces.push_back(std::move(face));
+  }
+  // What follows the faces the header declares is not read: say so, since it
+  // usually means a wrong count.
+  skip();
+  if (pos < bytes.size()) {
+    std::size_t lines = 0;
+    if (binary) {
+      soup.warnings.push_back("ignored " + std::to_string(bytes.size() - pos) + " bytes after the " +
+                              std::to_string(m) + (m == 1 ? " face" : " faces") + " the header declares");
+    } else {
+      for (; pos < bytes.size(); skip()) ++lines, record();
+      soup.warnings.push_back("ignored " + std::to_string(lines) + (lines == 1 ? " line" : " lines") + " after the " +
+                              std::to_string(m) + (m == 1 ? " face" : " faces") + " the header declares");
+    }
+  }
+  return soup;
 }
 
 // ---------------------------------------------------------------------------
@@ -190,7 +357,7 @@ class PlyCursor {
 
  private:
   [[noreturn]] void fail(const std::string& what) const {
-    throw Error(path_ + ": not a valid PLY file (" + *element_ + " " + std::to_string(item_) + ": " +
+    throw Error(path_ + ": not a valid PLY file (" + printable(*element_) + " " + std::to_string(item_) + ": " +
                 what + ")");
   }
 
@@ -201,9 +368,9 @@ class PlyCursor {
     while (pos_ < data_.size() && !is_space(data_[pos_])) ++pos_;
     const std::string_view token = data_.substr(start, pos_ - start);
     double value = 0;
-    if (!parse_double(token, value)) fail("not a number: '" + std::string(token) + "'");
+    if (!parse_double(token, value)) fail("not a number: " + quoted(token));
     if (type != PlyType::Float32 && type != PlyType::Float64 && value != std::floor(value))
-      fail("not an integer: '" + std::string(token) + "'");
+      fail("not an integer: " + quoted(token));
     return value;
   }
 
@@ -242,8 +409,7 @@ class PlyCursor {
   std::uint64_t item_ = 0;
 };
 
-Soup read_ply(const std::string& path) {
-  const std::string bytes = read_bytes(path);
+Soup read_ply(const std::string& path, std::string_view bytes) {
   const auto invalid = [&](const std::string& why) {
     return Error(path + ": not a valid PLY file (" + why + ")");
   };
@@ -273,7 +439,7 @@ Soup read_ply(const std::string& path) {
       if (words[1] == "ascii") format = PlyFormat::Ascii;
       else if (words[1] == "binary_little_endian") format = PlyFormat::BinaryLittle;
       else if (words[1] == "binary_big_endian") format = PlyFormat::BinaryBig;
-      else throw invalid(where + ": unknown format '" + std::string(words[1]) + "'");
+      else throw invalid(where + ": unknown format " + quoted(words[1]));
       have_format = true;
     } else if (words[0] == "element") {
       std::uint64_t count = 0;
@@ -294,13 +460,39 @@ Soup read_ply(const std::string& path) {
         ok = words.size() == 3 && ply_type(words[1], property.type);
         property.name = words.size() == 3 ? words[2] : "";
       }
-      if (!ok) throw invalid(where + ": cannot parse '" + std::string(line) + "'");
+      if (!ok) throw invalid(where + ": cannot parse " + quoted(line));
       elements.back().properties.push_back(std::move(property));
     } else {
-      throw invalid(where + ": unknown keyword '" + std::string(words[0]) + "'");
+      throw invalid(where + ": unknown keyword " + quoted(words[0]));
     }
   }
   if (!have_format) throw invalid("no format line");
+
+  // Counts the file cannot hold fail here, before anything is allocated: first
+  // against memory, then against the bytes after the header (ASCII values take
+  // at least two bytes with their separator, binary ones their size).
+  {
+    std::uint64_t vertices = 0, faces = 0;
+    for (const PlyElement& element : elements) {
+      if (element.name == "vertex" && vertices == 0) vertices = element.count;
+      if (element.name == "face" && faces == 0) faces = element.count;
+    }
+    check_header_counts(path, vertices, faces);
+    const std::uint64_t slack = format == PlyFormat::Ascii ? 1 : 0;  // no separator after the last value
+    const std::uint64_t available = bytes.size() - pos + slack;
+    std::uint64_t needed = 0;
+    for (const PlyElement& element : elements) {
+      std::uint64_t item = 0;
+      for (const PlyProperty& p : element.properties)
+        item += format == PlyFormat::Ascii ? 2 : ply_size(p.is_list ? p.count_type : p.type);
+      if (item == 0) continue;
+      if (element.count > (available - needed) / item)
+        throw invalid("header declares " + std::to_string(element.count) + " " + printable(element.name) +
+                      " items, more than the " + std::to_string(bytes.size() - pos) +
+                      " bytes after the header can hold");
+      needed += element.count * item;
+    }
+  }
 
   PlyCursor cursor(path, std::string_view(bytes).substr(pos), format);
   Soup soup;
@@ -362,7 +554,7 @@ Soup read_ply(const std::string& path) {
         const double count = cursor.read(p.count_type);
         // A list cannot be longer than the file; this also rejects garbage counts.
         if (!(count >= 0 && count <= double(bytes.size())))
-          throw invalid(element.name + " " + std::to_string(item) + ": bad list size");
+          throw invalid(printable(element.name) + " " + std::to_string(item) + ": bad list size");
         for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(count); ++k) {
           const double value = cursor.read(p.type);
           if (target[j] != -2) continue;
@@ -383,8 +575,7 @@ Soup read_ply(const std::string& path) {
 // OBJ, parsed here: CGAL's reader accepts the index one past the last vertex,
 // splits face corners on ' ' only, and rejects files without faces.
 
-Soup read_obj(const std::string& path) {
-  const std::string bytes = read_bytes(path);
+Soup read_obj(const std::string& path, std::string_view bytes) {
   Soup soup;
   std::size_t pos = 0, line_number = 0;
   while (pos < bytes.size()) {
@@ -403,7 +594,7 @@ Soup read_obj(const std::string& path) {
       if (words.size() < 4) throw fail("vertex with fewer than 3 coordinates");
       for (int k = 0; k < 3; ++k)
         if (!parse_double(words[k + 1], p[k]))
-          throw fail("not a number: '" + std::string(words[k + 1]) + "'");
+          throw fail("not a number: " + quoted(words[k + 1]));
       soup.points.push_back(p);
     } else if (words[0] == "f") {
       std::vector<std::int64_t> face;
@@ -412,7 +603,7 @@ Soup read_obj(const std::string& path) {
         std::int64_t index = 0;
         const auto [stop, ec] = std::from_chars(corner.data(), corner.data() + corner.size(), index);
         if (ec != std::errc() || stop != corner.data() + corner.size() || index == 0)
-          throw fail("bad face vertex '" + std::string(words[k]) + "'");
+          throw fail("bad face vertex " + quoted(words[k]));
         // Negative indices count back from the last vertex read so far.
         face.push_back(index > 0 ? index - 1 : static_cast<std::int64_t>(soup.points.size()) + index);
       }
@@ -428,8 +619,7 @@ Soup read_obj(const std::string& path) {
 // STL, parsed here: CGAL's reader merges points in a std::map<Point_3>, whose
 // comparisons on a NaN coordinate fall through to exact arithmetic and abort.
 
-Soup read_stl(const std::string& path) {
-  const std::string bytes = read_bytes(path);
+Soup read_stl(const std::string& path, std::string_view bytes) {
   Soup soup;
   // Equal points are one vertex; -0.0 and 0.0 are equal.
   struct Hash {
@@ -493,7 +683,7 @@ Soup read_stl(const std::string& path) {
       for (int c = 0; c < 3; ++c)
         if (!parse_double(words[++i], corners[count][c]))
           throw Error(path + ": not a valid STL file (facet " + std::to_string(t) +
-                      ": not a number: '" + std::string(words[i]) + "')");
+                      ": not a number: " + quoted(words[i]) + ")");
       ++count;
     }
     if (count != 3)
@@ -509,6 +699,7 @@ Soup read_stl(const std::string& path) {
 MeshInput build_mesh(const std::string& path, Soup soup) {
   MeshInput input;
   input.path = path;
+  input.warnings = std::move(soup.warnings);
   const std::size_t n = soup.points.size();
   if (n == 0) throw Error(path + ": no vertices");
   if (n >= std::numeric_limits<std::uint32_t>::max()) throw Error(path + ": too many vertices");
@@ -590,21 +781,26 @@ std::string format_name(std::string ext) {
 
 }  // namespace
 
-MeshInput read_mesh(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw Error(path + ": no such file");
-  if (fs::is_directory(path, ec)) throw Error(path + ": is a folder, not a mesh file");
-  const std::string ext = lower_extension(path);
-  Soup (*reader)(const std::string&) = nullptr;
-  if (ext == ".off") reader = &read_off;
-  else if (ext == ".ply") reader = &read_ply;
-  else if (ext == ".obj") reader = &read_obj;
-  else if (ext == ".stl") reader = &read_stl;
-  else
-    throw Error(path + ": unknown mesh format '" + ext + "' (known: .off, .ply, .obj, .stl)");
+namespace {
 
+using Reader = Soup (*)(const std::string&, std::string_view);
+
+// The reader of a format given as an extension (".off", "off", ".PLY"...), or null.
+Reader reader_for(std::string_view format, std::string& ext) {
+  ext = std::string(format);
+  if (!ext.empty() && ext[0] != '.') ext.insert(ext.begin(), '.');
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".off") return &read_off;
+  if (ext == ".ply") return &read_ply;
+  if (ext == ".obj") return &read_obj;
+  if (ext == ".stl") return &read_stl;
+  return nullptr;
+}
+
+MeshInput parse_mesh(const std::string& path, const std::string& ext, Reader reader, std::string_view data) {
   try {
-    return build_mesh(path, reader(path));
+    return build_mesh(path, reader(path, data));
   } catch (const Error&) {
     throw;
   } catch (const CGAL::Failure_exception& e) {
@@ -616,6 +812,31 @@ MeshInput read_mesh(const std::string& path) {
   } catch (const std::exception& e) {
     throw Error(path + ": cannot read (" + std::string(e.what()) + ")");
   }
+}
+
+}  // namespace
+
+MeshInput read_mesh(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw Error(path + ": no such file");
+  if (fs::is_directory(path, ec)) throw Error(path + ": is a folder, not a mesh file");
+  std::string ext;
+  const Reader reader = reader_for(lower_extension(path), ext);
+  if (!reader) throw Error(path + ": unknown mesh format '" + ext + "' (known: .off, .ply, .obj, .stl)");
+  std::string data;
+  try {
+    data = read_bytes(path);
+  } catch (const std::bad_alloc&) {
+    throw Error(path + ": out of memory while reading");
+  }
+  return parse_mesh(path, ext, reader, data);
+}
+
+MeshInput read_mesh_data(std::string_view data, std::string_view format, const std::string& name) {
+  std::string ext;
+  const Reader reader = reader_for(format, ext);
+  if (!reader) throw Error(name + ": unknown mesh format '" + ext + "' (known: .off, .ply, .obj, .stl)");
+  return parse_mesh(name, ext, reader, data);
 }
 
 std::vector<std::string> ply_vertex_property_names(const SurfaceMesh& mesh) {

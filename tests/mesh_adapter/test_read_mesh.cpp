@@ -1,6 +1,7 @@
 // Tests of mrf/mesh/read_mesh.hpp: every format, vertex order, skipped faces, errors.
 
 #include <mrf/mesh/read_mesh.hpp>
+#include <mrf/memory_limit.hpp>
 
 #include <fstream>
 #include <limits>
@@ -411,7 +412,7 @@ TEST(ReadMesh, NoVertices) {
 TEST(ReadMesh, FaceIndexOutOfRangeNamesTheFace) {
   TempDir dir;
   const std::string off = dir.write("o.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 3\n");
-  EXPECT_CONTAINS(error_of([&] { read_mesh(off); }), off + ": face 1 has a vertex index out of range");
+  EXPECT_EQ(error_of([&] { read_mesh(off); }), off + ": face 1 has vertex index 3, out of range [0, 3)");
   const std::string obj = dir.write("o.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\n");
   EXPECT_EQ(error_of([&] { read_mesh(obj); }),
             obj + ": face 1 has vertex index 3, out of range [0, 3)");
@@ -447,11 +448,18 @@ TEST(ReadMesh, NonFiniteCoordinateNamesTheVertex) {
 TEST(ReadMesh, HugeHeaderCountsDoNotAllocate) {
   TempDir dir;
   const std::string off = dir.write("h.off", "OFF\n2000000000 2000000000 0\n0 0 0\n");
-  EXPECT_CONTAINS(error_of([&] { read_mesh(off); }), "not a valid OFF file (cannot read vertex 1");
+  // Refused against the memory (48 bytes a vertex at least) on machines of
+  // less than 96 GB, else against the file.
+  const bool small_machine = mrf::memory_budget() < 96'000'000'000;
+  EXPECT_CONTAINS(error_of([&] { read_mesh(off); }),
+                  small_machine ? off + ": header declares 2000000000 vertices, at least 96 GB" : "cannot read vertex 1");
   const std::string ply = dir.write("h.ply",
                                     "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n"
                                     "property float x\nproperty float y\nproperty float z\nend_header\n");
-  EXPECT_CONTAINS(error_of([&] { read_mesh(ply); }), "unexpected end of file");
+  EXPECT_CONTAINS(error_of([&] { read_mesh(ply); }),
+                  small_machine ? ply + ": header declares 4000000000 vertices, at least 192 GB" : "bytes after the header");
+  const std::string small = dir.write("s.off", "OFF\n20000000 20000000 0\n0 0 0\n");  // fits in memory, not in the file
+  EXPECT_CONTAINS(error_of([&] { read_mesh(small); }), "not a valid OFF file (cannot read vertex 1 of 20000000");
   const std::string list = dir.write("l.ply",
                                      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
                                      "property float y\nproperty float z\nelement face 1\n"

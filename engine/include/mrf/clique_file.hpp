@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 
 #include <mrf/site_graph.hpp>
 
@@ -16,7 +17,12 @@ namespace mrf {
 /// \param sites  number of sites n
 /// \throws mrf::Error "FILE:LINE: …" for a non-integer token, an index out of
 ///         range, a site repeated in a clique or a line with other than 2 or 3
-///         indices; "FILE: …" for a missing or unreadable file
+///         indices; "FILE: …" for a missing or unreadable file, or a number of
+///         sites whose graph cannot fit in memory (mrf/memory_limit.hpp)
 SiteGraph read_clique_file(const std::string& path, std::size_t sites);
+
+/// Parses text already in memory exactly as read_clique_file parses a file
+/// with that content; messages name `name` instead of a path.
+SiteGraph read_clique_data(std::string_view text, const std::string& name, std::size_t sites);
 
 }  // namespace mrf

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <mrf/site_graph.hpp>
@@ -24,6 +25,10 @@ struct GreyImage {
 /// \throws mrf::Error naming the file: not a PGM, bad header, size over
 ///         2^28 pixels, truncated data, a sample above maxval
 GreyImage read_pgm(const std::string& path);
+
+/// Parses a PGM already in memory exactly as read_pgm parses a file with that
+/// content; messages name `name` instead of a path.
+GreyImage read_pgm_data(std::string_view data, const std::string& name);
 
 /// Writes a binary PGM atomically.
 void write_pgm(const std::string& path, const GreyImage& image);

@@ -30,11 +30,18 @@ namespace mrf {
 /// \param row_noun       what one row stands for, used in the row-count message
 ///                       ("FILE: 100 rows, expected 3916 (one per vertex)")
 /// \returns #R by d matrix, d >= 1 the number of values on every row
-/// \throws mrf::Error "FILE: ..." for a missing or unreadable or empty file or a
-///         wrong row count, and "FILE:LINE: ..." for a non-numeric token, a NaN or
+/// \throws mrf::Error "FILE: ..." for a missing or unreadable or empty file, a
+///         file larger than the memory (mrf/memory_limit.hpp) or a wrong row
+///         count, and "FILE:LINE: ..." for a non-numeric token, a NaN or
 ///         infinite or overflowing value, an empty field, or a row whose column
 ///         count differs from the first row's
 Eigen::MatrixXd read_matrix_file(const std::string& path,
+                                 std::optional<std::size_t> expected_rows = {},
+                                 std::string_view row_noun = "site");
+
+/// Parses text already in memory exactly as read_matrix_file parses a file
+/// with that content; messages name `name` instead of a path.
+Eigen::MatrixXd read_matrix_data(std::string_view text, const std::string& name,
                                  std::optional<std::size_t> expected_rows = {},
                                  std::string_view row_noun = "site");
 
@@ -61,7 +68,9 @@ void write_file_atomically(const std::string& path,
                            const std::function<void(std::ostream&)>& write, bool binary);
 
 /// Fails early, before any computation, when path cannot be written: its folder
-/// does not exist, is not a folder or is not writable, or path is a folder.
+/// does not exist, is not a folder or is not writable (a file cannot be
+/// created in it: this also catches read-only mounts, and holds for root), or
+/// path is a folder.
 /// \throws mrf::Error naming path and the reason
 void check_writable(const std::string& path);
 

@@ -31,8 +31,10 @@ inline constexpr std::string_view ply_face_property_prefix = "f:ply:";
 
 /// Reads a mesh; the format is chosen by the extension, case-insensitively.
 ///
-/// - .off: OFF with its variants (COFF, NOFF, homogeneous 4OFF, binary), read
-///   with CGAL's File_scanner_OFF;
+/// - .off: OFF with its variants (the ST, C, N, 4 and n keyword prefixes:
+///   COFF, NOFF, homogeneous 4OFF..., ASCII or "OFF BINARY"); an ASCII vertex
+///   or face is one line, numbers after the coordinates or indices (normals,
+///   colours, texture coordinates) are ignored;
 /// - .ply: ASCII, binary little- and big-endian; every scalar vertex property
 ///   other than x, y, z (of any PLY number type) is kept as a double property
 ///   map named ply_property_prefix + NAME, and every scalar face property
@@ -54,8 +56,21 @@ inline constexpr std::string_view ply_face_property_prefix = "f:ply:";
 /// \throws mrf::Error "FILE: ..." for a missing file, an unknown extension, a
 ///         file that does not parse ("FILE: not a valid OFF file (...)"), no
 ///         vertices, a face index out of range (naming the face) or a
-///         non-finite coordinate (naming the vertex)
+///         non-finite coordinate (naming the vertex), and before allocating,
+///         for header counts (OFF, PLY) that cannot fit in memory
+///         ("FILE: header declares N vertices, at least … ; more than the … of
+///         memory", see mrf/memory_limit.hpp) or in the rest of the file (PLY)
 MeshInput read_mesh(const std::string& path);
+
+/// Reads a mesh from the bytes of a file already in memory, exactly as
+/// read_mesh reads a file with that content (used by the fuzz targets and by
+/// tests that embed their input).
+/// \param data    the file's bytes
+/// \param format  the file's extension, with or without the dot, any case
+///                ("off", ".PLY")
+/// \param name    what messages and MeshInput::path call the input
+/// \throws mrf::Error as read_mesh, naming `name`
+MeshInput read_mesh_data(std::string_view data, std::string_view format, const std::string& name);
 
 /// Names (without prefix) of the per-vertex PLY properties kept by read_mesh,
 /// sorted; empty for meshes not read from PLY.
