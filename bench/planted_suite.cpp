@@ -1,6 +1,9 @@
 // Planted-partition accuracy suite (GitHub issue #6).
 //
-//   bench_planted_suite [--cases]     (--cases also prints one line per case)
+//   bench_planted_suite [--cases] [--only SUBSTRING] [--no-auto]
+//     --cases  also prints one line per case
+//     --only   runs only the strategies whose name contains SUBSTRING
+//     --no-auto  skips the automatic choice of C
 //
 // Cases: meshes elephant.off, dino.off, lion-head.off (vertex sites) ×
 // C ∈ {2, 3, 4, 5} × region sizes {balanced, unbalanced 4:1} × Δμ/σ ∈ {0.8, 1,
@@ -15,13 +18,22 @@
 // neighbouring means Δμ apart (C = 2: two points Δμ apart), isotropic noise in
 // all d coordinates (the third is noise only).
 //
-// Strategies: estimation {paper, ice} × optimizer {anneal (the paper), anneal +
-// ICM polish, exact (C = 2) / expansion (C > 2)}; default model options
-// otherwise (nll observation, one filter pass), one thread, seed = case.
-// Per run: accuracy under the best one-to-one label matching (all C!
+// Strategies: estimation {paper, ice, em} × optimizer {anneal (the paper),
+// anneal + ICM polish, exact (C = 2) / expansion (C > 2) by Optimizer::automatic},
+// plus auto/cut (Estimation::automatic: em for C = 2, paper above; the command
+// line's default), iceG/cut (ICE re-estimating the Gaussians only) and
+// s2/paper/cut (k-means on twice neighbour-averaged observations); default model
+// options otherwise (nll observation, one filter pass), one thread, seed =
+// case. Per run: accuracy under the best one-to-one label matching (all C!
 // permutations), regions (mrf::find_regions) over the true region count, and
 // for C = 2 the energy gap to the exact minimum (certify). The summary gives
-// medians of these by factor.
+// medians of these by factor, the goals of issue #6 for the command line's
+// default strategy, and the time of each strategy.
+//
+// Automatic C: for every case, the default strategy labels with C = 2 … 8 and
+// each labelling is scored by both criteria of mrf::score_labelling (bic, icl),
+// exactly as mrf::select_labels does; the table gives how often each criterion
+// picks the true C.
 
 #include <algorithm>
 #include <array>
@@ -39,6 +51,7 @@
 #include <mrf/label.hpp>
 #include <mrf/random.hpp>
 #include <mrf/regions.hpp>
+#include <mrf/select_labels.hpp>
 #include <mrf/mesh/read_mesh.hpp>
 #include <mrf/mesh/vertex_sites.hpp>
 
@@ -51,7 +64,8 @@ using meshmrf_bench::Normal;
 
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
-/// Fraction of sites correctly labelled under the best one-to-one matching.
+/// Fraction of sites correctly labelled under the best one-to-one matching
+/// (labels may have up to C values, the truth too).
 double best_matching_accuracy(const mrf::Labeling& labels, const mrf::Labeling& truth, int C) {
   std::vector<std::size_t> confusion(static_cast<std::size_t>(C * C), 0);
   for (std::size_t s = 0; s < labels.size(); ++s) ++confusion[static_cast<std::size_t>(labels[s] * C + truth[s])];
@@ -70,12 +84,30 @@ struct Strategy {
   const char* name;
   mrf::Estimation estimation;
   int optimizer;  // 0 anneal, 1 anneal + polish, 2 exact / expansion
+  int smoothing = 0;  // LabelOptions::smoothing_passes
+  bool ice_prior = true;  // LabelOptions::ice_reestimate_prior
 };
 
 struct Outcome {
   double acc = 0, region_ratio = 0, gap = std::nan("");
   bool failed = false;
 };
+
+// The command line's default (`meshmrf label MESH -k C`): keep in step with cli/common.hpp.
+constexpr const char* default_strategy = "auto/cut";
+
+mrf::LabelOptions options_for(const Strategy& st, int C, std::uint64_t seed) {
+  mrf::LabelOptions o;
+  o.labels = C;
+  o.seed = seed;
+  o.estimation = st.estimation;
+  o.optimizer.schedule.threads = 1;
+  o.optimizer.polish = st.optimizer == 1;
+  o.optimizer.method = st.optimizer < 2 ? mrf::Optimizer::anneal : mrf::Optimizer::automatic;
+  o.smoothing_passes = st.smoothing;
+  o.ice_reestimate_prior = st.ice_prior;
+  return o;
+}
 
 struct Case {
   std::string mesh;
@@ -87,15 +119,36 @@ struct Case {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool print_cases = argc > 1 && std::strcmp(argv[1], "--cases") == 0;
+  bool print_cases = false, run_auto = true;
+  std::string only;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--cases") == 0) print_cases = true;
+    else if (std::strcmp(argv[i], "--no-auto") == 0) run_auto = false;
+    else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) only = argv[++i];
+    else {
+      std::fprintf(stderr, "usage: bench_planted_suite [--cases] [--only SUBSTRING] [--no-auto]\n");
+      return 2;
+    }
+  }
   const std::string dir = MESHMRF_DATA_DIR;
   const std::vector<std::string> mesh_names = {"elephant.off", "dino.off", "lion-head.off"};
-  const std::vector<Strategy> strategies = {
-      {"paper/anneal", mrf::Estimation::paper, 0}, {"paper/anneal+polish", mrf::Estimation::paper, 1},
-      {"paper/cut", mrf::Estimation::paper, 2},    {"ice/anneal", mrf::Estimation::ice, 0},
-      {"ice/anneal+polish", mrf::Estimation::ice, 1}, {"ice/cut", mrf::Estimation::ice, 2},
-  };
+  std::vector<Strategy> strategies;
+  for (const Strategy& st : std::vector<Strategy>{
+           {"paper/anneal", mrf::Estimation::paper, 0}, {"paper/anneal+polish", mrf::Estimation::paper, 1},
+           {"paper/cut", mrf::Estimation::paper, 2},    {"ice/anneal", mrf::Estimation::ice, 0},
+           {"ice/anneal+polish", mrf::Estimation::ice, 1}, {"ice/cut", mrf::Estimation::ice, 2},
+           {"em/anneal", mrf::Estimation::em, 0},       {"em/anneal+polish", mrf::Estimation::em, 1},
+           {"em/cut", mrf::Estimation::em, 2},
+           {"auto/cut", mrf::Estimation::automatic, 2},
+           {"iceG/cut", mrf::Estimation::ice, 2, 0, false},
+           {"s2/paper/cut", mrf::Estimation::paper, 2, 2}})
+    if (only.empty() || std::string(st.name).find(only) != std::string::npos ||
+        std::string(st.name) == default_strategy)
+      strategies.push_back(st);
   const std::size_t S = strategies.size();
+  std::size_t default_index = 0;
+  for (std::size_t si = 0; si < S; ++si)
+    if (std::string(strategies[si].name) == default_strategy) default_index = si;
 
   std::vector<Case> cases;
   for (const std::string& m : mesh_names)
@@ -132,10 +185,17 @@ int main(int argc, char** argv) {
   }
 
   std::vector<std::vector<Outcome>> results(cases.size(), std::vector<Outcome>(S));
+  std::vector<double> strategy_seconds(S, 0.0);
+  // Automatic C, per case: the C chosen by each criterion and its accuracy.
+  const std::vector<mrf::LabelCriterion> criteria = {mrf::LabelCriterion::bic, mrf::LabelCriterion::icl};
+  constexpr int k_lo = 2, k_hi = 8;
+  std::vector<std::vector<int>> chosen(cases.size(), std::vector<int>(criteria.size(), 0));
+  std::vector<std::vector<double>> chosen_acc(cases.size(), std::vector<double>(criteria.size(), 0.0));
+  double auto_seconds = 0.0;
   const double t_start = now();
   if (print_cases)
-    std::printf("%-14s %2s %2s %-5s %4s %6s | acc per strategy (regions/true)\n", "mesh", "C", "d", "sizes", "snr",
-                "true_R");
+    std::printf("%-14s %2s %2s %-5s %4s %6s | acc per strategy (regions/true) | auto C (bic, icl)\n", "mesh", "C",
+                "d", "sizes", "snr", "true_R");
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& cs = cases[k];
     const Loaded& L = loaded.at(cs.mesh);
@@ -174,26 +234,40 @@ int main(int argc, char** argv) {
       for (int j = 0; j < cs.d; ++j) y(static_cast<Eigen::Index>(s), j) = mu(truth[s], j) + normal();
 
     for (std::size_t si = 0; si < S; ++si) {
-      const Strategy& st = strategies[si];
-      mrf::LabelOptions o;
-      o.labels = cs.C;
-      o.seed = k;
-      o.estimation = st.estimation;
-      o.optimizer.schedule.threads = 1;
-      o.optimizer.polish = st.optimizer == 1;
-      o.optimizer.method = st.optimizer < 2 ? mrf::Optimizer::anneal
-                           : cs.C == 2     ? mrf::Optimizer::exact
-                                           : mrf::Optimizer::expansion;
+      mrf::LabelOptions o = options_for(strategies[si], cs.C, k);
       o.certify = cs.C == 2;
       Outcome& out = results[k][si];
+      const double t0 = now();
       try {
         const mrf::LabelResult r = mrf::label(L.graph, y, o);
+        strategy_seconds[si] += now() - t0 - r.seconds.certify;
         out.acc = best_matching_accuracy(r.labels, truth, cs.C);
         out.region_ratio = static_cast<double>(mrf::find_regions(L.graph, r.labels).count()) / true_regions;
         if (r.gap) out.gap = *r.gap;
       } catch (const mrf::Error&) {
         out.failed = true;
       }
+    }
+    if (run_auto) {
+      // What select_labels does, scoring each labelling by both criteria.
+      const double t0 = now();
+      std::vector<double> best(criteria.size(), 0.0);
+      for (int C = k_lo; C <= k_hi; ++C) {
+        const mrf::LabelResult r = mrf::label(L.graph, y, options_for(strategies[default_index], C, k));
+        for (std::size_t ci = 0; ci < criteria.size(); ++ci) {
+          const mrf::LabelScore sc = mrf::score_labelling(L.graph, y, r.labels, C, criteria[ci]);
+          const double score = sc.score;
+          // As select_labels: a labelling with empty labels does not compete (the
+          // C = 2 labelling of every case uses both labels here).
+          if (sc.labels_used < C) continue;
+          if (chosen[k][ci] == 0 || score < best[ci]) {
+            best[ci] = score;
+            chosen[k][ci] = C;
+            chosen_acc[k][ci] = best_matching_accuracy(r.labels, truth, std::max(C, cs.C));
+          }
+        }
+      }
+      auto_seconds += now() - t0;
     }
     if (print_cases) {
       std::printf("%-14s %2d %2d %-5s %4.1f %6.0f |", cs.mesh.c_str(), cs.C, cs.d, cs.unbalanced ? "4:1" : "equal",
@@ -203,6 +277,7 @@ int main(int argc, char** argv) {
           std::printf("   failed      ");
         else
           std::printf(" %.3f (%5.1f)", o.acc, o.region_ratio);
+      if (run_auto) std::printf(" | %d %d", chosen[k][0], chosen[k][1]);
       std::printf("\n");
     }
   }
@@ -213,7 +288,7 @@ int main(int argc, char** argv) {
     std::map<std::string, std::vector<std::size_t>> groups;
     for (std::size_t k = 0; k < cases.size(); ++k) groups[key_of(cases[k])].push_back(k);
     std::printf("\nmedian accuracy [median regions/true] by %s\n%-14s %5s", title, title, "cases");
-    for (const Strategy& st : strategies) std::printf(" %21s", st.name);
+    for (const Strategy& st : strategies) std::printf(" %18s", st.name);
     std::printf("\n");
     for (const auto& [key, ks] : groups) {
       std::printf("%-14s %5zu", key.c_str(), ks.size());
@@ -230,7 +305,7 @@ int main(int argc, char** argv) {
         }
         char cell[64];
         std::snprintf(cell, sizeof cell, "%.3f [%5.1f]%s", median(acc), median(ratio), failed ? "*" : "");
-        std::printf(" %21s", cell);
+        std::printf(" %18s", cell);
       }
       std::printf("\n");
     }
@@ -247,8 +322,9 @@ int main(int argc, char** argv) {
   summary("dmu/sigma", [&](const Case& c) { return fmt(c.snr) + (c.d == 1 ? " d=1" : " d>1"); });
   summary("d", [](const Case& c) { return std::to_string(c.d); });
 
-  // Worst cases per strategy, and the energy gap where C = 2.
-  std::printf("\nper strategy: min / 10th-percentile accuracy over all cases; C = 2 energy gap median / max; failures\n");
+  // Worst cases per strategy, the energy gap where C = 2, and the time.
+  std::printf("\nper strategy: min / 10th-percentile accuracy over all cases; C = 2 energy gap median / max; "
+              "failures; labelling time over all cases (certify excluded)\n");
   for (std::size_t si = 0; si < S; ++si) {
     std::vector<double> acc, gap;
     std::size_t failed = 0;
@@ -261,9 +337,92 @@ int main(int argc, char** argv) {
       if (!std::isnan(results[k][si].gap)) gap.push_back(results[k][si].gap);
     }
     std::sort(acc.begin(), acc.end());
-    std::printf("%-21s acc min %.3f p10 %.3f | gap med %.4f%% max %.4f%% (%zu C=2 runs) | failed %zu\n",
-                strategies[si].name, acc.front(), acc[acc.size() / 10], 100 * median(gap),
-                gap.empty() ? 0.0 : 100 * *std::max_element(gap.begin(), gap.end()), gap.size(), failed);
+    std::printf("%-20s acc min %.3f p10 %.3f | gap med %.4f%% max %.4f%% (%zu C=2 runs) | failed %zu | %6.2f s\n",
+                strategies[si].name, acc.empty() ? 0.0 : acc.front(), acc.empty() ? 0.0 : acc[acc.size() / 10],
+                100 * median(gap), gap.empty() ? 0.0 : 100 * *std::max_element(gap.begin(), gap.end()), gap.size(),
+                failed, strategy_seconds[si]);
+  }
+
+  // Goals of issue #6 for the default strategy.
+  std::printf("\ngoals for the default strategy %s: median accuracy >= 0.98 for dmu/sigma >= 1, >= 0.95 at 0.8; "
+              "median regions/true <= 2\n%-10s %-6s %5s %9s %9s %13s  %s\n",
+              default_strategy, "dmu/sigma", "sizes", "cases", "accuracy", "acc p10", "regions/true", "goal");
+  for (double snr : {0.8, 1.0, 1.2, 2.0})
+    for (bool unbalanced : {false, true}) {
+      std::vector<double> acc, ratio;
+      for (std::size_t k = 0; k < cases.size(); ++k)
+        if (cases[k].snr == snr && cases[k].unbalanced == unbalanced && !results[k][default_index].failed) {
+          acc.push_back(results[k][default_index].acc);
+          ratio.push_back(results[k][default_index].region_ratio);
+        }
+      std::vector<double> sorted = acc;
+      std::sort(sorted.begin(), sorted.end());
+      const double target = snr < 1.0 ? 0.95 : 0.98;
+      const bool met = median(acc) >= target && median(ratio) <= 2.0;
+      std::printf("%-10.1f %-6s %5zu %9.3f %9.3f %13.2f  %s\n", snr, unbalanced ? "4:1" : "equal", acc.size(),
+                  median(acc), sorted.empty() ? 0.0 : sorted[sorted.size() / 10], median(ratio), met ? "met" : "MISSED");
+    }
+
+  // The same goal groups for every strategy (median accuracy / median regions/true).
+  std::printf("\ngoal groups, every strategy: median accuracy / median regions/true\n%-20s", "strategy");
+  for (double snr : {0.8, 1.0, 1.2, 2.0})
+    for (bool unbalanced : {false, true}) std::printf(" %5.1f %-5s  ", snr, unbalanced ? "4:1" : "equal");
+  std::printf("\n");
+  for (std::size_t si = 0; si < S; ++si) {
+    std::printf("%-20s", strategies[si].name);
+    for (double snr : {0.8, 1.0, 1.2, 2.0})
+      for (bool unbalanced : {false, true}) {
+        std::vector<double> acc, ratio;
+        for (std::size_t k = 0; k < cases.size(); ++k)
+          if (cases[k].snr == snr && cases[k].unbalanced == unbalanced && !results[k][si].failed) {
+            acc.push_back(results[k][si].acc);
+            ratio.push_back(results[k][si].region_ratio);
+          }
+        std::printf(" %.3f/%-5.1f", median(acc), median(ratio));
+      }
+    std::printf("\n");
+  }
+
+  if (run_auto) {
+    std::printf("\nautomatic C (%s, C = %d..%d): fraction of cases where the criterion picks the true C; "
+                "[median accuracy of the chosen labelling]\n%-16s %5s", default_strategy, k_lo, k_hi, "group",
+                "cases");
+    for (mrf::LabelCriterion c : criteria) std::printf(" %16s", std::string(mrf::to_string(c)).c_str());
+    std::printf("\n");
+    auto auto_row = [&](const std::string& name, auto in_group) {
+      std::vector<std::size_t> ks;
+      for (std::size_t k = 0; k < cases.size(); ++k)
+        if (in_group(cases[k])) ks.push_back(k);
+      std::printf("%-16s %5zu", name.c_str(), ks.size());
+      for (std::size_t ci = 0; ci < criteria.size(); ++ci) {
+        std::size_t right = 0;
+        std::vector<double> acc;
+        for (std::size_t k : ks) right += chosen[k][ci] == cases[k].C, acc.push_back(chosen_acc[k][ci]);
+        char cell[48];
+        std::snprintf(cell, sizeof cell, "%.2f [%.3f]", ks.empty() ? 0.0 : static_cast<double>(right) / ks.size(),
+                      median(acc));
+        std::printf(" %16s", cell);
+      }
+      std::printf("\n");
+    };
+    auto_row("all", [](const Case&) { return true; });
+    auto_row("dmu/sigma >= 1.2", [](const Case& c) { return c.snr >= 1.2; });
+    for (double snr : {0.8, 1.0, 1.2, 2.0})
+      auto_row("dmu/sigma " + fmt(snr), [snr](const Case& c) { return c.snr == snr; });
+    for (int C = 2; C <= 5; ++C)
+      auto_row("C " + std::to_string(C) + ", >= 1.2", [C](const Case& c) { return c.C == C && c.snr >= 1.2; });
+    auto_row("4:1, >= 1.2", [](const Case& c) { return c.unbalanced && c.snr >= 1.2; });
+    auto_row("equal, >= 1.2", [](const Case& c) { return !c.unbalanced && c.snr >= 1.2; });
+    // How far off the misses are.
+    for (std::size_t ci = 0; ci < criteria.size(); ++ci) {
+      std::map<int, std::size_t> off;
+      for (std::size_t k = 0; k < cases.size(); ++k)
+        if (cases[k].snr >= 1.2) ++off[chosen[k][ci] - cases[k].C];
+      std::printf("%s, dmu/sigma >= 1.2, chosen - true C:", std::string(mrf::to_string(criteria[ci])).c_str());
+      for (const auto& [dc, count] : off) std::printf(" %+d: %zu", dc, count);
+      std::printf("\n");
+    }
+    std::printf("automatic C: %.1f s for %zu cases x %d values of C\n", auto_seconds, cases.size(), k_hi - k_lo + 1);
   }
   std::printf("\n%zu cases x %zu strategies in %.1f s (1 thread)\n", cases.size(), S, elapsed);
   return 0;

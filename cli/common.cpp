@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <tuple>
+#include <utility>
 
 #include <mrf/error.hpp>
 #include <mrf/optimize.hpp>
@@ -10,10 +12,65 @@
 
 namespace meshmrf_cli {
 
+namespace {
+
+// "A:B" with 1 <= A <= B <= 255; throws mrf::Error naming what is wrong.
+std::pair<int, int> parse_k_range(const std::string& text) {
+  const std::size_t colon = text.find(':');
+  auto number = [&](const std::string& part) {
+    if (part.empty() || part.size() > 3 || part.find_first_not_of("0123456789") != std::string::npos)
+      throw mrf::Error("--k-range: expected A:B with integers 1 <= A <= B <= 255, got '" + text + "'");
+    return std::stoi(part);
+  };
+  if (colon == std::string::npos)
+    throw mrf::Error("--k-range: expected A:B with integers 1 <= A <= B <= 255, got '" + text + "'");
+  const int lo = number(text.substr(0, colon)), hi = number(text.substr(colon + 1));
+  if (lo < 1) throw mrf::Error("--k-range: A must be at least 1, got " + std::to_string(lo));
+  if (hi > 255) throw mrf::Error("--k-range: B must be at most 255, got " + std::to_string(hi));
+  if (lo > hi) throw mrf::Error("--k-range: A must not exceed B, got " + text);
+  return {lo, hi};
+}
+
+// -k: "auto" or an integer in [1, 255]; 0 for auto.
+int parse_labels_spec(const std::string& text) {
+  if (text == "auto") return 0;
+  if (text.empty() || text.size() > 3 || text.find_first_not_of("0123456789") != std::string::npos)
+    throw mrf::Error("-k: expected an integer from 1 to 255 or 'auto', got '" + text + "'");
+  const int k = std::stoi(text);
+  if (k < 1 || k > 255) throw mrf::Error("-k: " + text + " not in range 1 to 255 (or 'auto')");
+  return k;
+}
+
+}  // namespace
+
 void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& site_noun) {
-  cmd->add_option("-k", a.labels, "Number of labels C (1 to 255, at most the number of " + site_noun + "s)")
+  cmd->add_option("-k", a.labels_spec,
+                  "Number of labels C (1 to 255, at most the number of " + site_noun +
+                      "s), or auto: label with every C of --k-range and keep the best by the ICL criterion "
+                      "(docs/algorithm.md)")
       ->required()
-      ->check(CLI::Range(1, 255));
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            try {
+              parse_labels_spec(v);
+            } catch (const mrf::Error& e) {
+              return std::string(e.what()).substr(4);  // CLI11 prefixes the option name
+            }
+            return std::string();
+          },
+          "INT in [1 - 255] or auto"));
+  a.k_range_option = cmd->add_option("--k-range", a.k_range, "With -k auto: the range A:B of C tried")
+                         ->capture_default_str()
+                         ->check(CLI::Validator(
+                             [](std::string& v) {
+                               try {
+                                 parse_k_range(v);
+                               } catch (const mrf::Error& e) {
+                                 return std::string(e.what()).substr(11);  // "--k-range: "
+                               }
+                               return std::string();
+                             },
+                             "A:B"));
   cmd->add_option("--labels", a.labels_file, "Write the labels, one integer per line, in " + site_noun + " order");
   cmd->add_option("--report", a.report, "Write a JSON report (parameters, energies, timings)");
   cmd->add_option("--seed", a.seed, "Random seed (k-means and annealing); same seed, same output")
@@ -29,7 +86,7 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& site_noun
   cmd->add_option("--beta2", a.beta2, "Fix beta2, the 2-site clique weight (default: Derin-Elliott estimate)");
   cmd->add_option("--preset", a.preset,
                   "default: the best labelling the model allows (optimizer auto = exact for C <= 2, expansion for "
-                  "C > 2; see docs/benchmarks.md); paper: the paper's exact settings (simulated annealing without "
+                  "C > 2; estimation auto = em for C <= 2, paper for C > 2; see docs/benchmarks.md); paper: the paper's exact settings (simulated annealing without "
                   "polish, observation energy of eq. 12 as printed, estimation once). Explicit options override it")
       ->capture_default_str()
       ->check(CLI::IsMember({"default", "paper"}));
@@ -45,10 +102,13 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& site_noun
           ->capture_default_str()
           ->check(CLI::IsMember({"auto", "anneal", "gibbs", "icm", "exact", "expansion"}));
   a.estimation_option = cmd->add_option("--estimation", a.estimation,
-                  "Parameter estimation: paper (once, from the filtered k-means labels, section 6) or ice "
-                  "(re-estimate the Gaussians from each labelling and label again until stable)")
+                  "Parameter estimation: paper (once, from the filtered k-means labels, section 6), ice "
+                  "(re-estimate Gaussians, alpha and beta from each labelling and label again until stable; "
+                  "pseudo-likelihood where Derin-Elliott has no equations) or em (Gaussian-mixture EM for the "
+                  "Gaussians and alpha = -ln weight, beta by pseudo-likelihood); auto: em for C <= 2, paper for "
+                  "C > 2 (docs/benchmarks.md)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"paper", "ice"}));
+      ->check(CLI::IsMember({"auto", "paper", "ice", "em"}));
   a.polish_option =
       cmd->add_flag("--polish", a.polish, "After anneal or gibbs, run ICM to a local minimum (zero-temperature polish)");
   cmd->add_flag("--certify", a.certify,
@@ -66,8 +126,20 @@ namespace {
 mrf::LabelOptions make_options(const ModelArgs& a, Progress& progress);
 }  // namespace
 
+std::optional<mrf::SelectLabelsOptions> label_selection(const ModelArgs& a) {
+  if (parse_labels_spec(a.labels_spec) != 0) return std::nullopt;
+  mrf::SelectLabelsOptions s;
+  std::tie(s.min_labels, s.max_labels) = parse_k_range(a.k_range);
+  return s;
+}
+
 mrf::LabelOptions make_label_options(const ModelArgs& a, Progress& progress) {
-  if (a.certify && a.labels > 2) throw mrf::Error("--certify needs -k 1 or 2 (the exact minimum is a single cut)");
+  const int labels = parse_labels_spec(a.labels_spec);
+  if (labels != 0 && a.k_range_option && a.k_range_option->count() > 0)
+    throw mrf::Error("--k-range needs -k auto");
+  const int top = labels != 0 ? labels : parse_k_range(a.k_range).second;
+  if (a.certify && top > 2)
+    throw mrf::Error("--certify needs -k 1 or 2, or -k auto with --k-range up to 2 (the exact minimum is a single cut)");
   if ((a.beta && !std::isfinite(*a.beta)) || (a.beta2 && !std::isfinite(*a.beta2)))
     throw mrf::Error("--beta and --beta2 must be finite numbers");
   ModelArgs m = a;
@@ -84,7 +156,7 @@ namespace {
 
 mrf::LabelOptions make_options(const ModelArgs& a, Progress& progress) {
   mrf::LabelOptions o;
-  o.labels = a.labels;
+  o.labels = parse_labels_spec(a.labels_spec);
   o.seed = a.seed;
   o.observation = mrf::parse_observation_energy(a.observation);
   o.filter_passes = a.filter_passes;
@@ -97,7 +169,7 @@ mrf::LabelOptions make_options(const ModelArgs& a, Progress& progress) {
   o.optimizer.schedule.iterations = a.iterations;
   o.optimizer.schedule.threads = a.threads;
   o.certify = a.certify;
-  o.estimation = a.estimation == "ice" ? mrf::Estimation::ice : mrf::Estimation::paper;
+  o.estimation = mrf::parse_estimation(a.estimation);
   o.on_stage = [&progress](std::string_view s) { progress.line(std::string(s)); };
   o.optimizer.schedule.on_sweep = [&progress](const mrf::SweepInfo& i) {
     progress.sweep(i.sweep, i.sweeps, i.temperature, i.energy);
@@ -107,6 +179,31 @@ mrf::LabelOptions make_options(const ModelArgs& a, Progress& progress) {
 }
 
 }  // namespace
+
+Labelling run_labelling(const ModelArgs& a, const mrf::LabelOptions& options, const mrf::SiteGraph& graph,
+                        const Eigen::MatrixXd& y, Progress& progress) {
+  Labelling out;
+  out.options = options;
+  out.selection_options = label_selection(a);
+  if (!out.selection_options) {
+    out.result = mrf::label(graph, y, options);
+  } else {
+    mrf::SelectLabelsOptions s = *out.selection_options;
+    s.on_candidate = [&progress, &s](int C, double score) {
+      char line[96];
+      std::snprintf(line, sizeof line, "C = %d: %s %.6g", C, std::string(mrf::to_string(s.criterion)).c_str(), score);
+      progress.line(line);
+    };
+    out.selection = mrf::select_labels(graph, y, options, s);
+    out.result = std::move(out.selection->result);
+    out.selection->result = {};
+    out.options.labels = out.selection->chosen;
+    progress.line("chose C = " + std::to_string(out.selection->chosen));
+    for (const std::string& w : out.selection->warnings) progress.line("warning: " + w);
+  }
+  for (const std::string& w : out.result.warnings) progress.line("warning: " + w);
+  return out;
+}
 
 void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs) {
   for (std::size_t i = 0; i < outputs.size(); ++i) {

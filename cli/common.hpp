@@ -11,13 +11,16 @@
 #include <CLI/CLI.hpp>
 
 #include <mrf/label.hpp>
+#include <mrf/select_labels.hpp>
 
 #include "progress.hpp"
 
 namespace meshmrf_cli {
 
 struct ModelArgs {
-  int labels = 0;
+  // -k: an integer C, or "auto" (choose C in --k-range; see select_labels).
+  std::string labels_spec;
+  std::string k_range = "2:8";
   std::uint64_t seed = 0;
   int iterations = 50;
   double t1 = 4.0, cooling = 0.97;
@@ -25,12 +28,13 @@ struct ModelArgs {
   std::string observation = "nll";
   std::string preset = "default";
   std::string optimizer = "auto";
-  std::string estimation = "paper";
+  std::string estimation = "auto";
   bool polish = false, certify = false;
   int filter_passes = 1;
   int threads = 0;
   bool quiet = false;
   std::string labels_file, report;
+  CLI::Option* k_range_option = nullptr;
   // Options given explicitly on the command line win over the preset.
   CLI::Option *optimizer_option = nullptr, *observation_option = nullptr, *polish_option = nullptr,
               *estimation_option = nullptr;
@@ -40,8 +44,27 @@ struct ModelArgs {
 /// --labels, --report and --quiet on a subcommand.
 void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& site_noun);
 
-/// The pipeline options for these arguments, with progress callbacks.
+/// The pipeline options for these arguments, with progress callbacks. With
+/// -k auto, labels is 0. Throws mrf::Error on inconsistent options (--k-range
+/// without -k auto, --certify with C > 2, ...).
 mrf::LabelOptions make_label_options(const ModelArgs& a, Progress& progress);
+
+/// -k auto: the selection settings (range of --k-range), or nullopt for a given C.
+std::optional<mrf::SelectLabelsOptions> label_selection(const ModelArgs& a);
+
+/// The outcome of one labelling run: the labelling, the options it ran with
+/// (labels = the C used), and with -k auto the scores of every C tried.
+struct Labelling {
+  mrf::LabelResult result;
+  mrf::LabelOptions options;
+  std::optional<mrf::SelectLabelsOptions> selection_options;
+  std::optional<mrf::SelectLabelsResult> selection;  // its `result` is moved into `result`
+};
+
+/// Runs mrf::label with options (from make_label_options), or mrf::select_labels
+/// for -k auto (progress: one line per C tried), and prints the warnings.
+Labelling run_labelling(const ModelArgs& a, const mrf::LabelOptions& options, const mrf::SiteGraph& graph,
+                        const Eigen::MatrixXd& observations, Progress& progress);
 
 /// Throws mrf::Error before any computation when an output cannot be written,
 /// would overwrite an input, or is given twice. Empty paths are ignored.

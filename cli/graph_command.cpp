@@ -38,9 +38,9 @@ int label_and_report(const ModelArgs& m, const mrf::SiteGraph& graph, const Eige
                      std::chrono::steady_clock::time_point start, double read_s, Progress& progress,
                      const std::vector<std::string>& outputs,
                      const std::function<void(const mrf::LabelResult&, OutputSet&)>& extra) {
-  mrf::LabelOptions o = make_label_options(m, progress);
-  const mrf::LabelResult result = mrf::label(graph, y, o);
-  for (const std::string& w : result.warnings) progress.line("warning: " + w);
+  const Labelling run = run_labelling(m, make_label_options(m, progress), graph, y, progress);
+  const mrf::LabelOptions& o = run.options;
+  const mrf::LabelResult& result = run.result;
   const auto t = std::chrono::steady_clock::now();
   OutputSet written;
   extra(result, written);
@@ -60,6 +60,8 @@ int label_and_report(const ModelArgs& m, const mrf::SiteGraph& graph, const Eige
     r.preset = m.preset;
     r.options = &o;
     r.result = &result;
+    r.selection = run.selection ? &*run.selection : nullptr;
+    r.selection_options = run.selection_options ? &*run.selection_options : nullptr;
     r.seconds = {{"read", read_s}, {"attribute", 0.0}, {"write", write_s}, {"total", seconds_since(start)}};
     write_report(m.report, make_report(r));
     written.add(m.report);
@@ -102,7 +104,7 @@ int run_image(const ImageArgs& a) {
                             // Label l is drawn as grey l·255/(C−1): label order is mean order.
                             mrf::GreyImage out{img.width, img.height, 255, {}};
                             out.pixels.resize(r.labels.size());
-                            const int C = a.model.labels;
+                            const int C = r.model.labels();
                             for (std::size_t i = 0; i < r.labels.size(); ++i)
                               out.pixels[i] = static_cast<std::uint16_t>(
                                   C > 1 ? std::lround(255.0 * r.labels[i] / (C - 1)) : 0);

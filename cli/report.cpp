@@ -28,6 +28,23 @@ nlohmann::json make_report(const ReportInput& in) {
                   {"estimate", r.seconds.estimate},
                   {"anneal", r.seconds.anneal}};
   if (o.certify) seconds["certify"] = r.seconds.certify;
+  if (r.estimation == mrf::Estimation::em) seconds["mixture"] = r.seconds.mixture;
+  json selection = nullptr;
+  if (in.selection && in.selection_options) {
+    json scores = json::array();
+    for (const mrf::LabelScore& sc : in.selection->scores)
+      scores.push_back({{"labels", sc.labels},
+                        {"labels_used", sc.labels_used},
+                        {"score", sc.score},
+                        {"log_likelihood", sc.log_likelihood},
+                        {"log_pseudo_likelihood", sc.log_pseudo_likelihood},
+                        {"parameters", sc.parameters}});
+    selection = {{"criterion", std::string(mrf::to_string(in.selection_options->criterion))},
+                 {"range", {in.selection_options->min_labels, in.selection_options->max_labels}},
+                 {"chosen", in.selection->chosen},
+                 {"scores", scores}};
+    warnings.insert(warnings.end(), in.selection->warnings.begin(), in.selection->warnings.end());
+  }
   for (const auto& [k, v] : in.seconds) seconds[k] = v;
   return json{
       {"meshmrf_version", MESHMRF_VERSION},
@@ -44,9 +61,20 @@ nlohmann::json make_report(const ReportInput& in) {
         {"mean", mean},
         {"covariance", covariance}}},
       {"estimation",
-       {{"method", "derin-elliott"},
-        {"strategy", o.estimation == mrf::Estimation::ice ? "ice" : "paper"},
+       {{"method", std::string(mrf::to_string(r.prior.method))},
+        {"strategy", std::string(mrf::to_string(r.estimation))},
+        {"strategy_requested", std::string(mrf::to_string(o.estimation))},
         {"iterations", r.estimation_iterations},
+        {"prior_reestimations", r.prior_reestimations},
+        {"pseudo_likelihood_fallbacks", r.pseudo_likelihood_fallbacks},
+        {"pseudo_likelihood_iterations", r.prior.iterations},
+        {"mixture",
+         r.estimation == mrf::Estimation::em
+             ? json{{"iterations", r.mixture_iterations},
+                    {"converged", r.mixture_converged},
+                    {"log_likelihood", r.mixture_log_likelihood},
+                    {"weights", r.mixture_weights}}
+             : json(nullptr)},
         {"groups", r.prior.groups},
         {"grouping", r.prior.grouping == mrf::DerinElliottGrouping::configuration ? "configuration" : "difference"},
         {"min_count_used", r.prior.min_count},
@@ -56,6 +84,7 @@ nlohmann::json make_report(const ReportInput& in) {
         {"beta_given", o.beta.has_value()},
         {"beta2_given", o.beta2.has_value()},
         {"filter_passes", o.filter_passes}}},
+      {"label_selection", selection},
       {"optimizer", std::string(mrf::to_string(r.optimizer))},
       {"optimizer_requested", std::string(mrf::to_string(o.optimizer.method))},
       {"polish", r.polished},

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <mrf/label.hpp>
+#include <mrf/select_labels.hpp>
 
 namespace meshmrf_cli {
 
@@ -24,6 +25,9 @@ struct ReportInput {
   std::string preset = "default";
   const mrf::LabelOptions* options = nullptr;
   const mrf::LabelResult* result = nullptr;
+  // -k auto: the scores of every C tried (else both null).
+  const mrf::SelectLabelsResult* selection = nullptr;
+  const mrf::SelectLabelsOptions* selection_options = nullptr;
   std::vector<std::string> warnings;      // reading and attribute warnings
   std::map<std::string, double> seconds;  // read, attribute, write, total (stages come from result)
 };

@@ -31,6 +31,38 @@ class Stopwatch {
 
 }  // namespace
 
+std::string_view to_string(Estimation e) {
+  switch (e) {
+    case Estimation::paper: return "paper";
+    case Estimation::ice: return "ice";
+    case Estimation::em: return "em";
+    case Estimation::automatic: return "auto";
+  }
+  return "paper";
+}
+
+Estimation parse_estimation(std::string_view name) {
+  if (name == "paper") return Estimation::paper;
+  if (name == "ice") return Estimation::ice;
+  if (name == "em") return Estimation::em;
+  if (name == "auto") return Estimation::automatic;
+  throw Error("unknown estimation strategy '" + std::string(name) + "' (expected paper, ice, em or auto)");
+}
+
+namespace {
+
+// α, β re-estimated from a labelling for ICE: Derin–Elliott, or maximum
+// pseudo-likelihood when Derin–Elliott finds no usable set of equations.
+PriorEstimate reestimate_prior(const SiteGraph& graph, const Labeling& labels, int C, const LabelOptions& o,
+                               bool& used_mpl) {
+  PriorEstimate de = estimate_prior(graph, labels, C, o.derin_elliott);
+  used_mpl = de.fallback;
+  if (!de.fallback) return de;
+  return estimate_prior_mpl(graph, labels, C, o.pseudo_likelihood);
+}
+
+}  // namespace
+
 LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelOptions& o) {
   const std::size_t n = graph.size();
   const int C = o.labels;
@@ -48,77 +80,164 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
   };
 
   LabelResult r;
+  const Estimation strategy =
+      o.estimation != Estimation::automatic ? o.estimation : C <= 2 ? Estimation::em : Estimation::paper;
+  r.estimation = strategy;
   Stopwatch clock;
   stage("kmeans");
-  r.kmeans_labels = kmeans(y, C, KMeansOptions{o.kmeans_iterations, o.seed}).labels;
+  if (o.smoothing_passes < 0) throw Error("smoothing passes must be >= 0");
+  if (o.smoothing_passes == 0) {
+    r.kmeans_labels = kmeans(y, C, KMeansOptions{o.kmeans_iterations, o.seed}).labels;
+  } else {
+    // k-means on neighbour-averaged observations: on a spatially coherent
+    // field the averaging divides the noise, not the contrast between regions.
+    const NeighbourGraph& g = graph.neighbours();
+    Eigen::MatrixXd smooth = y, next(y.rows(), y.cols());
+    for (int pass = 0; pass < o.smoothing_passes; ++pass) {
+      for (SiteIndex s = 0; s < n; ++s) {
+        Eigen::RowVectorXd sum = smooth.row(s);
+        for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) sum += smooth.row(boost::target(e, g));
+        next.row(s) = sum / static_cast<double>(1 + boost::out_degree(s, g));
+      }
+      smooth.swap(next);
+    }
+    r.kmeans_labels = kmeans(smooth, C, KMeansOptions{o.kmeans_iterations, o.seed}).labels;
+  }
   r.seconds.kmeans = clock.lap();
+
+  MixtureResult mixture;
+  if (strategy == Estimation::em) {
+    stage("mixture");
+    mixture = fit_mixture(y, r.kmeans_labels, C, o.mixture);
+    r.mixture_iterations = mixture.iterations;
+    r.mixture_converged = mixture.converged;
+    r.mixture_log_likelihood = mixture.log_likelihood;
+    r.mixture_weights = mixture.weights;
+    r.warnings.insert(r.warnings.end(), mixture.warnings.begin(), mixture.warnings.end());
+    r.seconds.mixture = clock.lap();
+  }
 
   stage("filter");
   const FilterRule rule = o.filter.value_or(y.cols() == 1 ? FilterRule::median : FilterRule::majority);
-  r.filtered_labels = filter_labels(graph, r.kmeans_labels, C, rule, o.filter_passes);
+  r.filtered_labels =
+      filter_labels(graph, strategy == Estimation::em ? mixture.labels : r.kmeans_labels, C, rule, o.filter_passes);
   r.seconds.filter = clock.lap();
 
   stage("estimate");
   r.model.observation = o.observation;
-  // The two estimates are independent: when the optimizer may use more than
-  // one thread, the Gaussians are estimated on a second one meanwhile (a
-  // serial stage less for the two-thread speed-up at a million sites).
-  const int threads = o.optimizer.schedule.threads;
-  if (n >= 65536 && (threads > 1 || (threads == 0 && std::thread::hardware_concurrency() > 1))) {
-    std::vector<std::string> gaussian_warnings;
-    auto gaussians = std::async(std::launch::async, [&] {
-      return estimate_gaussians(y, r.filtered_labels, C, o.gaussian, gaussian_warnings);
-    });
-    std::exception_ptr prior_error;
-    try {
-      r.prior = estimate_prior(graph, r.filtered_labels, C, o.derin_elliott);
-    } catch (...) {
-      prior_error = std::current_exception();
-    }
-    r.model.gaussians = gaussians.get();  // its error first, as when run in sequence
-    if (prior_error) std::rethrow_exception(prior_error);
-    r.warnings.insert(r.warnings.end(), gaussian_warnings.begin(), gaussian_warnings.end());
+  if (strategy == Estimation::em) {
+    // μ, Σ and α = −ln w from the mixture; β by pseudo-likelihood on the
+    // filtered field with α held at the value the labelling will use.
+    r.model.gaussians = mixture.gaussians;
+    std::vector<double> alpha(static_cast<std::size_t>(C));
+    for (int l = 0; l < C; ++l) alpha[l] = -std::log(mixture.weights[l]);
+    r.model.alpha = o.alpha.value_or(alpha);
+    PseudoLikelihoodOptions po = o.pseudo_likelihood;
+    po.alpha = r.model.alpha;
+    r.prior = estimate_prior_mpl(graph, r.filtered_labels, C, po);
   } else {
-    r.model.gaussians = estimate_gaussians(y, r.filtered_labels, C, o.gaussian, r.warnings);
-    r.prior = estimate_prior(graph, r.filtered_labels, C, o.derin_elliott);
+    // The two estimates are independent: when the optimizer may use more than
+    // one thread, the Gaussians are estimated on a second one meanwhile (a
+    // serial stage less for the two-thread speed-up at a million sites).
+    const int threads = o.optimizer.schedule.threads;
+    if (n >= 65536 && (threads > 1 || (threads == 0 && std::thread::hardware_concurrency() > 1))) {
+      std::vector<std::string> gaussian_warnings;
+      auto gaussians = std::async(std::launch::async, [&] {
+        return estimate_gaussians(y, r.filtered_labels, C, o.gaussian, gaussian_warnings);
+      });
+      std::exception_ptr prior_error;
+      try {
+        r.prior = estimate_prior(graph, r.filtered_labels, C, o.derin_elliott);
+      } catch (...) {
+        prior_error = std::current_exception();
+      }
+      r.model.gaussians = gaussians.get();  // its error first, as when run in sequence
+      if (prior_error) std::rethrow_exception(prior_error);
+      r.warnings.insert(r.warnings.end(), gaussian_warnings.begin(), gaussian_warnings.end());
+    } else {
+      r.model.gaussians = estimate_gaussians(y, r.filtered_labels, C, o.gaussian, r.warnings);
+      r.prior = estimate_prior(graph, r.filtered_labels, C, o.derin_elliott);
+    }
+    r.model.alpha = o.alpha.value_or(r.prior.alpha);
   }
-  r.warnings.insert(r.warnings.end(), r.prior.warnings.begin(), r.prior.warnings.end());
-  r.model.alpha = o.alpha.value_or(r.prior.alpha);
+  std::vector<std::string> prior_warnings = r.prior.warnings;
   r.model.beta = o.beta.value_or(r.prior.beta);
   r.model.beta2 = o.beta2.value_or(r.prior.beta2);
-  if (r.model.beta < 0.0 || r.model.beta2 < 0.0)
-    r.warnings.push_back("beta < 0: the prior favours label changes between neighbours");
   auto energy = std::make_unique<Energy>(graph, r.model, y);
   r.seconds.estimate = clock.lap();
 
   stage("anneal");
-  OptimizeOptions oo = o.optimizer;
-  oo.schedule.seed = mix64(o.seed ^ 0x616e6e65616cULL);  // independent of the k-means stream
-  if (oo.method == Optimizer::automatic) {
-    oo = resolve_optimizer(*energy, oo);
-    if (oo.method == Optimizer::anneal)
-      r.warnings.push_back("beta < 0: minimum cuts cannot represent the model; annealing with a polish instead");
-  }
-  r.optimizer = oo.method;
-  r.polished = oo.polish && (oo.method == Optimizer::anneal || oo.method == Optimizer::gibbs);
+  OptimizeOptions requested = o.optimizer;
+  requested.schedule.seed = mix64(o.seed ^ 0x616e6e65616cULL);  // independent of the k-means stream
+  // Resolves `auto` for the current model (β may change between ICE rounds).
+  bool cut_fallback = false;
+  auto resolved = [&](const Energy& e) {
+    OptimizeOptions oo = requested;
+    if (oo.method == Optimizer::automatic) {
+      oo = resolve_optimizer(e, oo);
+      if (oo.method == Optimizer::anneal) cut_fallback = true;
+    }
+    return oo;
+  };
+  OptimizeOptions oo = resolved(*energy);
   OptimizeResult opt = optimize(*energy, r.filtered_labels, oo);
   r.estimation_iterations = 1;
-  if (o.estimation == Estimation::ice) {
-    // Iterated conditional estimation: the Gaussians re-estimated from the
-    // current labelling, then a new labelling from it, until (almost) no label
-    // changes. α and β keep their first estimate.
+  if (strategy == Estimation::ice) {
+    // Iterated conditional estimation: every parameter re-estimated from the
+    // current labelling (caller-given ones kept), then a new labelling from
+    // it, until (almost) no label changes.
     for (int it = 2; it <= o.ice_max_iterations; ++it) {
-      r.model.gaussians = estimate_gaussians(y, opt.labels, C, o.gaussian, r.warnings);
-      energy = std::make_unique<Energy>(graph, r.model, y);
-      oo.schedule.seed = mix64(oo.schedule.seed + static_cast<std::uint64_t>(it));
-      OptimizeResult next = optimize(*energy, opt.labels, oo);
+      Model next_model = r.model;
+      std::vector<std::string> gaussian_warnings;
+      next_model.gaussians = estimate_gaussians(y, opt.labels, C, o.gaussian, gaussian_warnings);
+      bool used_mpl = false;
+      PriorEstimate prior = r.prior;
+      if (o.ice_reestimate_prior) {
+        prior = reestimate_prior(graph, opt.labels, C, o, used_mpl);
+        ++r.prior_reestimations;
+        r.pseudo_likelihood_fallbacks += used_mpl;
+      }
+      next_model.alpha = o.alpha.value_or(prior.alpha);
+      next_model.beta = o.beta.value_or(prior.beta);
+      next_model.beta2 = o.beta2.value_or(prior.beta2);
+      auto next_energy = std::make_unique<Energy>(graph, next_model, y);
+      OptimizeOptions next_oo = resolved(*next_energy);
+      next_oo.schedule.seed = mix64(requested.schedule.seed + static_cast<std::uint64_t>(it));
+      OptimizeResult next = optimize(*next_energy, opt.labels, next_oo);
+      // Collapse guard: a label the current labelling uses must not vanish.
+      const std::vector<std::size_t> before = label_counts(opt.labels, C), after = label_counts(next.labels, C);
+      int vanished = -1;
+      for (int l = 0; l < C && vanished < 0; ++l)
+        if (before[l] > 0 && after[l] == 0) vanished = l;
+      if (vanished >= 0) {
+        r.warnings.push_back("ice: label " + std::to_string(vanished) + " vanished in labelling " +
+                             std::to_string(it) + "; kept labelling " + std::to_string(it - 1) + " and its model");
+        break;
+      }
       std::size_t changed = 0;
       for (std::size_t s = 0; s < n; ++s) changed += next.labels[s] != opt.labels[s];
       opt = std::move(next);
+      r.model = std::move(next_model);
+      r.prior = std::move(prior);
+      prior_warnings = r.prior.warnings;
+      energy = std::move(next_energy);
+      oo = next_oo;
       r.estimation_iterations = it;
       if (static_cast<double>(changed) <= o.ice_tolerance * static_cast<double>(n)) break;
     }
+    if (r.pseudo_likelihood_fallbacks > 0)
+      r.warnings.push_back("ice: Derin-Elliott found no usable equations on " +
+                           std::to_string(r.pseudo_likelihood_fallbacks) + " of " +
+                           std::to_string(r.prior_reestimations) +
+                           " labellings; alpha and beta were estimated by maximum pseudo-likelihood there");
   }
+  r.warnings.insert(r.warnings.end(), prior_warnings.begin(), prior_warnings.end());
+  if (r.model.beta < 0.0 || r.model.beta2 < 0.0)
+    r.warnings.push_back("beta < 0: the prior favours label changes between neighbours");
+  if (cut_fallback)
+    r.warnings.push_back("beta < 0: minimum cuts cannot represent the model; annealing with a polish instead");
+  r.optimizer = oo.method;
+  r.polished = oo.polish && (oo.method == Optimizer::anneal || oo.method == Optimizer::gibbs);
   r.kmeans_energy = energy->total(r.kmeans_labels);
   r.seconds.anneal = clock.lap();
 

@@ -42,10 +42,12 @@ TEST(ImageCli, NoisyTwoToneImageIsRecovered) {
   std::size_t threshold_hit = 0;
   for (std::size_t i = 0; i < w * h; ++i) threshold_hit += (img.pixels[i] > 125) == (truth[i] == 1);
   const double paper = accuracy("--preset paper"), polished = accuracy("--preset paper --polish"),
-               exact = accuracy("");  // the default for C = 2: the exact MAP
-  std::printf("image: threshold %.4f, paper anneal %.4f, anneal+polish %.4f, exact MAP %.4f\n",
-              static_cast<double>(threshold_hit) / static_cast<double>(w * h), paper, polished, exact);
+               exact = accuracy("--estimation paper"),  // the exact MAP of the paper's model
+      defaults = accuracy("");  // exact MAP, em estimation (the default for C = 2)
+  std::printf("image: threshold %.4f, paper anneal %.4f, anneal+polish %.4f, exact MAP %.4f, defaults %.4f\n",
+              static_cast<double>(threshold_hit) / static_cast<double>(w * h), paper, polished, exact, defaults);
   EXPECT_GE(exact, 0.98);
+  EXPECT_GE(defaults, 0.97);
   EXPECT_GT(paper, static_cast<double>(threshold_hit) / static_cast<double>(w * h));
   const nlohmann::json j = nlohmann::json::parse(test::read_text(dir / "r.json"));
   EXPECT_EQ(j["input"]["site_kind"], "pixel");

@@ -3,7 +3,9 @@
 /// Parameter estimation on a given label field (Lavoué & Wolf 2008, §6).
 
 #include <cstddef>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -53,8 +55,19 @@ struct DerinElliottOptions {
   double fallback_beta = 1.0;
 };
 
+/// Which estimator produced a PriorEstimate.
+enum class PriorMethod {
+  /// Least squares on histogram equations (Derin & Elliott 1987, the paper's §6).
+  derin_elliott,
+  /// Maximum pseudo-likelihood (Besag 1975), estimate_prior_mpl.
+  pseudo_likelihood,
+};
+
+/// "derin-elliott" or "pseudo-likelihood".
+std::string_view to_string(PriorMethod m);
+
 struct PriorEstimate {
-  /// C entries; alpha[0] = options.alpha1.
+  /// C entries; alpha[0] = options.alpha1 (unless the caller fixed every α).
   std::vector<double> alpha;
   double beta = 0.0;
   double beta2 = 0.0;
@@ -67,6 +80,11 @@ struct PriorEstimate {
   /// defaults were used; warnings say which.
   bool fallback = false;
   std::vector<std::string> warnings;
+  /// The estimator that produced this estimate.
+  PriorMethod method = PriorMethod::derin_elliott;
+  /// Pseudo-likelihood only: Newton iterations, and ln PL = Σ_s ln P(x_s | x_Ns) at the estimate.
+  int iterations = 0;
+  double log_pseudo_likelihood = 0.0;
 };
 
 /// Least-squares estimate of α and β (Derin & Elliott 1987), eqs. (14)-(18).
@@ -91,5 +109,41 @@ struct PriorEstimate {
 /// \param labels n labels, each < C
 PriorEstimate estimate_prior(const SiteGraph& graph, const Labeling& labels, int C,
                              const DerinElliottOptions& options = {});
+
+struct PseudoLikelihoodOptions {
+  /// α₁, held fixed (α is identified only up to a common shift), as in Derin–Elliott.
+  double alpha1 = 1.0;
+  /// When set (C entries), every α is held at these values and only β (β₂) is estimated.
+  std::optional<std::vector<double>> alpha;
+  /// Ridge ρ: the maximised function is ln PL / n − ½ ρ ‖θ‖² (θ the free parameters).
+  /// It keeps the estimate finite on fields that their neighbourhoods predict
+  /// perfectly (a smooth MAP labelling, where ln PL grows without bound in β) and
+  /// for labels that never occur; on a Gibbs field its bias is O(ρ).
+  double ridge = 1e-3;
+  /// Newton iterations at most.
+  int max_iterations = 100;
+  /// Stops when the largest component of the gradient of ln PL / n − ½ ρ ‖θ‖² is below this.
+  double tolerance = 1e-9;
+};
+
+/// Maximum pseudo-likelihood estimate of α and β (Besag 1975).
+///
+/// For a site s with label l the local prior energy is
+/// U_s(l) = α_l − 2 β A_l − 2 β₂ B_l (A_l, B_l as in estimate_prior), and the
+/// pseudo-likelihood is PL = Π_s P(x_s | x_Ns) with
+/// P(l | x_Ns) = exp(−U_s(l)) / Σ_m exp(−U_s(m)). ln PL is concave in
+/// θ = (α_2..α_C, β, β₂) (α₁ = alpha1 fixed; or θ = (β, β₂) with options.alpha),
+/// so Newton's method with a backtracking line search finds the maximum of
+/// ln PL / n − ½ ρ ‖θ‖². Sites with the same label and neighbourhood
+/// configuration are pooled, so one Newton step costs O(configurations · C · |θ|²).
+/// Unlike Derin–Elliott it needs no configuration seen with two labels, so it
+/// also works on the smooth fields of a MAP labelling. A warning is added when
+/// the ridge, not the data, bounds β (the field is predicted almost perfectly by
+/// its neighbourhoods) or a label never occurs. β (β₂) is estimated only when the
+/// graph has 3-site (2-site) cliques, else it is 0.
+/// \param labels n labels, each < C
+/// 	hrows mrf::Error on mismatched sizes, labels out of range, or options.alpha of the wrong size
+PriorEstimate estimate_prior_mpl(const SiteGraph& graph, const Labeling& labels, int C,
+                                 const PseudoLikelihoodOptions& options = {});
 
 }  // namespace mrf

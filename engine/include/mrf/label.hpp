@@ -16,21 +16,44 @@
 #include <mrf/estimate.hpp>
 #include <mrf/kmeans.hpp>
 #include <mrf/label_filter.hpp>
+#include <mrf/mixture.hpp>
 #include <mrf/model.hpp>
 #include <mrf/site_graph.hpp>
 
 namespace mrf {
 
-/// How the model parameters are obtained.
+/// How the model parameters are obtained (docs/algorithm.md, "Estimation strategies").
 enum class Estimation {
-  /// §6 of the paper: once, from the median-filtered k-means labels.
+  /// §6 of the paper: once, from the median-filtered k-means labels
+  /// (Gaussians by maximum likelihood, α and β by Derin–Elliott).
   paper,
-  /// Iterated conditional estimation: after the first labelling, the Gaussians
-  /// are re-estimated from the current labels and the labelling redone, until
-  /// at most ice_tolerance · n labels change or ice_max_iterations labellings
-  /// were made. α and β keep their first estimate.
+  /// Iterated conditional estimation: after the first (paper) labelling, the
+  /// Gaussians (maximum likelihood) and α, β are re-estimated from the current
+  /// labels and the labelling redone, until at most ice_tolerance · n labels
+  /// change or ice_max_iterations labellings were made. α, β come from
+  /// Derin–Elliott, or from maximum pseudo-likelihood (estimate_prior_mpl) when
+  /// Derin–Elliott finds no usable set of equations on the labelling (typical of a
+  /// smooth MAP labelling). If a re-estimated model empties a label that the
+  /// previous labelling used, the previous labelling and model are kept (warning).
   ice,
+  /// Gaussian-mixture EM on the observations (fit_mixture, started from the
+  /// k-means labels) gives μ_l, Σ_l and the weights w_l, with α_l = −ln w_l;
+  /// the most probable component of each site, median-filtered, gives the field
+  /// from which β (β₂) is estimated by maximum pseudo-likelihood with α held
+  /// fixed; then one MRF labelling from that field.
+  em,
+  /// em for C ≤ 2, paper for C > 2: the best of the three on the planted suite
+  /// at the cost of paper (docs/benchmarks.md §3). The two-component mixture is
+  /// well identified even at Δμ/σ = 1 and its weights keep an unbalanced pair
+  /// from collapsing; with more, overlapping components the mixture likelihood
+  /// is too flat for EM and the spatially filtered estimate of paper does better.
+  automatic,
 };
+
+/// "paper", "ice", "em" or "auto".
+std::string_view to_string(Estimation e);
+/// Parses a name of to_string; throws mrf::Error otherwise.
+Estimation parse_estimation(std::string_view name);
 
 struct LabelOptions {
   /// Number of labels C (the paper's only required parameter), 1 ≤ C ≤ min(255, n).
@@ -43,15 +66,29 @@ struct LabelOptions {
   int filter_passes = 1;
   /// Filter rule; unset = median for scalar observations, majority when d > 1.
   std::optional<FilterRule> filter;
+  /// Lloyd iterations of the initial k-means at most.
   int kmeans_iterations = 100;
+  /// Passes of neighbour averaging of the observations before k-means
+  /// (y_s ← (y_s + Σ_t y_t) / (1 + deg s), synchronous; 0 = k-means on the raw
+  /// observations, as the paper). Only the initial clustering sees the averaged
+  /// values; every estimate and the labelling use the raw observations.
+  int smoothing_passes = 0;
   GaussianOptions gaussian;
   DerinElliottOptions derin_elliott;
+  /// Maximum pseudo-likelihood: β of `em`, and α, β of `ice` when Derin–Elliott has no equations.
+  PseudoLikelihoodOptions pseudo_likelihood;
+  /// The mixture EM of `em` (its seed is ignored: the k-means labels of `seed` start it).
+  MixtureOptions mixture;
   /// Caller-given parameters override the estimates.
   std::optional<double> beta, beta2;
   std::optional<std::vector<double>> alpha;
   Estimation estimation = Estimation::paper;
+  /// ICE: labellings made at most (the first included).
   int ice_max_iterations = 10;
+  /// ICE: stops when at most ice_tolerance · n labels changed in a round.
   double ice_tolerance = 1e-3;
+  /// ICE: also re-estimate α, β (β₂) from each labelling (else only the Gaussians).
+  bool ice_reestimate_prior = true;
   /// The MAP optimizer (default: the paper's annealing) and its schedule; the
   /// schedule's seed is replaced by one derived from `seed`. Unless the
   /// schedule's threads is 1, the Gaussians and the prior are also estimated
@@ -59,13 +96,13 @@ struct LabelOptions {
   OptimizeOptions optimizer;
   /// Also compute the exact minimum of U (C ≤ 2, β ≥ 0) to certify the result.
   bool certify = false;
-  /// Called when a stage starts ("kmeans", "filter", "estimate", "anneal", "certify").
+  /// Called when a stage starts ("kmeans", "mixture" (em only), "filter", "estimate", "anneal", "certify").
   std::function<void(std::string_view stage)> on_stage;
 };
 
 /// Wall-clock seconds of each stage ("anneal" is the optimizer, whichever it is).
 struct StageSeconds {
-  double kmeans = 0, filter = 0, estimate = 0, anneal = 0, certify = 0;
+  double kmeans = 0, mixture = 0, filter = 0, estimate = 0, anneal = 0, certify = 0;
 };
 
 struct LabelResult {
@@ -75,7 +112,8 @@ struct LabelResult {
   Labeling kmeans_labels, filtered_labels;
   /// The model used by the annealing (estimated, or overridden).
   Model model;
-  /// Details of the Derin–Elliott estimation.
+  /// Details of the estimation of α, β that produced `model` (Derin–Elliott or
+  /// pseudo-likelihood; for ICE, that of the last re-estimation used).
   PriorEstimate prior;
   /// U at T = 1 with `model`: of the k-means labels, the final labels, and after each sweep.
   double kmeans_energy = 0, final_energy = 0;
@@ -85,11 +123,20 @@ struct LabelResult {
   /// C entries: sites per final label.
   std::vector<std::size_t> label_counts;
   StageSeconds seconds;
+  /// The estimation strategy that ran (Estimation::automatic resolved).
+  Estimation estimation = Estimation::paper;
   /// The optimizer that ran (Optimizer::automatic resolved), and whether polished.
   Optimizer optimizer = Optimizer::anneal;
   bool polished = false;
-  /// Labellings made (1 for Estimation::paper).
+  /// Labellings made (1 for Estimation::paper and em).
   int estimation_iterations = 1;
+  /// ICE: re-estimations of α, β made, and how many of them fell back to pseudo-likelihood.
+  int prior_reestimations = 0, pseudo_likelihood_fallbacks = 0;
+  /// em: EM iterations, whether EM converged, its log-likelihood and the C mixture weights.
+  int mixture_iterations = 0;
+  bool mixture_converged = false;
+  double mixture_log_likelihood = 0.0;
+  std::vector<double> mixture_weights;
   /// Estimation fallbacks and other things a user should know.
   std::vector<std::string> warnings;
   /// False if the sweep callback stopped the annealing.

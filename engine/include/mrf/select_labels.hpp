@@ -1,0 +1,93 @@
+#pragma once
+/// \file select_labels.hpp
+/// Automatic choice of the number of labels C: run the labelling for every C of
+/// a range and keep the one of best information criterion.
+
+#include <functional>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <mrf/label.hpp>
+#include <mrf/site_graph.hpp>
+
+namespace mrf {
+
+/// The information criterion that scores a labelling (lower is better).
+enum class LabelCriterion {
+  /// BIC of the observation likelihood of the labelling:
+  /// −2 Σ_s ln N(y_s; μ_{x_s}, Σ_{x_s}) + k ln n, with μ_l, Σ_l the maximum-likelihood
+  /// Gaussians of the final labels (plus the variance floor).
+  bic,
+  /// ICL-style: the BIC above plus −2 ln PL(x), the MRF prior of the labelling
+  /// approximated by its pseudo-likelihood Σ_s ln P(x_s | x_Ns) at the α, β, β₂
+  /// that maximise it for this labelling (estimate_prior_mpl). A label that splits
+  /// a region by value (speckle) pays for its incoherence; a label that follows a
+  /// spatially coherent region does not.
+  icl,
+};
+
+/// "bic" or "icl".
+std::string_view to_string(LabelCriterion c);
+/// Parses a name of to_string; throws mrf::Error otherwise.
+LabelCriterion parse_label_criterion(std::string_view name);
+
+struct SelectLabelsOptions {
+  /// The range of C tried, min_labels ≤ C ≤ max_labels (1 ≤ min ≤ max ≤ 255).
+  /// C above the number of sites or of distinct observation rows is skipped.
+  int min_labels = 2, max_labels = 8;
+  /// The score minimised (icl: the one that finds C on the planted suite, docs/benchmarks.md §3).
+  LabelCriterion criterion = LabelCriterion::icl;
+  /// Called after each C is scored (progress; optional).
+  std::function<void(int labels, double score)> on_candidate;
+};
+
+/// The score of one C.
+struct LabelScore {
+  /// C asked for, and the labels the final labelling actually uses.
+  int labels = 0, labels_used = 0;
+  /// Σ_s ln N(y_s; μ_{x_s}, Σ_{x_s}) (maximum-likelihood Gaussians of the labels).
+  double log_likelihood = 0.0;
+  /// Σ_s ln P(x_s | x_Ns) at the maximum-pseudo-likelihood α, β of the labelling
+  /// (used by icl only, always reported; 0 when one label is used).
+  double log_pseudo_likelihood = 0.0;
+  /// Free parameters k: C_used·d (means) + C_used·d(d+1)/2 (covariances) +
+  /// (C_used − 1) (α) + one per clique kind the graph has (β, β₂).
+  int parameters = 0;
+  /// The criterion's value (lower is better).
+  double score = 0.0;
+};
+
+struct SelectLabelsResult {
+  /// One entry per C tried, in increasing C.
+  std::vector<LabelScore> scores;
+  /// The C of lowest score among those whose labelling uses all C labels (ties: the
+  /// smaller C); a labelling with empty labels is one with fewer labels, already
+  /// tried at its own C. Only if no C uses all its labels, the lowest score overall.
+  int chosen = 0;
+  /// The labelling made with the chosen C.
+  LabelResult result;
+  /// C values of the range that could not be tried, and why.
+  std::vector<std::string> warnings;
+};
+
+/// Scores one labelling. Labels that no site carries are dropped first. With
+/// L = Σ_s ln N(y_s; μ̂_{x_s}, Σ̂_{x_s}) (maximum-likelihood Gaussians of the labels, plus
+/// the floor) and PL = max over α, β, β₂ of Σ_s ln P(x_s | x_Ns) (estimate_prior_mpl):
+/// bic = −2 L + k ln n, icl = −2 (L + PL) + k ln n (k as LabelScore::parameters).
+/// \param labels       n labels, each < C
+/// \param observations n by d matrix
+/// \throws mrf::Error on mismatched sizes or labels out of range
+LabelScore score_labelling(const SiteGraph& graph, const Eigen::MatrixXd& observations, const Labeling& labels,
+                           int C, LabelCriterion criterion, const GaussianOptions& gaussian = {});
+
+/// Runs label(graph, observations, options with labels = C) for every C of the
+/// range, scores each final labelling (score_labelling) and returns the best
+/// (SelectLabelsResult::chosen).
+/// options.labels is ignored; options.alpha, if set, must be empty (it depends on C).
+/// \throws mrf::Error on a bad range, a given alpha, or when no C of the range can be tried
+SelectLabelsResult select_labels(const SiteGraph& graph, const Eigen::MatrixXd& observations,
+                                 const LabelOptions& options, const SelectLabelsOptions& selection = {});
+
+}  // namespace mrf

@@ -1,0 +1,109 @@
+#include <mrf/select_labels.hpp>
+
+#include <cmath>
+#include <set>
+#include <string>
+
+#include <mrf/error.hpp>
+#include <mrf/mixture.hpp>
+
+namespace mrf {
+
+std::string_view to_string(LabelCriterion c) { return c == LabelCriterion::bic ? "bic" : "icl"; }
+
+LabelCriterion parse_label_criterion(std::string_view name) {
+  if (name == "bic") return LabelCriterion::bic;
+  if (name == "icl") return LabelCriterion::icl;
+  throw Error("unknown label criterion '" + std::string(name) + "' (expected bic or icl)");
+}
+
+LabelScore score_labelling(const SiteGraph& graph, const Eigen::MatrixXd& y, const Labeling& labels, int C,
+                           LabelCriterion criterion, const GaussianOptions& gaussian) {
+  const std::size_t n = graph.size();
+  if (labels.size() != n || static_cast<std::size_t>(y.rows()) != n)
+    throw Error("score: " + std::to_string(labels.size()) + " labels and " + std::to_string(y.rows()) +
+                " observations for " + std::to_string(n) + " sites");
+  if (C < 1 || C > max_labels) throw Error("score: number of labels must be in [1, 255], got " + std::to_string(C));
+  const std::vector<std::size_t> counts = label_counts(labels, C);
+  LabelScore sc;
+  sc.labels = C;
+  // The labels in use, numbered compactly: an empty label has no parameter.
+  std::vector<Label> compact(static_cast<std::size_t>(C), 0);
+  for (int l = 0; l < C; ++l)
+    if (counts[l] > 0) compact[l] = static_cast<Label>(sc.labels_used++);
+  Labeling x(n);
+  for (std::size_t s = 0; s < n; ++s) x[s] = compact[labels[s]];
+  const int Cu = sc.labels_used;
+
+  std::vector<std::string> ignored;  // no empty label left
+  const Eigen::MatrixXd logd = gaussian_log_densities(y, estimate_gaussians(y, x, Cu, gaussian, ignored));
+  for (std::size_t s = 0; s < n; ++s) sc.log_likelihood += logd(static_cast<Eigen::Index>(s), x[s]);
+  // ln PL at its maximum for this labelling (α, β, β₂ by MPL): how well an MRF
+  // prior of this form explains the label field, whatever α, β labelled it.
+  if (Cu > 1) sc.log_pseudo_likelihood = estimate_prior_mpl(graph, x, Cu).log_pseudo_likelihood;
+
+  const int d = static_cast<int>(y.cols());
+  sc.parameters = sc.labels_used * d + sc.labels_used * d * (d + 1) / 2 + (sc.labels_used - 1) +
+                  (graph.triples().empty() ? 0 : 1) + (graph.pairs().empty() ? 0 : 1);
+  const double ll = sc.log_likelihood + (criterion == LabelCriterion::icl ? sc.log_pseudo_likelihood : 0.0);
+  sc.score = -2.0 * ll + sc.parameters * std::log(static_cast<double>(n));
+  return sc;
+}
+
+namespace {
+
+std::size_t distinct_rows(const Eigen::MatrixXd& y, std::size_t enough) {
+  std::set<std::vector<double>> seen;
+  std::vector<double> row(static_cast<std::size_t>(y.cols()));
+  for (Eigen::Index i = 0; i < y.rows() && seen.size() < enough; ++i) {
+    for (Eigen::Index j = 0; j < y.cols(); ++j) row[j] = y(i, j);
+    seen.insert(row);
+  }
+  return seen.size();
+}
+
+}  // namespace
+
+SelectLabelsResult select_labels(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelOptions& options,
+                                 const SelectLabelsOptions& sel) {
+  if (sel.min_labels < 1 || sel.max_labels > max_labels || sel.min_labels > sel.max_labels)
+    throw Error("label range " + std::to_string(sel.min_labels) + ":" + std::to_string(sel.max_labels) +
+                " must satisfy 1 <= A <= B <= " + std::to_string(max_labels));
+  if (options.alpha) throw Error("a fixed alpha cannot be combined with an automatic number of labels");
+  const std::size_t usable =
+      std::min<std::size_t>(graph.size(), distinct_rows(y, static_cast<std::size_t>(sel.max_labels)));
+  if (static_cast<std::size_t>(sel.min_labels) > usable)
+    throw Error("label range " + std::to_string(sel.min_labels) + ":" + std::to_string(sel.max_labels) +
+                ": the observations allow at most " + std::to_string(usable) + " labels");
+  const int top = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(sel.max_labels), usable));
+
+  SelectLabelsResult out;
+  if (top < sel.max_labels)
+    out.warnings.push_back("labels " + std::to_string(top + 1) + " to " + std::to_string(sel.max_labels) +
+                           " not tried: only " + std::to_string(usable) + " sites or distinct observations");
+  double best = 0.0;
+  bool chosen_complete = false;
+  for (int C = sel.min_labels; C <= top; ++C) {
+    LabelOptions o = options;
+    o.labels = C;
+    LabelResult r = label(graph, y, o);
+    const LabelScore sc = score_labelling(graph, y, r.labels, C, sel.criterion, o.gaussian);
+    out.scores.push_back(sc);
+    if (sel.on_candidate) sel.on_candidate(C, sc.score);
+    // A labelling that leaves labels empty is a labelling with fewer labels,
+    // already scored at its own C: it competes only if no C uses all its labels.
+    const bool complete = sc.labels_used == C;
+    if (out.chosen == 0 || (complete && (!chosen_complete || sc.score < best)) ||
+        (!complete && !chosen_complete && sc.score < best)) {
+      best = sc.score;
+      out.chosen = C;
+      chosen_complete = complete;
+      out.result = std::move(r);
+    }
+  }
+  if (!chosen_complete)
+    out.warnings.push_back("no C of the range used all its labels; chose the best score regardless");
+  return out;
+}
+
+}  // namespace mrf

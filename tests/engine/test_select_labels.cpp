@@ -1,0 +1,175 @@
+// Automatic number of labels (mrf::select_labels) and the em / ice strategies of mrf::label.
+
+#include <mrf/select_labels.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <numeric>
+
+#include <gtest/gtest.h>
+
+#include <mrf/error.hpp>
+
+#include "test_support.hpp"
+
+using namespace mrf;
+
+namespace {
+
+// Vertical bands of a w by w torus mesh with the given widths (fractions summing to 1).
+Labeling bands(int w, const std::vector<double>& widths) {
+  Labeling truth(static_cast<std::size_t>(w) * w);
+  for (std::size_t s = 0; s < truth.size(); ++s) {
+    double x = (static_cast<double>(s % w) + 0.5) / w;
+    std::size_t l = 0;
+    while (l + 1 < widths.size() && x >= widths[l]) x -= widths[l], ++l;
+    truth[s] = static_cast<Label>(l);
+  }
+  return truth;
+}
+
+double best_match_accuracy(const Labeling& found, const Labeling& truth, int C) {
+  std::vector<int> perm(static_cast<std::size_t>(C));
+  std::iota(perm.begin(), perm.end(), 0);
+  double best = 0.0;
+  do {
+    std::size_t hit = 0;
+    for (std::size_t s = 0; s < truth.size(); ++s) hit += found[s] < C && perm[found[s]] == truth[s];
+    best = std::max(best, static_cast<double>(hit) / static_cast<double>(truth.size()));
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  return best;
+}
+
+LabelOptions cut_options() {
+  LabelOptions o;
+  o.optimizer.method = Optimizer::automatic;
+  o.seed = 2;
+  return o;
+}
+
+}  // namespace
+
+class AutoLabels : public ::testing::TestWithParam<int> {};
+
+TEST_P(AutoLabels, FindsTheTrueNumberOfBandsOnAnEasyCase) {
+  const int C = GetParam(), w = 80;
+  const Labeling truth = bands(w, std::vector<double>(static_cast<std::size_t>(C), 1.0 / C));
+  std::vector<double> means;
+  for (int l = 0; l < C; ++l) means.push_back(2.0 * l);  // Δμ/σ = 2
+  const Eigen::MatrixXd y = test::planted_observations(truth, means, 1.0, 40 + C);
+  SelectLabelsOptions sel;
+  sel.min_labels = 2;
+  sel.max_labels = 6;
+  std::vector<int> seen;
+  sel.on_candidate = [&](int k, double) { seen.push_back(k); };
+  const SelectLabelsResult r = select_labels(test::torus_grid(w, w), y, cut_options(), sel);
+  std::printf("true C = %d:", C);
+  for (const LabelScore& s : r.scores) std::printf(" [C %d: %.1f]", s.labels, s.score);
+  std::printf(" -> %d\n", r.chosen);
+  EXPECT_EQ(r.chosen, C);
+  ASSERT_EQ(r.scores.size(), 5u);
+  EXPECT_EQ(seen, (std::vector<int>{2, 3, 4, 5, 6}));
+  for (std::size_t i = 0; i < r.scores.size(); ++i) {
+    EXPECT_EQ(r.scores[i].labels, static_cast<int>(i) + 2);
+    if (r.scores[i].labels != C) EXPECT_GT(r.scores[i].score, r.scores[static_cast<std::size_t>(C - 2)].score);
+  }
+  EXPECT_EQ(r.result.model.labels(), C);
+  EXPECT_GT(best_match_accuracy(r.result.labels, truth, C), 0.97);
+}
+
+INSTANTIATE_TEST_SUITE_P(Bands, AutoLabels, ::testing::Values(2, 3, 4));
+
+TEST(AutoLabels, ScoreCountsParametersAndRejectsBadRanges) {
+  const int w = 20;
+  const SiteGraph g = test::torus_grid(w, w);
+  const Labeling truth = bands(w, {0.5, 0.5});
+  const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 3.0}, 1.0, 1);
+  const LabelScore s = score_labelling(g, y, truth, 3, LabelCriterion::bic);
+  EXPECT_EQ(s.labels, 3);
+  EXPECT_EQ(s.labels_used, 2);                 // label 2 is empty
+  EXPECT_EQ(s.parameters, 2 * 1 + 2 * 1 + 1 + 1);  // means, variances, one free α, β
+  EXPECT_NEAR(s.score, -2.0 * s.log_likelihood + s.parameters * std::log(400.0), 1e-9);
+  const LabelScore i = score_labelling(g, y, truth, 3, LabelCriterion::icl);
+  EXPECT_LT(i.log_pseudo_likelihood, 0.0);
+  EXPECT_NEAR(i.score, s.score - 2.0 * i.log_pseudo_likelihood, 1e-9);
+  // A speckled labelling of the same two labels explains the field worse as an MRF.
+  Labeling speckled = truth;
+  for (std::size_t k = 0; k < speckled.size(); k += 7) speckled[k] = static_cast<Label>(1 - speckled[k]);
+  EXPECT_LT(score_labelling(g, y, speckled, 2, LabelCriterion::icl).log_pseudo_likelihood,
+            i.log_pseudo_likelihood - 20.0);
+
+  for (auto [lo, hi] : {std::pair{0, 3}, std::pair{3, 2}, std::pair{2, 256}}) {
+    SelectLabelsOptions sel;
+    sel.min_labels = lo, sel.max_labels = hi;
+    EXPECT_THROW(select_labels(g, y, cut_options(), sel), Error) << lo << ":" << hi;
+  }
+  // Three distinct values: C = 4.. are skipped with a warning, C = 2, 3 tried.
+  Eigen::MatrixXd few(400, 1);
+  for (Eigen::Index s = 0; s < 400; ++s) few(s, 0) = static_cast<double>(s % 3);
+  SelectLabelsOptions sel;
+  sel.max_labels = 5;
+  const SelectLabelsResult r = select_labels(g, few, cut_options(), sel);
+  EXPECT_EQ(r.scores.size(), 2u);
+  EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(),
+                          [](const std::string& w) { return w.find("4 to 5 not tried") != std::string::npos; }))
+      << (r.warnings.empty() ? std::string() : r.warnings.front());
+}
+
+// The collapse of issue #6: two regions of about 3 : 1 at Δμ/σ = 1. The
+// default strategy of the command line (automatic estimation = em for C = 2,
+// automatic optimizer = exact cut) must keep both labels and find the boundary.
+TEST(Collapse, UnbalancedTwoRegionsKeepBothLabels) {
+  const int w = 100;
+  const Labeling truth = bands(w, {0.75, 0.25});
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.0}, 1.0, 300 + seed);
+    LabelOptions o = cut_options();
+    o.seed = seed;
+    o.estimation = Estimation::automatic;
+    const LabelResult r = label(test::torus_grid(w, w), y, o);
+    EXPECT_EQ(r.estimation, Estimation::em);
+    LabelOptions paper = o;
+    paper.estimation = Estimation::paper;
+    const LabelResult p = label(test::torus_grid(w, w), y, paper);
+    std::printf("  paper estimation: counts %zu/%zu, accuracy %.4f, beta %.3f, alpha %.3f %.3f\n", p.label_counts[0],
+                p.label_counts[1], best_match_accuracy(p.labels, truth, 2), p.model.beta, p.model.alpha[0],
+                p.model.alpha[1]);
+    const double acc = best_match_accuracy(r.labels, truth, 2);
+    std::printf("3:1, dmu/sigma 1, seed %d: counts %zu/%zu, accuracy %.4f, beta %.3f, alpha %.3f %.3f\n",
+                static_cast<int>(seed), r.label_counts[0], r.label_counts[1], acc, r.model.beta, r.model.alpha[0],
+                r.model.alpha[1]);
+    EXPECT_GT(std::min(r.label_counts[0], r.label_counts[1]), truth.size() / 8);
+    EXPECT_GT(acc, 0.95);
+  }
+}
+
+TEST(Strategies, EmAndIceReportTheirIterationsAndParameters) {
+  const int w = 60;
+  const SiteGraph g = test::torus_grid(w, w);
+  const Labeling truth = bands(w, {0.5, 0.3, 0.2});
+  const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.5, 3.0}, 1.0, 9);
+  LabelOptions o = cut_options();
+  o.labels = 3;
+  o.estimation = Estimation::em;
+  const LabelResult em = label(g, y, o);
+  EXPECT_GT(em.mixture_iterations, 0);
+  EXPECT_EQ(em.prior.method, PriorMethod::pseudo_likelihood);
+  ASSERT_EQ(em.mixture_weights.size(), 3u);
+  for (int l = 0; l < 3; ++l) EXPECT_NEAR(em.model.alpha[l], -std::log(em.mixture_weights[l]), 1e-12);
+  EXPECT_GT(em.model.beta, 0.0);
+  EXPECT_GT(best_match_accuracy(em.labels, truth, 3), 0.95);
+
+  o.estimation = Estimation::ice;
+  const LabelResult ice = label(g, y, o);
+  EXPECT_GE(ice.estimation_iterations, 2);
+  EXPECT_GE(ice.prior_reestimations, ice.estimation_iterations - 1);
+  // A MAP labelling is too smooth for Derin–Elliott: pseudo-likelihood took over, with a warning.
+  if (ice.pseudo_likelihood_fallbacks > 0) {
+    EXPECT_TRUE(std::any_of(ice.warnings.begin(), ice.warnings.end(),
+                            [](const std::string& s) { return s.find("pseudo-likelihood") != std::string::npos; }));
+  }
+  EXPECT_GT(best_match_accuracy(ice.labels, truth, 3), 0.95);
+  EXPECT_EQ(parse_estimation("em"), Estimation::em);
+  EXPECT_EQ(to_string(Estimation::ice), "ice");
+  EXPECT_THROW(parse_estimation("mle"), Error);
+}
