@@ -40,6 +40,7 @@ int run_attribute(const AttributeArgs& a) {
   progress.line("reading " + a.mesh);
   const mrf::mesh::MeshInput input = mrf::mesh::read_mesh(a.mesh);
   for (const std::string& w : input.warnings) progress.line("warning: " + w);
+  if (!a.render.empty() && input.mesh.number_of_faces() == 0) throw mrf::Error(a.mesh + ": no faces to draw for --render");
   progress.line("computing " + mrf::mesh::to_string(parsed));
   mrf::mesh::AttributeReport report;
   const Eigen::VectorXd values = mrf::mesh::compute_attribute(input.mesh, parsed, report);

@@ -78,6 +78,7 @@ int run_render(const RenderArgs& a) {
   progress.line("reading " + a.mesh);
   const mrf::mesh::MeshInput input = mrf::mesh::read_mesh(a.mesh);
   for (const std::string& w : input.warnings) progress.line("warning: " + w);
+  if (input.mesh.number_of_faces() == 0) throw mrf::Error(a.mesh + ": no faces to draw");
   mrf::mesh::Image image;
   if (!a.scalar.empty()) {
     const Eigen::MatrixXd v = mrf::read_matrix_file(a.scalar, input.mesh.number_of_vertices(), "vertex");
