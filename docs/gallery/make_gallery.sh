@@ -34,7 +34,7 @@ experiment() {
   "$MESHMRF" attribute "$MESHES/$mesh" "${attr_args[@]}" -o "$WORK/$name-attribute.txt" -q
   "$MESHMRF" render "$MESHES/$mesh" --scalar "$WORK/$name-attribute.txt" -o "$PICS/$name-attribute.png" \
     --size $size --view "$view" -q
-  "$MESHMRF" label "$MESHES/$mesh" -k "$C" -a "$spec" --seed 1 --optimizer anneal --iterations 0 \
+  "$MESHMRF" label "$MESHES/$mesh" -k "$C" -a "$spec" --seed 1 --estimation paper --optimizer anneal --iterations 0 \
     --filter-passes 0 -o "$WORK/$name-kmeans.ply" --regions "$WORK/$name-kmeans-regions.txt" \
     --report "$WORK/$name-kmeans.json" -q "$@"
   "$MESHMRF" render "$WORK/$name-kmeans.ply" -o "$PICS/$name-kmeans.png" --size $size --view "$view" -q
