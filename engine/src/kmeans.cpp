@@ -17,16 +17,6 @@
 namespace mrf {
 namespace {
 
-std::size_t count_distinct_rows(const Eigen::MatrixXd& y, std::size_t enough) {
-  std::set<std::vector<double>> seen;
-  std::vector<double> row(static_cast<std::size_t>(y.cols()));
-  for (Eigen::Index i = 0; i < y.rows() && seen.size() < enough; ++i) {
-    for (Eigen::Index j = 0; j < y.cols(); ++j) row[j] = y(i, j);
-    seen.insert(row);
-  }
-  return seen.size();
-}
-
 // One Lloyd step on scalar observations: assignment and per-cluster sums in
 // one pass, with the comparisons and summation order of the generic path.
 // The sums live in registers for small C: accumulating into sum[best] in
@@ -163,6 +153,16 @@ int lloyd_1d(const double* y, std::size_t n, int C, double* centre, int max_iter
 }
 
 }  // namespace
+
+std::size_t count_distinct_rows(const Eigen::MatrixXd& y, std::size_t enough) {
+  std::set<std::vector<double>> seen;
+  std::vector<double> row(static_cast<std::size_t>(y.cols()));
+  for (Eigen::Index i = 0; i < y.rows() && seen.size() < enough; ++i) {
+    for (Eigen::Index j = 0; j < y.cols(); ++j) row[j] = y(i, j);
+    seen.insert(row);
+  }
+  return seen.size();
+}
 
 KMeansResult kmeans(const Eigen::MatrixXd& y, int C, const KMeansOptions& options) {
   const Eigen::Index n = y.rows(), d = y.cols();

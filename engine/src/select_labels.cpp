@@ -1,10 +1,10 @@
 #include <mrf/select_labels.hpp>
 
 #include <cmath>
-#include <set>
 #include <string>
 
 #include <mrf/error.hpp>
+#include <mrf/kmeans.hpp>
 #include <mrf/mixture.hpp>
 
 namespace mrf {
@@ -50,19 +50,6 @@ LabelScore score_labelling(const SiteGraph& graph, const Eigen::MatrixXd& y, con
   return sc;
 }
 
-namespace {
-
-std::size_t distinct_rows(const Eigen::MatrixXd& y, std::size_t enough) {
-  std::set<std::vector<double>> seen;
-  std::vector<double> row(static_cast<std::size_t>(y.cols()));
-  for (Eigen::Index i = 0; i < y.rows() && seen.size() < enough; ++i) {
-    for (Eigen::Index j = 0; j < y.cols(); ++j) row[j] = y(i, j);
-    seen.insert(row);
-  }
-  return seen.size();
-}
-
-}  // namespace
 
 SelectLabelsResult select_labels(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelOptions& options,
                                  const SelectLabelsOptions& sel) {
@@ -71,7 +58,7 @@ SelectLabelsResult select_labels(const SiteGraph& graph, const Eigen::MatrixXd& 
                 " must satisfy 1 <= A <= B <= " + std::to_string(max_labels));
   if (options.alpha) throw Error("a fixed alpha cannot be combined with an automatic number of labels");
   const std::size_t usable =
-      std::min<std::size_t>(graph.size(), distinct_rows(y, static_cast<std::size_t>(sel.max_labels)));
+      std::min<std::size_t>(graph.size(), count_distinct_rows(y, static_cast<std::size_t>(sel.max_labels)));
   if (static_cast<std::size_t>(sel.min_labels) > usable)
     throw Error("label range " + std::to_string(sel.min_labels) + ":" + std::to_string(sel.max_labels) +
                 ": the observations allow at most " + std::to_string(usable) + " labels");

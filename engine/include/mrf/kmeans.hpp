@@ -34,4 +34,8 @@ struct KMeansResult {
 /// \throws mrf::Error on C out of range or fewer distinct rows than C
 KMeansResult kmeans(const Eigen::MatrixXd& observations, int C, const KMeansOptions& options = {});
 
+/// Number of distinct rows of the n by d matrix `observations`, counting stops
+/// at `enough` (the largest C a caller needs to check).
+std::size_t count_distinct_rows(const Eigen::MatrixXd& observations, std::size_t enough);
+
 }  // namespace mrf
