@@ -48,23 +48,6 @@ TEST(EstimateGaussians, FloorKeepsConstantAndEmptyClustersRegular) {
 
 namespace {
 
-// A field sampled from the prior alone at (α, β) by a long heat-bath run.
-Labeling sample_prior(const SiteGraph& g, const std::vector<double>& alpha, double beta, std::uint64_t seed) {
-  Model m;
-  m.alpha = alpha;
-  m.beta = beta;
-  const Energy energy(g, m, Eigen::MatrixXd());
-  Labeling x(g.size());
-  SplitMix64 rng(seed);
-  for (auto& l : x) l = static_cast<Label>(rng.next() % alpha.size());
-  AnnealOptions o;
-  o.t1 = 1.0;
-  o.cooling = 1.0;
-  o.iterations = 300;
-  o.seed = seed;
-  o.update = SiteUpdate::heat_bath;
-  return anneal(energy, x, o).labels;
-}
 
 }  // namespace
 
@@ -75,7 +58,7 @@ TEST_P(DerinElliottRecovery, RecoversBetaWithinTenPercent) {
   const SiteGraph g = test::torus_grid(240, 240);
   std::vector<double> alpha = {1.0, alpha2};
   if (C == 3) alpha.push_back(1.1);
-  const Labeling x = sample_prior(g, alpha, beta, 17);
+  const Labeling x = test::sample_prior(g, alpha, beta, 0.0, 17);
   const PriorEstimate est = estimate_prior(g, x, C);
   std::printf("beta %.3f -> %.4f, alpha2 %.3f -> %.4f (%zu equations)\n", beta, est.beta, alpha2, est.alpha[1],
               est.equations);

@@ -14,19 +14,6 @@ using namespace mrf;
 
 namespace {
 
-// Accuracy under the best matching of found labels to true labels.
-double best_match_accuracy(const Labeling& found, const Labeling& truth, int C) {
-  std::vector<int> perm(static_cast<std::size_t>(C));
-  std::iota(perm.begin(), perm.end(), 0);
-  double best = 0.0;
-  do {
-    std::size_t hit = 0;
-    for (std::size_t s = 0; s < truth.size(); ++s) hit += perm[found[s]] == truth[s];
-    best = std::max(best, static_cast<double>(hit) / static_cast<double>(truth.size()));
-  } while (std::next_permutation(perm.begin(), perm.end()));
-  return best;
-}
-
 }  // namespace
 
 class PlantedPartition : public ::testing::TestWithParam<int> {};
@@ -45,15 +32,15 @@ TEST_P(PlantedPartition, MrfIsFarMoreAccurateThanKMeans) {
   o.labels = C;
   o.seed = 1;
   const LabelResult r = label(g, y, o);
-  const double acc_kmeans = best_match_accuracy(r.kmeans_labels, truth, C);
-  const double acc_mrf = best_match_accuracy(r.labels, truth, C);
+  const double acc_kmeans = test::best_match_accuracy(r.kmeans_labels, truth, C);
+  const double acc_mrf = test::best_match_accuracy(r.labels, truth, C);
   std::printf("planted C=%d, dmu/sigma=1: k-means accuracy %.4f, MRF accuracy %.4f (beta %.3f, alpha", C,
               acc_kmeans, acc_mrf, r.model.beta);
   for (double a : r.model.alpha) std::printf(" %.3f", a);
   std::printf(", %zu equations)\n", r.prior.equations);
   o.estimation = Estimation::ice;
   const LabelResult ice = label(g, y, o);
-  const double acc_ice = best_match_accuracy(ice.labels, truth, C);
+  const double acc_ice = test::best_match_accuracy(ice.labels, truth, C);
   std::printf("  with ICE estimation: accuracy %.4f after %d labellings\n", acc_ice, ice.estimation_iterations);
   EXPECT_GE(ice.estimation_iterations, 2);
   EXPECT_GT(acc_ice, acc_kmeans + 0.2);

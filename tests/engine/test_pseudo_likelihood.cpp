@@ -17,25 +17,6 @@ using namespace mrf;
 
 namespace {
 
-// A field sampled from the prior alone by a long heat-bath (Gibbs) run at T = 1.
-Labeling gibbs_field(const SiteGraph& g, const std::vector<double>& alpha, double beta, double beta2,
-                     std::uint64_t seed) {
-  Model m;
-  m.alpha = alpha;
-  m.beta = beta;
-  m.beta2 = beta2;
-  const Energy energy(g, m, Eigen::MatrixXd());
-  Labeling x(g.size());
-  SplitMix64 rng(seed);
-  for (auto& l : x) l = static_cast<Label>(rng.next() % alpha.size());
-  AnnealOptions o;
-  o.t1 = 1.0;
-  o.cooling = 1.0;
-  o.iterations = 300;
-  o.seed = seed;
-  o.update = SiteUpdate::heat_bath;
-  return anneal(energy, x, o).labels;
-}
 
 SiteGraph periodic_four_neighbour_grid(int w) {
   std::vector<Pair> pairs;
@@ -57,7 +38,7 @@ TEST_P(PseudoLikelihoodRecovery, RecoversBetaAndAlphaOnAGibbsField) {
   const SiteGraph g = test::torus_grid(200, 200);
   std::vector<double> alpha = {1.0, alpha2};
   if (C == 3) alpha.push_back(1.2);
-  const Labeling x = gibbs_field(g, alpha, beta, 0.0, 23);
+  const Labeling x = test::sample_prior(g, alpha, beta, 0.0, 23);
   const PriorEstimate est = estimate_prior_mpl(g, x, C);
   std::printf("MPL: beta %.3f -> %.4f, alpha2 %.3f -> %.4f (%d Newton iterations, %zu configurations)\n", beta,
               est.beta, alpha2, est.alpha[1], est.iterations, est.groups);
@@ -74,7 +55,7 @@ TEST_P(PseudoLikelihoodRecovery, RecoversBetaAndAlphaOnAGibbsField) {
   held.alpha = alpha;
   EXPECT_NEAR(estimate_prior_mpl(g, x, C, held).beta, beta, 0.05 * beta);
   // A wrong β is not a maximum: the field of a stronger prior gives a larger estimate.
-  const Labeling stronger = gibbs_field(g, alpha, 1.3 * beta, 0.0, 29);
+  const Labeling stronger = test::sample_prior(g, alpha, 1.3 * beta, 0.0, 29);
   EXPECT_GT(estimate_prior_mpl(g, stronger, C).beta, est.beta * 1.15);
 }
 
@@ -84,7 +65,7 @@ INSTANTIATE_TEST_SUITE_P(Fields, PseudoLikelihoodRecovery,
 
 TEST(PseudoLikelihood, PairCliquesEstimateBeta2) {
   const SiteGraph g = periodic_four_neighbour_grid(150);
-  const Labeling x = gibbs_field(g, {1.0, 1.2}, 0.0, 0.3, 3);
+  const Labeling x = test::sample_prior(g, {1.0, 1.2}, 0.0, 0.3, 3);
   const PriorEstimate est = estimate_prior_mpl(g, x, 2);
   EXPECT_DOUBLE_EQ(est.beta, 0.0);
   EXPECT_NEAR(est.beta2, 0.3, 0.015);

@@ -28,18 +28,6 @@ Labeling bands(int w, const std::vector<double>& widths) {
   return truth;
 }
 
-double best_match_accuracy(const Labeling& found, const Labeling& truth, int C) {
-  std::vector<int> perm(static_cast<std::size_t>(C));
-  std::iota(perm.begin(), perm.end(), 0);
-  double best = 0.0;
-  do {
-    std::size_t hit = 0;
-    for (std::size_t s = 0; s < truth.size(); ++s) hit += found[s] < C && perm[found[s]] == truth[s];
-    best = std::max(best, static_cast<double>(hit) / static_cast<double>(truth.size()));
-  } while (std::next_permutation(perm.begin(), perm.end()));
-  return best;
-}
-
 LabelOptions cut_options() {
   LabelOptions o;
   o.optimizer.method = Optimizer::automatic;
@@ -74,7 +62,7 @@ TEST_P(AutoLabels, FindsTheTrueNumberOfBandsOnAnEasyCase) {
     if (r.scores[i].labels != C) EXPECT_GT(r.scores[i].score, r.scores[static_cast<std::size_t>(C - 2)].score);
   }
   EXPECT_EQ(r.result.model.labels(), C);
-  EXPECT_GT(best_match_accuracy(r.result.labels, truth, C), 0.97);
+  EXPECT_GT(test::best_match_accuracy(r.result.labels, truth, C), 0.97);
 }
 
 INSTANTIATE_TEST_SUITE_P(Bands, AutoLabels, ::testing::Values(2, 3, 4));
@@ -132,9 +120,9 @@ TEST(Collapse, UnbalancedTwoRegionsKeepBothLabels) {
     paper.estimation = Estimation::paper;
     const LabelResult p = label(test::torus_grid(w, w), y, paper);
     std::printf("  paper estimation: counts %zu/%zu, accuracy %.4f, beta %.3f, alpha %.3f %.3f\n", p.label_counts[0],
-                p.label_counts[1], best_match_accuracy(p.labels, truth, 2), p.model.beta, p.model.alpha[0],
+                p.label_counts[1], test::best_match_accuracy(p.labels, truth, 2), p.model.beta, p.model.alpha[0],
                 p.model.alpha[1]);
-    const double acc = best_match_accuracy(r.labels, truth, 2);
+    const double acc = test::best_match_accuracy(r.labels, truth, 2);
     std::printf("3:1, dmu/sigma 1, seed %d: counts %zu/%zu, accuracy %.4f, beta %.3f, alpha %.3f %.3f\n",
                 static_cast<int>(seed), r.label_counts[0], r.label_counts[1], acc, r.model.beta, r.model.alpha[0],
                 r.model.alpha[1]);
@@ -157,7 +145,7 @@ TEST(Strategies, EmAndIceReportTheirIterationsAndParameters) {
   ASSERT_EQ(em.mixture_weights.size(), 3u);
   for (int l = 0; l < 3; ++l) EXPECT_NEAR(em.model.alpha[l], -std::log(em.mixture_weights[l]), 1e-12);
   EXPECT_GT(em.model.beta, 0.0);
-  EXPECT_GT(best_match_accuracy(em.labels, truth, 3), 0.95);
+  EXPECT_GT(test::best_match_accuracy(em.labels, truth, 3), 0.95);
 
   o.estimation = Estimation::ice;
   const LabelResult ice = label(g, y, o);
@@ -168,7 +156,7 @@ TEST(Strategies, EmAndIceReportTheirIterationsAndParameters) {
     EXPECT_TRUE(std::any_of(ice.warnings.begin(), ice.warnings.end(),
                             [](const std::string& s) { return s.find("pseudo-likelihood") != std::string::npos; }));
   }
-  EXPECT_GT(best_match_accuracy(ice.labels, truth, 3), 0.95);
+  EXPECT_GT(test::best_match_accuracy(ice.labels, truth, 3), 0.95);
   EXPECT_EQ(parse_estimation("em"), Estimation::em);
   EXPECT_EQ(to_string(Estimation::ice), "ice");
   EXPECT_THROW(parse_estimation("mle"), Error);

@@ -1,14 +1,19 @@
 #pragma once
 // Generated graphs and data shared by the engine tests (no mesh library).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <numeric>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include <mrf/anneal.hpp>
+#include <mrf/energy.hpp>
 #include <mrf/labeling.hpp>
+#include <mrf/model.hpp>
 #include <mrf/random.hpp>
 #include <mrf/site_graph.hpp>
 
@@ -50,6 +55,41 @@ inline double agreement(const Labeling& a, const Labeling& b) {
   std::size_t same = 0;
   for (std::size_t i = 0; i < a.size(); ++i) same += a[i] == b[i];
   return static_cast<double>(same) / static_cast<double>(a.size());
+}
+
+// Accuracy under the best matching of found labels to the C true labels
+// (found labels >= C never match).
+inline double best_match_accuracy(const Labeling& found, const Labeling& truth, int C) {
+  std::vector<int> perm(static_cast<std::size_t>(C));
+  std::iota(perm.begin(), perm.end(), 0);
+  double best = 0.0;
+  do {
+    std::size_t hit = 0;
+    for (std::size_t s = 0; s < truth.size(); ++s) hit += found[s] < C && perm[found[s]] == truth[s];
+    best = std::max(best, static_cast<double>(hit) / static_cast<double>(truth.size()));
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  return best;
+}
+
+// A field sampled from the prior alone at (α, β, β₂) by a long heat-bath
+// (Gibbs) run at T = 1.
+inline Labeling sample_prior(const SiteGraph& g, const std::vector<double>& alpha, double beta, double beta2,
+                             std::uint64_t seed) {
+  Model m;
+  m.alpha = alpha;
+  m.beta = beta;
+  m.beta2 = beta2;
+  const Energy energy(g, m, Eigen::MatrixXd());
+  Labeling x(g.size());
+  SplitMix64 rng(seed);
+  for (auto& l : x) l = static_cast<Label>(rng.next() % alpha.size());
+  AnnealOptions o;
+  o.t1 = 1.0;
+  o.cooling = 1.0;
+  o.iterations = 300;
+  o.seed = seed;
+  o.update = SiteUpdate::heat_bath;
+  return anneal(energy, x, o).labels;
 }
 
 // Observations y_s = means[truth_s] + sigma * N(0, 1), n by 1.
