@@ -106,8 +106,10 @@ class PhaseBarrier {
 };
 
 // Which clique kinds the graph has: the Metropolis loop skips the counts of
-// an absent kind (a mesh has triangles only).
-enum class Kinds { triples, pairs, both };
+// an absent kind (a mesh has triangles only). unit_pairs: 2-site cliques
+// only, each neighbour in exactly one (face sites), so the loop needs no
+// multiplicities.
+enum class Kinds { triples, pairs, unit_pairs, both };
 
 class Sweeper {
  public:
@@ -118,29 +120,44 @@ class Sweeper {
         // then runs on three pointers the compiler keeps in registers.
         rowstart_(g_.m_forward.m_rowstart.data()), column_(g_.m_forward.m_column.data()),
         cliques_(boost::num_edges(g_) ? &g_[NeighbourGraph::edge_descriptor(0, 0)] : nullptr),
-        kinds_(energy.graph().pairs().empty() ? Kinds::triples
-               : energy.graph().triples().empty() ? Kinds::pairs
-                                                  : Kinds::both) {}
+        kinds_(kinds_of(energy.graph(), cliques_)) {}
 
   // Updates sites[0, count) at temperature 1 / inv_t in sweep `sweep`.
   BlockResult run(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
     if (o_.update == SiteUpdate::heat_bath) return heat_bath(sites, count, sweep, inv_t);
     switch (kinds_) {
       case Kinds::triples:
-        return C_ == 2 ? metropolis<Kinds::triples, true>(sites, count, sweep, inv_t)
-                       : metropolis<Kinds::triples, false>(sites, count, sweep, inv_t);
+        return dispatch<Kinds::triples>(sites, count, sweep, inv_t);
       case Kinds::pairs:
-        return C_ == 2 ? metropolis<Kinds::pairs, true>(sites, count, sweep, inv_t)
-                       : metropolis<Kinds::pairs, false>(sites, count, sweep, inv_t);
+        return dispatch<Kinds::pairs>(sites, count, sweep, inv_t);
+      case Kinds::unit_pairs:
+        return dispatch<Kinds::unit_pairs>(sites, count, sweep, inv_t);
       default:
-        return C_ == 2 ? metropolis<Kinds::both, true>(sites, count, sweep, inv_t)
-                       : metropolis<Kinds::both, false>(sites, count, sweep, inv_t);
+        return dispatch<Kinds::both>(sites, count, sweep, inv_t);
     }
   }
 
  private:
-  // Two: C = 2, where the proposal is always the other label.
-  template <Kinds K, bool Two>
+  template <Kinds K>
+  BlockResult dispatch(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
+    return C_ == 2   ? metropolis<K, 2>(sites, count, sweep, inv_t)
+           : C_ == 3 ? metropolis<K, 3>(sites, count, sweep, inv_t)
+                     : metropolis<K, 0>(sites, count, sweep, inv_t);
+  }
+
+  static Kinds kinds_of(const SiteGraph& graph, const NeighbourCliques* cliques) {
+    if (graph.pairs().empty()) return Kinds::triples;
+    if (!graph.triples().empty()) return Kinds::both;
+    const std::size_t edges = boost::num_edges(graph.neighbours());
+    for (std::size_t e = 0; e < edges; ++e)
+      if (cliques[e].pairs != 1) return Kinds::pairs;
+    return Kinds::unit_pairs;
+  }
+
+  // N: the number of labels when fixed at compile time (2: the proposal is
+  // always the other label; 3: constants the compiler folds, which frees
+  // registers in the loop), 0 when read at run time.
+  template <Kinds K, unsigned N>
   BlockResult metropolis(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
     // Everything the loop reads lives in locals: the label stores are char
     // stores, which may alias any member, so the compiler would reload them.
@@ -149,7 +166,7 @@ class Sweeper {
     const SiteIndex* const column = column_;
     const NeighbourCliques* const cliques = cliques_;
     const double two_beta = two_beta_, two_beta2 = two_beta2_;
-    const unsigned C = Two ? 2u : static_cast<unsigned>(C_);
+    const unsigned C = N != 0 ? N : static_cast<unsigned>(C_);
     const std::uint64_t key = stream_key(o_.seed, static_cast<std::uint64_t>(sweep));
     const AcceptTable& table = accept_table();
     const double* const unary = energy_.unary_row(0);
@@ -160,7 +177,7 @@ class Sweeper {
       const std::uint64_t r = stream_bits(key, s);
       const unsigned cur = x[s];
       unsigned prop;
-      if constexpr (Two) {
+      if constexpr (N == 2) {
         prop = cur ^ 1u;  // the same label as below(r, 1) = 0 gives
       } else {
         prop = cur + 1 + below(r, C - 1);  // < 2C: a subtraction, not a division
@@ -171,12 +188,13 @@ class Sweeper {
       for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
         const unsigned t = x[column[e]];
         const std::int32_t sel = std::int32_t{t == prop} - std::int32_t{t == cur};
-        if constexpr (K != Kinds::pairs) d3 += sel * cliques[e].triples;
-        if constexpr (K != Kinds::triples) d2 += sel * cliques[e].pairs;
+        if constexpr (K == Kinds::triples || K == Kinds::both) d3 += sel * cliques[e].triples;
+        if constexpr (K == Kinds::pairs || K == Kinds::both) d2 += sel * cliques[e].pairs;
+        if constexpr (K == Kinds::unit_pairs) d2 += sel;
       }
       const double* u = unary + static_cast<std::size_t>(s) * C;
       double delta = u[prop] - u[cur];
-      if constexpr (K != Kinds::pairs) delta -= two_beta * static_cast<double>(d3);
+      if constexpr (K == Kinds::triples || K == Kinds::both) delta -= two_beta * static_cast<double>(d3);
       if constexpr (K != Kinds::triples) delta -= two_beta2 * static_cast<double>(d2);
       // Downhill always, uphill with probability e^{−Δ/T}: accept when
       // uniform < e^{−z}, z = Δ/T, i.e. when z < −ln(uniform). The high 32

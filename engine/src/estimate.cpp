@@ -4,6 +4,7 @@
 #include <cmath>
 #include <array>
 #include <map>
+#include <numeric>
 #include <unordered_map>
 #include <utility>
 #include <string>
@@ -37,12 +38,26 @@ std::vector<Gaussian> estimate_gaussians(const Eigen::MatrixXd& y, const Labelin
   const Eigen::MatrixXd floor = eps * Eigen::MatrixXd::Identity(d, d);
 
   std::vector<Gaussian> out(static_cast<std::size_t>(C), Gaussian{Eigen::VectorXd::Zero(d), Eigen::MatrixXd::Zero(d, d)});
-  for (Eigen::Index i = 0; i < n; ++i) out[labels[i]].mean += y.row(i).transpose();
-  for (int l = 0; l < C; ++l)
-    if (counts[l] > 0) out[l].mean /= static_cast<double>(counts[l]);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::VectorXd r = y.row(i).transpose() - out[labels[i]].mean;
-    out[labels[i]].covariance.noalias() += r * r.transpose();
+  if (d == 1) {  // the usual scalar attribute, on plain arrays: same sums, no per-row expressions
+    std::vector<double> sum(static_cast<std::size_t>(C), 0.0), sq(static_cast<std::size_t>(C), 0.0);
+    const double* v = y.data();
+    for (Eigen::Index i = 0; i < n; ++i) sum[labels[i]] += v[i];
+    for (int l = 0; l < C; ++l)
+      if (counts[l] > 0) out[l].mean[0] = sum[l] / static_cast<double>(counts[l]);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double r = v[i] - out[labels[i]].mean[0];
+      sq[labels[i]] += r * r;
+    }
+    for (int l = 0; l < C; ++l) out[l].covariance(0, 0) = sq[l];
+  } else {
+    for (Eigen::Index i = 0; i < n; ++i) out[labels[i]].mean += y.row(i).transpose();
+    for (int l = 0; l < C; ++l)
+      if (counts[l] > 0) out[l].mean /= static_cast<double>(counts[l]);
+    Eigen::VectorXd r(d);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      r.noalias() = y.row(i).transpose() - out[labels[i]].mean;
+      out[labels[i]].covariance.noalias() += r * r.transpose();
+    }
   }
   for (int l = 0; l < C; ++l) {
     if (counts[l] == 0) {
@@ -74,6 +89,57 @@ std::vector<std::int32_t> agreement_counts(const SiteGraph& graph, const Labelin
   return agree;
 }
 
+struct ConfigHash {
+  std::size_t operator()(const std::vector<std::int32_t>& v) const {
+    std::uint64_t h = 1469598103934665603ULL;
+    for (std::int32_t x : v) h = (h ^ static_cast<std::uint32_t>(x)) * 1099511628211ULL;
+    return static_cast<std::size_t>(h);
+  }
+};
+
+// The distinct neighbourhood configurations (A_1..A_C, B_1..B_C) of the sites
+// with neighbours, in lexicographic order, and per configuration the number of
+// sites of each label: everything the equations (17) need, gathered in one
+// pass over the sites, so each attempt and label pair costs a pass over the
+// configurations (a few hundred) instead of one over the sites.
+struct ConfigurationCounts {
+  std::vector<std::vector<std::int32_t>> configs;
+  std::vector<std::size_t> counts;  // configs.size() by C
+};
+
+ConfigurationCounts configuration_counts(const SiteGraph& graph, const Labeling& labels, int C,
+                                         const std::vector<std::int32_t>& agree) {
+  const std::size_t K = static_cast<std::size_t>(C);
+  std::unordered_map<std::vector<std::int32_t>, std::uint32_t, ConfigHash> ids;
+  std::vector<std::vector<std::int32_t>> configs;
+  std::vector<std::size_t> counts;
+  std::vector<std::int32_t> key(2 * K), last_key;
+  std::uint32_t last = 0;
+  bool have_last = false;  // neighbouring sites mostly share a configuration: skip the hash
+  for (SiteIndex s = 0; s < graph.size(); ++s) {
+    if (graph.degree(s) == 0) continue;
+    const std::int32_t* a = &agree[static_cast<std::size_t>(s) * 2 * K];
+    key.assign(a, a + 2 * K);
+    if (!have_last || key != last_key) {
+      const auto [it, inserted] = ids.try_emplace(key, static_cast<std::uint32_t>(configs.size()));
+      if (inserted) configs.push_back(key), counts.resize(counts.size() + K, 0);
+      last = it->second, last_key = key, have_last = true;
+    }
+    ++counts[last * K + labels[s]];
+  }
+  std::vector<std::uint32_t> order(configs.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) { return configs[x] < configs[y]; });
+  ConfigurationCounts out;
+  out.configs.reserve(configs.size());
+  out.counts.reserve(counts.size());
+  for (const std::uint32_t k : order) {
+    out.configs.push_back(std::move(configs[k]));
+    out.counts.insert(out.counts.end(), counts.begin() + k * K, counts.begin() + (k + 1) * K);
+  }
+  return out;
+}
+
 struct AttemptOptions {
   DerinElliottGrouping grouping;
   std::size_t min_count;
@@ -87,10 +153,9 @@ struct Attempt {
 };
 
 // Builds and solves the system (18) for one grouping and threshold.
-Attempt solve_attempt(const SiteGraph& graph, const Labeling& labels, int C, const std::vector<std::int32_t>& agree,
-                      const AttemptOptions& attempt, double alpha1) {
-  const bool has3 = !graph.triples().empty(), has2 = !graph.pairs().empty();
-  const std::size_t n = graph.size();
+Attempt solve_attempt(const ConfigurationCounts& cc, int C, bool has3, bool has2, const AttemptOptions& attempt,
+                      double alpha1) {
+  const std::size_t K = static_cast<std::size_t>(C);
   // Unknowns: α_2..α_C, then β (if 3-cliques), then β₂ (if 2-cliques).
   const int n_alpha = C - 1;
   const int col_beta = has3 ? n_alpha : -1;
@@ -99,37 +164,34 @@ Attempt solve_attempt(const SiteGraph& graph, const Labeling& labels, int C, con
   std::vector<std::vector<double>> rows;
   std::vector<double> rhs;
   std::size_t group_count = 0;
-  const DerinElliottGrouping grouping = attempt.grouping;
-  const std::size_t min_count = attempt.min_count;
+  struct Group {
+    std::array<std::size_t, 2> count{0, 0};
+    std::int32_t d3 = 0, d2 = 0;  // A_l − A_m, B_l − B_m
+  };
+  std::vector<Group> groups;
+  std::map<std::pair<std::int32_t, std::int32_t>, Group> by_difference;
   // For a label pair (l, m) the ratio P(l | x_Ns) / P(m | x_Ns) depends on the
   // neighbourhood only through (A_l − A_m, B_l − B_m): grouping by that
   // difference pools every neighbourhood that gives the same equation (17).
   for (int l = 0; l < C; ++l) {
     for (int m = l + 1; m < C; ++m) {
-      struct Group {
-        std::array<std::size_t, 2> count{0, 0};
-        std::int32_t d3 = 0, d2 = 0;  // A_l − A_m, B_l − B_m
-      };
-      std::map<std::vector<std::int32_t>, Group> groups;
-      std::vector<std::int32_t> key, last_key;
-      Group* last = nullptr;  // neighbouring sites mostly share a key: skip the map lookup
-      for (SiteIndex s = 0; s < n; ++s) {
-        if (graph.degree(s) == 0 || (labels[s] != l && labels[s] != m)) continue;
-        const std::int32_t* a = &agree[static_cast<std::size_t>(s) * 2 * C];
-        const std::int32_t d3 = a[l] - a[m], d2 = a[C + l] - a[C + m];
-        if (grouping == DerinElliottGrouping::configuration)
-          key.assign(a, a + 2 * C);
-        else
-          key = {d3, d2};
-        if (!last || key != last_key) last = &groups[key], last_key = key;
-        Group& group = *last;
-        group.d3 = d3, group.d2 = d2;
-        ++group.count[labels[s] == l ? 0 : 1];
+      groups.clear();
+      by_difference.clear();
+      for (std::size_t k = 0; k < cc.configs.size(); ++k) {
+        const std::size_t nl = cc.counts[k * K + l], nm = cc.counts[k * K + m];
+        if (nl + nm == 0) continue;
+        const std::vector<std::int32_t>& a = cc.configs[k];
+        const std::int32_t d3 = a[l] - a[m], d2 = a[K + l] - a[K + m];
+        Group& g = attempt.grouping == DerinElliottGrouping::configuration ? groups.emplace_back()
+                                                                           : by_difference[{d3, d2}];
+        g.d3 = d3, g.d2 = d2;
+        g.count[0] += nl, g.count[1] += nm;
       }
+      for (const auto& [unused, g] : by_difference) groups.push_back(g);
       group_count += groups.size();
-      for (const auto& [unused, group] : groups) {
+      for (const Group& group : groups) {
         const auto& count = group.count;
-        if (count[0] < min_count || count[1] < min_count) continue;
+        if (count[0] < attempt.min_count || count[1] < attempt.min_count) continue;
         // θᵀ [N(m) − N(l)] = ln(n_l / n_m), N(l) = [δ(l), −2 A_l, −2 B_l].
         std::vector<double> row(static_cast<std::size_t>(unknowns), 0.0);
         double b = std::log(static_cast<double>(count[0]) / static_cast<double>(count[1]));
@@ -169,7 +231,7 @@ PriorEstimate estimate_prior(const SiteGraph& graph, const Labeling& labels, int
                 " sites");
   label_counts(labels, C);
   const bool has3 = !graph.triples().empty(), has2 = !graph.pairs().empty();
-  const std::vector<std::int32_t> agree = agreement_counts(graph, labels, C);
+  const ConfigurationCounts counts = configuration_counts(graph, labels, C, agreement_counts(graph, labels, C));
   const int unknowns = C - 1 + (has3 ? 1 : 0) + (has2 ? 1 : 0);
 
   PriorEstimate est;
@@ -187,7 +249,7 @@ PriorEstimate estimate_prior(const SiteGraph& graph, const Labeling& labels, int
   for (std::size_t i = 0; i < ladder.size(); ++i) {
     if (i > 0 && ladder[i].grouping == ladder[i - 1].grouping && ladder[i].min_count == ladder[i - 1].min_count)
       continue;
-    const Attempt at = solve_attempt(graph, labels, C, agree, ladder[i], options.alpha1);
+    const Attempt at = solve_attempt(counts, C, has3, has2, ladder[i], options.alpha1);
     est.groups = at.groups;
     est.equations = at.equations;
     est.grouping = ladder[i].grouping;
@@ -210,18 +272,6 @@ PriorEstimate estimate_prior(const SiteGraph& graph, const Labeling& labels, int
                          " for every label and beta = " + std::to_string(options.fallback_beta));
   return est;
 }
-
-namespace {
-
-struct ConfigHash {
-  std::size_t operator()(const std::vector<std::int32_t>& v) const {
-    std::uint64_t h = 1469598103934665603ULL;
-    for (std::int32_t x : v) h = (h ^ static_cast<std::uint32_t>(x)) * 1099511628211ULL;
-    return static_cast<std::size_t>(h);
-  }
-};
-
-}  // namespace
 
 PriorEstimate estimate_prior_mpl(const SiteGraph& graph, const Labeling& labels, int C,
                                  const PseudoLikelihoodOptions& options) {

@@ -80,6 +80,68 @@ bool lloyd_step_1d(const double* y, Eigen::Index n, int C, const double* centre,
   return changed;
 }
 
+using ValueRow = std::pair<double, std::uint32_t>;
+
+struct FromPairs {
+  const ValueRow* pairs;
+  ValueRow operator()(std::size_t i) const { return pairs[i]; }
+};
+
+// Sorts m (value, row) pairs by value, ties by row, into out[0..m): a
+// counting sort into about m/2 equal-width buckets (at most 2^16, so the
+// counters stay in L2), then each bucket by insertion sort when it holds a
+// few values, by the same procedure when it holds many (a heavy tail crowds
+// the low buckets), and by std::sort when a pass fails to split it, which
+// bounds the cost by that of one std::sort. The input is read through
+// at(i), in increasing row order for equal values (the scatter is stable).
+template <class At>
+void bucket_sort(At at, std::size_t m, ValueRow* out, int depth) {
+  if (m == 0) return;
+  double lo = at(0).first, hi = lo;
+  for (std::size_t i = 1; i < m; ++i) lo = std::min(lo, at(i).first), hi = std::max(hi, at(i).first);
+  if (!(hi > lo) || !std::isfinite(hi - lo) || depth > 8) {
+    for (std::size_t i = 0; i < m; ++i) out[i] = at(i);
+    if (hi > lo) std::sort(out, out + m);  // all equal: already in row order
+    return;
+  }
+  const std::size_t buckets = std::clamp<std::size_t>(m / 2, 2, std::size_t{1} << 16);
+  const double scale = static_cast<double>(buckets) / (hi - lo);
+  const auto bucket_of = [&](double value) -> std::size_t {
+    const double b = (value - lo) * scale;  // in [0, buckets]
+    return b < static_cast<double>(buckets) ? static_cast<std::size_t>(b) : buckets - 1;
+  };
+  std::vector<std::uint32_t> start(buckets + 1, 0);
+  for (std::size_t i = 0; i < m; ++i) ++start[bucket_of(at(i).first) + 1];
+  for (std::size_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
+  {
+    std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < m; ++i) {
+      const ValueRow p = at(i);
+      out[next[bucket_of(p.first)]++] = p;
+    }
+  }
+  for (std::size_t b = 0; b < buckets; ++b) {
+    ValueRow* first = out + start[b];
+    const std::size_t size = start[b + 1] - start[b];
+    if (size <= 48) {
+      for (std::size_t i = 1; i < size; ++i)
+        for (std::size_t j = i; j > 0 && first[j] < first[j - 1]; --j) std::swap(first[j], first[j - 1]);
+    } else {
+      const std::vector<ValueRow> copy(first, first + size);
+      bucket_sort(FromPairs{copy.data()}, size, first, depth + 1);
+    }
+  }
+}
+
+// The values y[0..n) with their rows in increasing order of value, ties by
+// row: the order one std::sort of (value, row) pairs gives, in near-linear
+// time (bucket_sort).
+std::vector<ValueRow> sort_values(const double* y, std::size_t n) {
+  std::vector<ValueRow> out(n);
+  bucket_sort([&](std::size_t i) { return ValueRow{y[i], static_cast<std::uint32_t>(i)}; }, n, out.data(), 0);
+  return out;
+}
+
 // Lloyd's iterations on scalar observations, on the sorted values: with the
 // centres in increasing order the clusters are intervals of the sorted
 // values, split where a value becomes closer to the next centre, so an
@@ -87,17 +149,9 @@ bool lloyd_step_1d(const double* y, Eigen::Index n, int C, const double* centre,
 // pass over all n values. centre: C values, updated in place; returns the
 // iterations made and fills assign (n cluster indices into centre).
 int lloyd_1d(const double* y, std::size_t n, int C, double* centre, int max_iterations, std::vector<int>& assign) {
-  std::vector<std::pair<double, std::uint32_t>> sorted(n);  // (value, row): contiguous keys sort fastest
-  for (std::size_t i = 0; i < n; ++i) sorted[i] = {y[i], static_cast<std::uint32_t>(i)};
-  std::sort(sorted.begin(), sorted.end());
-  std::vector<std::uint32_t> order(n);
-  std::vector<double> v(n), prefix(n + 1, 0.0);
-  for (std::size_t k = 0; k < n; ++k) {
-    v[k] = sorted[k].first;
-    order[k] = sorted[k].second;
-    prefix[k + 1] = prefix[k] + v[k];
-  }
-  sorted = {};
+  const std::vector<ValueRow> v = sort_values(y, n);  // (value, row)
+  std::vector<double> prefix(n + 1, 0.0);
+  for (std::size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + v[k].first;
 
   const std::size_t K = static_cast<std::size_t>(C);
   std::vector<int> by_centre(K), last_order(K, -1);  // cluster indices by increasing centre
@@ -115,7 +169,8 @@ int lloyd_1d(const double* y, std::size_t n, int C, double* centre, int max_iter
     for (std::size_t j = 1; j < K; ++j) {
       const int a = by_centre[j - 1], b = by_centre[j];
       const auto first = v.begin() + static_cast<std::ptrdiff_t>(begin[j - 1]);
-      begin[j] = static_cast<std::size_t>(std::partition_point(first, v.end(), [&](double value) {
+      begin[j] = static_cast<std::size_t>(std::partition_point(first, v.end(), [&](const ValueRow& p) {
+                                            const double value = p.first;
                                             const double ra = value - centre[a], rb = value - centre[b];
                                             return ra * ra < rb * rb || (ra * ra == rb * rb && a < b);
                                           }) - v.begin());
@@ -133,10 +188,10 @@ int lloyd_1d(const double* y, std::size_t n, int C, double* centre, int max_iter
       }
       // Empty cluster: restart it at the value farthest from its centre (an
       // end of some cluster's interval).
-      double far = v[0], far_d = -1.0;
+      double far = v[0].first, far_d = -1.0;
       for (std::size_t i = 0; i < K; ++i) {
         if (begin[i + 1] == begin[i]) continue;
-        for (const double end_value : {v[begin[i]], v[begin[i + 1] - 1]}) {
+        for (const double end_value : {v[begin[i]].first, v[begin[i + 1] - 1].first}) {
           const double r = end_value - centre[by_centre[i]];
           if (r * r > far_d) far_d = r * r, far = end_value;
         }
@@ -148,7 +203,7 @@ int lloyd_1d(const double* y, std::size_t n, int C, double* centre, int max_iter
   }
   assign.assign(n, 0);
   for (std::size_t j = 0; j < K; ++j)
-    for (std::size_t k = begin[j]; k < begin[j + 1]; ++k) assign[order[k]] = by_centre[j];
+    for (std::size_t k = begin[j]; k < begin[j + 1]; ++k) assign[v[k].second] = by_centre[j];
   return iterations;
 }
 
@@ -214,11 +269,17 @@ KMeansResult kmeans(const Eigen::MatrixXd& y, int C, const KMeansOptions& option
   result.labels.assign(static_cast<std::size_t>(n), 0);
   std::vector<int> assign(static_cast<std::size_t>(n), -1);
   if (y1) {
-    // Passes over all values while they are cheaper than sorting (measured:
-    // a sort costs about 9 log2(n) passes of one cluster); a run still going
-    // then switches to the sorted iterations, so it costs at most about twice
-    // the cheaper of the two (ski rental).
-    const int switch_at = static_cast<int>(9.0 * std::log2(static_cast<double>(n) + 2.0) / C) + 1;
+    // Sorted iterations from the start while the bucket sort's 24 n bytes of
+    // work arrays stay in cache (n <= 2^17): measured on one core, values in
+    // mesh order, it then costs about two passes over all values (a pass
+    // mispredicts the nearest centre), and fields need ten or more
+    // iterations. Above, page faults and cache misses make the sort cost
+    // about 9 log2(n) / C passes: passes run first, and a run still going
+    // then switches, so it costs at most about twice the cheaper of the two
+    // (ski rental).
+    const int switch_at = n <= (Eigen::Index{1} << 17)
+                              ? 0
+                              : static_cast<int>(9.0 * std::log2(static_cast<double>(n) + 2.0) / C) + 1;
     std::vector<double> centre(static_cast<std::size_t>(C));
     for (int c = 0; c < C; ++c) centre[c] = centres(c, 0);
     bool changed = true;

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include <mrf/error.hpp>
+#include <mrf/random.hpp>
 
 #include "test_support.hpp"
 
@@ -51,4 +55,66 @@ TEST(KMeans, RejectsImpossibleC) {
   EXPECT_NO_THROW(kmeans(y, 2));
   y(0, 0) = std::nan("");
   EXPECT_THROW(kmeans(y, 2), Error);
+}
+
+namespace {
+
+// Scalar fields the 1-D fast path must handle: smooth, heavy-tailed (the
+// bucket sort's crowded buckets), and with many ties.
+Eigen::MatrixXd scalar_field(int kind, Eigen::Index n) {
+  Eigen::MatrixXd y(n, 1);
+  SplitMix64 r(11 + kind);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double u = r.uniform();
+    y(i, 0) = kind == 0   ? std::sin(0.001 * static_cast<double>(i)) + 0.3 * u
+              : kind == 1 ? std::pow(u + 1e-12, -2.0)
+                          : std::floor(10.0 * u);
+  }
+  return y;
+}
+
+}  // namespace
+
+// The scalar path (sorted iterations, bucket sort) against the generic path,
+// which it must reproduce: a zero second column changes no distance.
+TEST(KMeans, ScalarPathMatchesGenericLloyd) {
+  for (const Eigen::Index n : {Eigen::Index{3000}, Eigen::Index{150000}}) {  // both sides of 2^17
+    for (int kind = 0; kind < 3; ++kind) {
+      const Eigen::MatrixXd y = scalar_field(kind, n);
+      Eigen::MatrixXd y2 = Eigen::MatrixXd::Zero(n, 2);
+      y2.col(0) = y.col(0);
+      for (int C : {2, 3, 5}) {
+        const KMeansResult a = kmeans(y, C, {100, 3}), b = kmeans(y2, C, {100, 3});
+        Eigen::Index differ = 0;
+        for (Eigen::Index i = 0; i < n; ++i) differ += a.labels[i] != b.labels[i];
+        EXPECT_EQ(differ, 0) << "n " << n << " kind " << kind << " C " << C;
+        for (int c = 0; c < C; ++c)
+          EXPECT_NEAR(a.centres(c, 0), b.centres(c, 0), 1e-9 * (1.0 + std::abs(b.centres(c, 0))));
+      }
+    }
+  }
+}
+
+// A converged result is a fixed point of Lloyd's map: every centre is the
+// mean of its values, every value is nearest to its own centre.
+TEST(KMeans, ScalarResultIsLloydFixedPoint) {
+  for (int kind = 0; kind < 3; ++kind) {
+    const Eigen::MatrixXd y = scalar_field(kind, 20000);
+    const int C = 4;
+    const KMeansResult r = kmeans(y, C, {1000, 5});
+    ASSERT_LT(r.iterations, 1000);
+    std::vector<double> sum(C, 0.0);
+    std::vector<int> count(C, 0);
+    for (Eigen::Index i = 0; i < y.rows(); ++i) {
+      const double v = y(i, 0);
+      sum[r.labels[i]] += v, ++count[r.labels[i]];
+      for (int c = 0; c < C; ++c)
+        ASSERT_LE(std::abs(v - r.centres(r.labels[i], 0)), std::abs(v - r.centres(c, 0)) * (1 + 1e-12) + 1e-12)
+            << "kind " << kind << " row " << i;
+    }
+    for (int c = 0; c < C; ++c) {
+      ASSERT_GT(count[c], 0);
+      EXPECT_NEAR(r.centres(c, 0), sum[c] / count[c], 1e-9 * (1.0 + std::abs(r.centres(c, 0))));
+    }
+  }
 }
