@@ -107,8 +107,8 @@ struct ConfigurationCounts {
   std::vector<std::size_t> counts;  // configs.size() by C
 };
 
-ConfigurationCounts configuration_counts(const SiteGraph& graph, const Labeling& labels, int C,
-                                         const std::vector<std::int32_t>& agree) {
+ConfigurationCounts configuration_counts(const SiteGraph& graph, const Labeling& labels, int C) {
+  const NeighbourGraph& g = graph.neighbours();
   const std::size_t K = static_cast<std::size_t>(C);
   std::unordered_map<std::vector<std::int32_t>, std::uint32_t, ConfigHash> ids;
   std::vector<std::vector<std::int32_t>> configs;
@@ -118,8 +118,12 @@ ConfigurationCounts configuration_counts(const SiteGraph& graph, const Labeling&
   bool have_last = false;  // neighbouring sites mostly share a configuration: skip the hash
   for (SiteIndex s = 0; s < graph.size(); ++s) {
     if (graph.degree(s) == 0) continue;
-    const std::int32_t* a = &agree[static_cast<std::size_t>(s) * 2 * K];
-    key.assign(a, a + 2 * K);
+    std::fill(key.begin(), key.end(), 0);  // A_t, then B_t (no n by 2C table: its pages cost more than this)
+    for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) {
+      const Label t = labels[boost::target(e, g)];
+      key[t] += g[e].triples;
+      key[K + t] += g[e].pairs;
+    }
     if (!have_last || key != last_key) {
       const auto [it, inserted] = ids.try_emplace(key, static_cast<std::uint32_t>(configs.size()));
       if (inserted) configs.push_back(key), counts.resize(counts.size() + K, 0);
@@ -231,7 +235,7 @@ PriorEstimate estimate_prior(const SiteGraph& graph, const Labeling& labels, int
                 " sites");
   label_counts(labels, C);
   const bool has3 = !graph.triples().empty(), has2 = !graph.pairs().empty();
-  const ConfigurationCounts counts = configuration_counts(graph, labels, C, agreement_counts(graph, labels, C));
+  const ConfigurationCounts counts = configuration_counts(graph, labels, C);
   const int unknowns = C - 1 + (has3 ? 1 : 0) + (has2 ? 1 : 0);
 
   PriorEstimate est;

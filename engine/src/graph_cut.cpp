@@ -1,6 +1,7 @@
 #include <mrf/graph_cut.hpp>
 
 #include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -9,6 +10,8 @@
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 
 #include <mrf/error.hpp>
+
+#include "huge_pages.hpp"
 
 namespace mrf {
 namespace {
@@ -35,23 +38,32 @@ class FlowNetwork {
     // Rows in vertex order: site s → [source, sink, its neighbours in
     // NeighbourGraph order]; the source → every site; the sink → every site.
     const Vertex source = static_cast<Vertex>(n_), sink = source + 1;
-    std::vector<std::pair<Vertex, Vertex>> edges;
-    edges.reserve(4 * n_ + neighbour_edges);
+    const std::size_t m = 4 * n_ + neighbour_edges;
+    // The rows are written straight into the graph's compressed arrays (public
+    // members of Boost's CSR graph, which the sweeps read too): an edge list
+    // for Boost's constructor would be one more buffer of 8 bytes per edge to
+    // fault in and copy. Buffers of megabytes get transparent huge pages: a
+    // page fault per 4 KiB otherwise costs as much as the cuts (virtual
+    // machines).
+    graph_ = Graph(boost::edges_are_sorted, static_cast<std::pair<Vertex, Vertex>*>(nullptr),
+                   static_cast<std::pair<Vertex, Vertex>*>(nullptr), n_ + 2);
+    std::vector<std::uint32_t>& rowstart = graph_.m_forward.m_rowstart;
+    std::vector<Vertex>& column = graph_.m_forward.m_column;
+    detail::reserve_huge(column, m);
     row_.resize(n_ + 1);
     for (SiteIndex s = 0; s < n_; ++s) {
-      row_[s] = static_cast<std::uint32_t>(edges.size());
-      edges.emplace_back(s, source);
-      edges.emplace_back(s, sink);
-      for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) edges.emplace_back(s, boost::target(e, g));
+      row_[s] = rowstart[s] = static_cast<std::uint32_t>(column.size());
+      column.push_back(source);
+      column.push_back(sink);
+      for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) column.push_back(boost::target(e, g));
     }
-    row_[n_] = static_cast<std::uint32_t>(edges.size());
-    for (SiteIndex s = 0; s < n_; ++s) edges.emplace_back(source, s);
-    for (SiteIndex s = 0; s < n_; ++s) edges.emplace_back(sink, s);
-    graph_ = Graph(boost::edges_are_sorted, edges.begin(), edges.end(), n_ + 2);
-    edges = {};
+    row_[n_] = rowstart[n_] = static_cast<std::uint32_t>(column.size());
+    for (SiteIndex s = 0; s < n_; ++s) column.push_back(s);
+    rowstart[n_ + 1] = static_cast<std::uint32_t>(column.size());
+    for (SiteIndex s = 0; s < n_; ++s) column.push_back(s);
+    rowstart[n_ + 2] = static_cast<std::uint32_t>(column.size());
 
-    // Edge k of the list is edge index k of the graph.
-    const std::size_t m = boost::num_edges(graph_);
+    // Edge k of the rows above is edge index k of the graph.
     reverse_.resize(m);
     for (SiteIndex s = 0; s < n_; ++s) {
       const std::uint32_t to_source = row_[s], to_sink = row_[s] + 1;
@@ -134,8 +146,9 @@ class FlowNetwork {
   std::size_t n_;
   Graph graph_;
   std::vector<std::uint32_t> row_;  // n + 1: first edge of each site's row; row_[n] = the source's
-  std::vector<Edge> reverse_, predecessor_;
-  std::vector<double> capacity_, residual_;
+  detail::HugeVector<Edge> reverse_;
+  std::vector<Edge> predecessor_;
+  detail::HugeVector<double> capacity_, residual_;
   std::vector<boost::default_color_type> colour_;
   std::vector<long> distance_;
   std::vector<double> cost0_, cost1_;
@@ -197,10 +210,17 @@ OptimizeResult alpha_expansion(const Energy& energy, Labeling x, const Expansion
   OptimizeResult result;
   double current = energy.total(x);
   FlowNetwork cut(energy.graph());
+  // An α-expansion of x from which no α-move improves stays so until x
+  // changes, and so does its own result (every α-move from it is an α-move
+  // from the x it came from): such a cut is skipped, which saves the last
+  // cycle's C cuts that only confirm the local optimum.
+  std::vector<std::size_t> tried_at(static_cast<std::size_t>(C), SIZE_MAX);  // x's version at alpha's last cut
+  std::size_t version = 0;
   for (int cycle = 1; cycle <= o.max_cycles; ++cycle) {
     bool improved = false;
     std::size_t changes = 0;
     for (int alpha = 0; alpha < C; ++alpha) {
+      if (tried_at[alpha] == version) continue;
       // b_s = 1: s takes alpha; b_s = 0: s keeps x_s.
       cut.clear();
       for (SiteIndex s = 0; s < n; ++s) cut.add_unary(s, energy.unary(s, x[s]), energy.unary(s, static_cast<Label>(alpha)));
@@ -219,7 +239,9 @@ OptimizeResult alpha_expansion(const Energy& energy, Labeling x, const Expansion
         x.swap(y);
         current = e;
         improved = true;
+        ++version;
       }
+      tried_at[alpha] = version;
     }
     result.trace.push_back(current);
     result.sweeps = cycle;

@@ -1,6 +1,7 @@
 // Conformance suite: every optimizer on tiny random models against the
 // brute-force optimum.
 
+#include <mrf/icm.hpp>
 #include <mrf/optimize.hpp>
 
 #include <gtest/gtest.h>
@@ -142,4 +143,34 @@ TEST(GraphCut, ExactBeatsAnnealingOnAPlantedGrid) {
   const OptimizeResult expanded = alpha_expansion(e, Labeling(g.size(), 0));
   EXPECT_LE(exact.energy, expanded.energy + 1e-9);
   EXPECT_GT(test::agreement(exact.labels, truth), 0.97);
+}
+
+// Cuts on a graph whose flow network spans megabytes (its buffers then come
+// from their own huge-page mappings): with two labels expansion reaches the
+// exact minimum, and with three its result admits no improving single-site
+// change, since every such change is an expansion move.
+TEST(GraphCut, LargeNetworksKeepTheirGuarantees) {
+  const SiteGraph g = test::torus_grid(220, 220);
+  for (const int C : {2, 3}) {
+    Labeling truth(g.size());
+    for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 220) * C / 220);
+    std::vector<double> means;
+    for (int l = 0; l < C; ++l) means.push_back(l);
+    const Eigen::MatrixXd y = test::planted_observations(truth, means, 1.0, 8 + C);
+    Model m;
+    m.alpha.assign(C, 1.0);
+    m.beta = 0.3;
+    for (int l = 0; l < C; ++l)
+      m.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Ones(1, 1)});
+    const Energy e(g, m, y);
+    const OptimizeResult expanded = alpha_expansion(e, Labeling(g.size(), 0));
+    EXPECT_NEAR(expanded.energy, e.total(expanded.labels), 1e-9 * std::abs(expanded.energy));
+    if (C == 2) {
+      const OptimizeResult exact = minimize_exact(e);
+      EXPECT_NEAR(exact.energy, expanded.energy, 1e-9 * std::abs(exact.energy));
+    }
+    const OptimizeResult polished = icm(e, expanded.labels);
+    EXPECT_EQ(polished.labels, expanded.labels) << "C " << C;
+    EXPECT_GT(test::agreement(expanded.labels, truth), 0.9) << "C " << C;
+  }
 }
