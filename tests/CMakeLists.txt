@@ -28,16 +28,18 @@ foreach(mode find_package subdirectory)
            COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${PROJECT_BINARY_DIR}
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package_${mode} -DMESH=${MESHMRF_DATA_DIR}/elephant.off
                    -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
-  set_tests_properties(package.${mode} PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE)
+  # Not RUN_SERIAL: ctest would hold them until the sanitized build below
+  # ends, and start nothing beside them.
+  set_tests_properties(package.${mode} PROPERTIES TIMEOUT 1800)
 endforeach()
 
 # The unit tests once more, built with g++ -fsanitize=address,undefined in a
 # sub-build (tests/sanitize/run_sanitized.cmake). Excluded there: the tests
 # that check speed or statistics over many large runs (10 to 50 times slower
 # under the sanitizers, and exercising no code the others do not).
-# Opt-in until its cost in CI is measured on an idle machine (a second full
-# build of the project at -O1 with the sanitizers, on 2 cores).
-option(MESHMRF_SANITIZER_TEST "Also build and run the unit tests under ASan + UBSan (ctest sanitizers.unit_tests)" OFF)
+# On by default: it is the suite's check for memory errors and undefined
+# behaviour in every test run (its cost in CI: see docs/cli.md).
+option(MESHMRF_SANITIZER_TEST "Also build and run the unit tests under ASan + UBSan (ctest sanitizers.unit_tests)" ON)
 if(MESHMRF_SANITIZER_TEST AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND TARGET meshmrf)
   set(MESHMRF_SANITIZER_EXCLUDE
       "TextIo.MillionRowsAreFast:Fields/DerinElliottRecovery.*:AttributeCli.RoughnessLocalisesNoisedHalf")
