@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   for (int threads = 1; threads <= 2; ++threads) {
     for (int rep = 0; rep < repeats; ++rep) {
       const double t0 = now();
-      const mrf::SiteGraph graph = mrf::mesh::vertex_site_graph(mesh, static_cast<unsigned>(threads));
+      const mrf::SiteGraph graph = mrf::mesh::vertex_site_graph(mesh);
       const double t1 = now();
       mrf::LabelOptions o;
       o.labels = C;

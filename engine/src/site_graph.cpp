@@ -1,8 +1,6 @@
 #include <mrf/site_graph.hpp>
 
 #include <algorithm>
-#include <exception>
-#include <thread>
 #include <utility>
 #include <limits>
 #include <string>
@@ -62,7 +60,7 @@ void sort_small(std::uint64_t* a, std::size_t n) {
 
 }  // namespace
 
-SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Triple> triples, unsigned threads)
+SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Triple> triples)
     : sites_(sites), pairs_(std::move(pairs)), triples_(std::move(triples)) {
   if (sites_ >= std::numeric_limits<SiteIndex>::max()) throw Error("too many sites");
   check_cliques(sites_, pairs_, "2-site");
@@ -71,87 +69,44 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
   // Row by row from a temporary incidence index (28 bytes per site of a
   // triangle mesh, half a list of every directed clique edge, and no global
   // sort): gather the other sites of the cliques of s, sort them, merge equal
-  // ones into one edge with its counts. Rows are independent: contiguous
-  // ranges of sites are built on separate threads, the first range in place,
-  // the others in buffers appended in order (the result does not depend on
-  // the thread count).
+  // ones into one edge with its counts. (Rows built on two threads into
+  // buffers joined afterwards measured slower on two cores, 0.209 s against
+  // 0.119 s for a million sites, and used 50 bytes per site more: one thread.)
   std::vector<SiteIndex> rowstart(sites_ + 1, 0), targets;
   std::vector<NeighbourCliques> props;
   {
     Index tri, pr;
     build_incidence(sites_, triples_, tri.offsets, tri.entries);
     build_incidence(sites_, pairs_, pr.offsets, pr.entries);
-    // Rows of [begin, end) appended to t and p; rowstart[s + 1] = row end
-    // within t (offset later).
-    auto build_rows = [&](std::size_t begin, std::size_t end, std::vector<SiteIndex>& t,
-                          std::vector<NeighbourCliques>& p) {
-      std::vector<std::uint64_t> row;  // (site << 1) | is_pair
-      for (std::size_t s = begin; s < end; ++s) {
-        row.clear();
-        for (std::uint32_t i : tri.of(static_cast<SiteIndex>(s)))
-          for (SiteIndex v : triples_[i])
-            if (v != s) row.push_back(std::uint64_t{v} << 1);
-        for (std::uint32_t i : pr.of(static_cast<SiteIndex>(s))) {
-          const Pair& q = pairs_[i];
-          row.push_back((std::uint64_t{q[0] == s ? q[1] : q[0]} << 1) | 1);
-        }
-        sort_small(row.data(), row.size());
-        for (std::size_t a = 0; a < row.size();) {
-          const SiteIndex u = static_cast<SiteIndex>(row[a] >> 1);
-          std::size_t b = a, in_pairs = 0;
-          for (; b < row.size() && (row[b] >> 1) == u; ++b) in_pairs += row[b] & 1;
-          const std::size_t in_triples = b - a - in_pairs;
-          if (in_triples > std::numeric_limits<std::uint16_t>::max() ||
-              in_pairs > std::numeric_limits<std::uint16_t>::max())
-            throw Error("sites " + std::to_string(s) + " and " + std::to_string(u) +
-                        " share more than 65535 cliques");
-          t.push_back(u);
-          p.push_back({static_cast<std::uint16_t>(in_triples), static_cast<std::uint16_t>(in_pairs)});
-          a = b;
-        }
-        if (t.size() >= std::numeric_limits<SiteIndex>::max()) throw Error("too many neighbour relations");
-        rowstart[s + 1] = static_cast<SiteIndex>(t.size());
-      }
-    };
     // An upper bound: reserved pages that are never written cost no memory.
     const std::size_t bound = 2 * tri.entries.size() + pr.entries.size();
     detail::reserve_huge(targets, bound);
     detail::reserve_huge(props, bound);
-    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-    const std::size_t parts = std::max<std::size_t>(
-        1, std::min<std::size_t>(threads == 0 ? hw : threads, sites_ / 65536));  // small graphs: one thread
-    std::vector<std::size_t> first(parts + 1);
-    for (std::size_t c = 0; c <= parts; ++c) first[c] = sites_ * c / parts;
-    std::vector<std::vector<SiteIndex>> more_targets(parts);
-    std::vector<std::vector<NeighbourCliques>> more_props(parts);
-    std::vector<std::exception_ptr> errors(parts);
-    {
-      std::vector<std::jthread> pool;
-      for (std::size_t c = 1; c < parts; ++c)
-        pool.emplace_back([&, c] {
-          try {
-            build_rows(first[c], first[c + 1], more_targets[c], more_props[c]);
-          } catch (...) {
-            errors[c] = std::current_exception();
-          }
-        });
-      try {
-        build_rows(first[0], first[1], targets, props);
-      } catch (...) {
-        errors[0] = std::current_exception();
+    std::vector<std::uint64_t> row;  // (site << 1) | is_pair
+    for (std::size_t s = 0; s < sites_; ++s) {
+      row.clear();
+      for (std::uint32_t i : tri.of(static_cast<SiteIndex>(s)))
+        for (SiteIndex v : triples_[i])
+          if (v != s) row.push_back(std::uint64_t{v} << 1);
+      for (std::uint32_t i : pr.of(static_cast<SiteIndex>(s))) {
+        const Pair& q = pairs_[i];
+        row.push_back((std::uint64_t{q[0] == s ? q[1] : q[0]} << 1) | 1);
       }
-    }
-    for (const std::exception_ptr& e : errors)
-      if (e) std::rethrow_exception(e);
-    for (std::size_t c = 1; c < parts; ++c) {
-      const std::size_t offset = targets.size();
-      if (offset + more_targets[c].size() >= std::numeric_limits<SiteIndex>::max())
-        throw Error("too many neighbour relations");
-      for (std::size_t s = first[c]; s < first[c + 1]; ++s) rowstart[s + 1] += static_cast<SiteIndex>(offset);
-      targets.insert(targets.end(), more_targets[c].begin(), more_targets[c].end());
-      props.insert(props.end(), more_props[c].begin(), more_props[c].end());
-      more_targets[c] = {};
-      more_props[c] = {};
+      sort_small(row.data(), row.size());
+      for (std::size_t a = 0; a < row.size();) {
+        const SiteIndex u = static_cast<SiteIndex>(row[a] >> 1);
+        std::size_t b = a, in_pairs = 0;
+        for (; b < row.size() && (row[b] >> 1) == u; ++b) in_pairs += row[b] & 1;
+        const std::size_t in_triples = b - a - in_pairs;
+        if (in_triples > std::numeric_limits<std::uint16_t>::max() ||
+            in_pairs > std::numeric_limits<std::uint16_t>::max())
+          throw Error("sites " + std::to_string(s) + " and " + std::to_string(u) + " share more than 65535 cliques");
+        targets.push_back(u);
+        props.push_back({static_cast<std::uint16_t>(in_triples), static_cast<std::uint16_t>(in_pairs)});
+        a = b;
+      }
+      if (targets.size() >= std::numeric_limits<SiteIndex>::max()) throw Error("too many neighbour relations");
+      rowstart[s + 1] = static_cast<SiteIndex>(targets.size());
     }
   }
   std::vector<SiteIndex> sources;

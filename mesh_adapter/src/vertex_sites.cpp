@@ -7,7 +7,7 @@
 
 namespace mrf::mesh {
 
-SiteGraph vertex_site_graph(const SurfaceMesh& mesh, unsigned threads) {
+SiteGraph vertex_site_graph(const SurfaceMesh& mesh) {
   // With garbage, Vertex_index(i) would not be the i-th vertex.
   if (mesh.has_garbage())
     throw Error("vertex_site_graph: the mesh has removed elements; call collect_garbage() first");
@@ -28,7 +28,7 @@ SiteGraph vertex_site_graph(const SurfaceMesh& mesh, unsigned threads) {
     for (const auto v : mesh.vertices_around_face(h0)) ring.push_back(SiteIndex(v.idx()));
     for (std::size_t i = 1; i + 1 < ring.size(); ++i) triples.push_back({ring[0], ring[i], ring[i + 1]});
   }
-  return SiteGraph(mesh.number_of_vertices(), {}, std::move(triples), threads);
+  return SiteGraph(mesh.number_of_vertices(), {}, std::move(triples));
 }
 
 }  // namespace mrf::mesh

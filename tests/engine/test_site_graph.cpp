@@ -1,5 +1,7 @@
 #include <mrf/site_graph.hpp>
 
+#include <map>
+
 #include <gtest/gtest.h>
 
 #include <mrf/error.hpp>
@@ -55,34 +57,29 @@ TEST(SiteGraph, TorusGridIsSixRegular) {
   }
 }
 
-// Large graphs are built on several threads, in contiguous ranges of sites:
-// the neighbour graph must not depend on how many.
-TEST(SiteGraph, ThreadCountDoesNotChangeTheNeighbourGraph) {
-  const int w = 480, h = 400;  // 192,000 sites: above the one-thread limit
-  std::vector<Triple> triangles = test::torus_grid_triangles(w, h);
+// A graph large enough for the huge-page buffers, against a naive
+// construction: per site, a map from each neighbour to its clique counts.
+TEST(SiteGraph, LargeGraphMatchesANaiveConstruction) {
+  const int w = 480, h = 400;  // 192,000 sites
+  const std::vector<Triple> triangles = test::torus_grid_triangles(w, h);
   std::vector<Pair> pairs;
   for (SiteIndex s = 0; s + 7 < static_cast<SiteIndex>(w * h); s += 5) pairs.push_back({s, s + 7});
-  const SiteGraph one(static_cast<std::size_t>(w) * h, pairs, triangles, 1);
-  for (unsigned threads : {2u, 3u, 0u}) {
-    const SiteGraph many(static_cast<std::size_t>(w) * h, pairs, triangles, threads);
-    const NeighbourGraph& a = one.neighbours();
-    const NeighbourGraph& b = many.neighbours();
-    ASSERT_EQ(boost::num_edges(a), boost::num_edges(b)) << threads;
-    EXPECT_EQ(a.m_forward.m_rowstart, b.m_forward.m_rowstart) << threads;
-    EXPECT_EQ(a.m_forward.m_column, b.m_forward.m_column) << threads;
-    std::size_t differing = 0;
-    for (std::size_t e = 0; e < boost::num_edges(a); ++e) {
-      const NeighbourCliques& x = a.m_forward.m_edge_properties[e];
-      const NeighbourCliques& y = b.m_forward.m_edge_properties[e];
-      differing += x.triples != y.triples || x.pairs != y.pairs;
-    }
-    EXPECT_EQ(differing, 0u) << threads;
+  const SiteGraph g(static_cast<std::size_t>(w) * h, pairs, triangles);
+  std::vector<std::map<SiteIndex, std::pair<int, int>>> expect(g.size());  // (triples, pairs)
+  for (const Triple& t : triangles)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        if (a != b) ++expect[t[a]][t[b]].first;
+  for (const Pair& p : pairs) ++expect[p[0]][p[1]].second, ++expect[p[1]][p[0]].second;
+  const NeighbourGraph& n = g.neighbours();
+  std::size_t wrong = 0;
+  for (SiteIndex s = 0; s < g.size(); ++s) {
+    std::map<SiteIndex, std::pair<int, int>> got;
+    for (auto e : boost::make_iterator_range(boost::out_edges(s, n)))
+      got[boost::target(e, n)] = {n[e].triples, n[e].pairs};
+    wrong += got != expect[s];
   }
-  // And the graph is the expected one: every site has its 6 grid neighbours,
-  // plus the extra pairs.
-  std::size_t degree_sum = 0;
-  for (SiteIndex s = 0; s < one.size(); ++s) degree_sum += one.degree(s);
-  EXPECT_EQ(degree_sum, 6u * w * h + 2 * pairs.size());
+  EXPECT_EQ(wrong, 0u);
 }
 
 TEST(SiteGraph, RejectsBadCliquesNamingThem) {

@@ -54,10 +54,8 @@ class SiteGraph {
   /// \param sites    number of sites n (sites without cliques are allowed)
   /// \param pairs    2-site cliques, #P entries with indices in [0, n)
   /// \param triples  3-site cliques, #T entries with indices in [0, n)
-  /// \param threads  threads building the neighbour graph of graphs of at
-  ///                 least 131072 sites; 0 = all cores (same graph for any count)
   /// \throws mrf::Error naming the clique on an index >= n or a repeated site
-  SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Triple> triples, unsigned threads = 0);
+  SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Triple> triples);
 
   /// Number of sites n.
   std::size_t size() const { return sites_; }

@@ -66,10 +66,8 @@ std::vector<std::array<std::uint32_t, 2>> edge_vertex_pairs(const SurfaceMesh& m
 ///
 /// Cliques are listed in face order (edge kind) or mesh edge index order (face kind).
 /// \param mesh     mesh without removed elements (as read_mesh returns it)
-/// \param threads  threads for the neighbour graph of large meshes; 0 = all cores
-///                 (the same graph for any count)
 /// \returns site_count(mesh, kind)-site graph
 /// \throws mrf::Error if the mesh has garbage or more than 2^32 - 1 elements
-SiteGraph site_graph(const SurfaceMesh& mesh, SiteKind kind, unsigned threads = 0);
+SiteGraph site_graph(const SurfaceMesh& mesh, SiteKind kind);
 
 }  // namespace mrf::mesh

@@ -16,9 +16,8 @@ namespace mrf::mesh {
 /// neighbours too. An interior edge lies in two cliques, a border edge in one.
 ///
 /// \param mesh     mesh without removed elements (as read_mesh returns it)
-/// \param threads  threads for the neighbour graph of large meshes; 0 = all cores
 /// \returns #V-site graph with #T = sum over faces of (k - 2) triples, in face order
 /// \throws mrf::Error if the mesh has garbage (removed, uncollected elements)
-SiteGraph vertex_site_graph(const SurfaceMesh& mesh, unsigned threads = 0);
+SiteGraph vertex_site_graph(const SurfaceMesh& mesh);
 
 }  // namespace mrf::mesh
