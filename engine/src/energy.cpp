@@ -8,7 +8,7 @@
 
 #include <mrf/error.hpp>
 
-#include "huge_pages.hpp"
+#include <mrf/detail/huge_pages.hpp>
 
 namespace mrf {
 
@@ -69,7 +69,6 @@ Energy::Energy(const SiteGraph& graph, const Model& model, const Eigen::MatrixXd
   if (!std::isfinite(beta_) || !std::isfinite(beta2_)) throw Error("beta is not finite");
   for (int l = 0; l < labels_; ++l)
     if (!std::isfinite(model.alpha[l])) throw Error("alpha of label " + std::to_string(l) + " is not finite");
-  detail::reserve_huge(unary_, n * labels_);
   unary_.assign(n * labels_, 0.0);
   for (std::size_t s = 0; s < n; ++s)
     for (int l = 0; l < labels_; ++l) unary_[s * labels_ + l] = model.alpha[l];

@@ -14,7 +14,7 @@
 
 #include <mrf/error.hpp>
 
-#include "huge_pages.hpp"
+#include <mrf/detail/huge_pages.hpp>
 
 namespace mrf {
 

@@ -11,7 +11,7 @@
 
 #include <mrf/error.hpp>
 
-#include "huge_pages.hpp"
+#include <mrf/detail/huge_pages.hpp>
 
 namespace mrf {
 namespace {

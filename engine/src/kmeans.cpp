@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include <mrf/detail/huge_pages.hpp>
 #include <mrf/error.hpp>
 #include <mrf/random.hpp>
 
@@ -136,8 +137,8 @@ void bucket_sort(At at, std::size_t m, ValueRow* out, int depth) {
 // The values y[0..n) with their rows in increasing order of value, ties by
 // row: the order one std::sort of (value, row) pairs gives, in near-linear
 // time (bucket_sort).
-std::vector<ValueRow> sort_values(const double* y, std::size_t n) {
-  std::vector<ValueRow> out(n);
+detail::HugeVector<ValueRow> sort_values(const double* y, std::size_t n) {
+  detail::HugeVector<ValueRow> out(n);
   bucket_sort([&](std::size_t i) { return ValueRow{y[i], static_cast<std::uint32_t>(i)}; }, n, out.data(), 0);
   return out;
 }
@@ -149,7 +150,7 @@ std::vector<ValueRow> sort_values(const double* y, std::size_t n) {
 // pass over all n values. centre: C values, updated in place; returns the
 // iterations made and fills assign (n cluster indices into centre).
 int lloyd_1d(const double* y, std::size_t n, int C, double* centre, int max_iterations, std::vector<int>& assign) {
-  const std::vector<ValueRow> v = sort_values(y, n);  // (value, row)
+  const detail::HugeVector<ValueRow> v = sort_values(y, n);  // (value, row)
   std::vector<double> prefix(n + 1, 0.0);
   for (std::size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + v[k].first;
 

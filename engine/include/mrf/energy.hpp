@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include <mrf/detail/huge_pages.hpp>
 #include <mrf/labeling.hpp>
 #include <mrf/model.hpp>
 #include <mrf/site_graph.hpp>
@@ -58,7 +59,7 @@ class Energy {
   const SiteGraph* graph_;
   int labels_;
   double beta_, beta2_;
-  std::vector<double> unary_;
+  detail::HugeVector<double> unary_;  // n by C, row-major
 };
 
 /// E_obs(y | l) for one d-vector y and one Gaussian (no α).

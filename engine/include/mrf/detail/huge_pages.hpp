@@ -1,5 +1,6 @@
 #pragma once
-// Internal: transparent huge pages for large fresh buffers.
+// Implementation detail (namespace mrf::detail, not part of the API):
+// transparent huge pages for large fresh buffers.
 
 #include <cstddef>
 #include <cstdint>
