@@ -28,6 +28,22 @@ void build_incidence(std::size_t n, const std::vector<std::array<SiteIndex, K>>&
     for (SiteIndex s : cliques[i]) incidence[fill[s]++] = i;
 }
 
+// The other site of each 2-site clique of s, in the same layout as the
+// incidence index: the rows then read these consecutively, where clique
+// indices would send them to the clique list in random order (a cache miss
+// per entry, a sixth of building a face graph).
+void build_pair_neighbours(std::size_t n, const std::vector<std::array<SiteIndex, 2>>& pairs,
+                           std::vector<std::uint32_t>& offsets, std::vector<SiteIndex>& other) {
+  detail::reserve_huge(offsets, n + 1);
+  offsets.assign(n + 1, 0);
+  for (const auto& p : pairs) ++offsets[p[0] + 1], ++offsets[p[1] + 1];
+  for (std::size_t s = 0; s < n; ++s) offsets[s + 1] += offsets[s];
+  detail::reserve_huge(other, offsets[n]);
+  other.resize(offsets[n]);
+  std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
+  for (const auto& p : pairs) other[fill[p[0]]++] = p[1], other[fill[p[1]]++] = p[0];
+}
+
 template <std::size_t K>
 void check_cliques(std::size_t n, const std::vector<std::array<SiteIndex, K>>& cliques,
                    const char* kind) {
@@ -75,9 +91,9 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
   std::vector<SiteIndex> rowstart(sites_ + 1, 0), targets;
   std::vector<NeighbourCliques> props;
   {
-    Index tri, pr;
+    Index tri, pr;  // pr: the other site of each pair (build_pair_neighbours)
     build_incidence(sites_, triples_, tri.offsets, tri.entries);
-    build_incidence(sites_, pairs_, pr.offsets, pr.entries);
+    build_pair_neighbours(sites_, pairs_, pr.offsets, pr.entries);
     // An upper bound: reserved pages that are never written cost no memory.
     const std::size_t bound = 2 * tri.entries.size() + pr.entries.size();
     detail::reserve_huge(targets, bound);
@@ -88,10 +104,7 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
       for (std::uint32_t i : tri.of(static_cast<SiteIndex>(s)))
         for (SiteIndex v : triples_[i])
           if (v != s) row.push_back(std::uint64_t{v} << 1);
-      for (std::uint32_t i : pr.of(static_cast<SiteIndex>(s))) {
-        const Pair& q = pairs_[i];
-        row.push_back((std::uint64_t{q[0] == s ? q[1] : q[0]} << 1) | 1);
-      }
+      for (SiteIndex v : pr.of(static_cast<SiteIndex>(s))) row.push_back((std::uint64_t{v} << 1) | 1);
       sort_small(row.data(), row.size());
       for (std::size_t a = 0; a < row.size();) {
         const SiteIndex u = static_cast<SiteIndex>(row[a] >> 1);
