@@ -44,6 +44,27 @@ void build_pair_neighbours(std::size_t n, const std::vector<std::array<SiteIndex
   for (const auto& p : pairs) other[fill[p[0]]++] = p[1], other[fill[p[1]]++] = p[0];
 }
 
+// The other two sites of each 3-site clique of s (offsets count cliques):
+// read in order by the rows, as build_pair_neighbours.
+void build_triple_neighbours(std::size_t n, const std::vector<std::array<SiteIndex, 3>>& triples,
+                             std::vector<std::uint32_t>& offsets, std::vector<SiteIndex>& other) {
+  detail::reserve_huge(offsets, n + 1);
+  offsets.assign(n + 1, 0);
+  for (const auto& t : triples) ++offsets[t[0] + 1], ++offsets[t[1] + 1], ++offsets[t[2] + 1];
+  for (std::size_t s = 0; s < n; ++s) offsets[s + 1] += offsets[s];
+  detail::reserve_huge(other, 2 * std::size_t{offsets[n]});
+  other.resize(2 * std::size_t{offsets[n]});
+  std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
+  for (const auto& t : triples) {
+    SiteIndex* a = &other[2 * std::size_t{fill[t[0]]++}];
+    a[0] = t[1], a[1] = t[2];
+    SiteIndex* b = &other[2 * std::size_t{fill[t[1]]++}];
+    b[0] = t[0], b[1] = t[2];
+    SiteIndex* c = &other[2 * std::size_t{fill[t[2]]++}];
+    c[0] = t[0], c[1] = t[1];
+  }
+}
+
 template <std::size_t K>
 void check_cliques(std::size_t n, const std::vector<std::array<SiteIndex, K>>& cliques,
                    const char* kind) {
@@ -82,28 +103,27 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
   check_cliques(sites_, pairs_, "2-site");
   check_cliques(sites_, triples_, "3-site");
 
-  // Row by row from a temporary incidence index (28 bytes per site of a
-  // triangle mesh, half a list of every directed clique edge, and no global
-  // sort): gather the other sites of the cliques of s, sort them, merge equal
-  // ones into one edge with its counts. (Rows built on two threads into
+  // Row by row from a temporary index of the other sites of each clique of s
+  // (52 bytes per site of a triangle mesh, the directed clique edges, and no
+  // global sort): gather them, sort them, merge equal ones into one edge with
+  // its counts. (Rows built on two threads into
   // buffers joined afterwards measured slower on two cores, 0.209 s against
   // 0.119 s for a million sites, and used 50 bytes per site more: one thread.)
   std::vector<SiteIndex> rowstart(sites_ + 1, 0), targets;
   std::vector<NeighbourCliques> props;
   {
-    Index tri, pr;  // pr: the other site of each pair (build_pair_neighbours)
-    build_incidence(sites_, triples_, tri.offsets, tri.entries);
+    Index tri, pr;  // the other sites of each clique (build_triple_neighbours, build_pair_neighbours)
+    build_triple_neighbours(sites_, triples_, tri.offsets, tri.entries);
     build_pair_neighbours(sites_, pairs_, pr.offsets, pr.entries);
     // An upper bound: reserved pages that are never written cost no memory.
-    const std::size_t bound = 2 * tri.entries.size() + pr.entries.size();
+    const std::size_t bound = tri.entries.size() + pr.entries.size();
     detail::reserve_huge(targets, bound);
     detail::reserve_huge(props, bound);
     std::vector<std::uint64_t> row;  // (site << 1) | is_pair
     for (std::size_t s = 0; s < sites_; ++s) {
       row.clear();
-      for (std::uint32_t i : tri.of(static_cast<SiteIndex>(s)))
-        for (SiteIndex v : triples_[i])
-          if (v != s) row.push_back(std::uint64_t{v} << 1);
+      for (std::size_t k = 2 * std::size_t{tri.offsets[s]}; k < 2 * std::size_t{tri.offsets[s + 1]}; ++k)
+        row.push_back(std::uint64_t{tri.entries[k]} << 1);
       for (SiteIndex v : pr.of(static_cast<SiteIndex>(s))) row.push_back((std::uint64_t{v} << 1) | 1);
       sort_small(row.data(), row.size());
       for (std::size_t a = 0; a < row.size();) {
