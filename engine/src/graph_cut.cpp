@@ -65,6 +65,7 @@ class FlowNetwork {
 
     // Edge k of the rows above is edge index k of the graph.
     reverse_.resize(m);
+    std::vector<std::uint32_t> smaller_seen(n_, 0);
     for (SiteIndex s = 0; s < n_; ++s) {
       const std::uint32_t to_source = row_[s], to_sink = row_[s] + 1;
       const std::uint32_t from_source = row_[n_] + s, from_sink = row_[n_] + static_cast<std::uint32_t>(n_) + s;
@@ -72,18 +73,16 @@ class FlowNetwork {
       reverse_[from_source] = Edge(s, to_source);
       reverse_[to_sink] = Edge(sink, from_sink);
       reverse_[from_sink] = Edge(s, to_sink);
-      // Neighbour rows are sorted by target: the reverse of s → t is found
-      // by a binary search in t's row.
+      // Neighbour rows are sorted by target and the graph is symmetric: for
+      // each t, the sites s < t reach it in increasing order, which is their
+      // order in t's row, so a counter per site finds every reverse edge.
       std::uint32_t k = row_[s] + 2;
       for (auto [e, end] = boost::out_edges(s, g); e != end; ++e, ++k) {
         const SiteIndex t = boost::target(*e, g);
-        const auto first = boost::out_edges(t, g).first;
-        std::uint32_t lo = 0, hi = static_cast<std::uint32_t>(boost::out_degree(t, g));
-        while (lo < hi) {
-          const std::uint32_t mid = (lo + hi) / 2;
-          if (boost::target(*(first + mid), g) < s) lo = mid + 1; else hi = mid;
-        }
-        reverse_[k] = Edge(t, row_[t] + 2 + lo);
+        if (t < s) continue;  // paired when t was s
+        const std::uint32_t r = row_[t] + 2 + smaller_seen[t]++;
+        reverse_[k] = Edge(t, r);
+        reverse_[r] = Edge(s, k);
       }
     }
     capacity_.resize(m);
