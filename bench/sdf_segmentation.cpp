@@ -5,9 +5,10 @@
 //
 // 1. CGAL::sdf_values once (cone 2π/3, 25 rays, postprocessed), timed;
 // 2. meshmrf: face site graph + mrf::label with the SDF as #F x 1
-//    observations, C labels: the paper's annealing and the CLI's default
-//    optimizer (auto), each on 1 and 2 threads; regions = mrf::find_regions
-//    on the face site graph;
+//    observations, C labels, with the settings of `meshmrf label --preset
+//    paper` (the paper's estimation and annealing) and of the CLI's defaults
+//    (estimation auto, optimizer auto), each on 1 and 2 threads; regions =
+//    mrf::find_regions on the face site graph;
 // 3. CGAL::segmentation_from_sdf_values(mesh, sdf, segments, C) (its k-means
 //    on log-normalised SDF, then α-expansion graph cut, default λ = 0.26),
 //    timed; its return value is the segment count.
@@ -78,14 +79,14 @@ int main(int argc, char** argv) {
 
   struct Variant {
     std::string name;
-    mrf::Optimizer optimizer;
+    bool paper;  // --preset paper, else the CLI's defaults
     int threads;
   };
   const std::vector<Variant> variants = {
-      {"paper anneal, 1 thread", mrf::Optimizer::anneal, 1},
-      {"paper anneal, 2 threads", mrf::Optimizer::anneal, 2},
-      {"CLI default (auto), 1 thread", mrf::Optimizer::automatic, 1},
-      {"CLI default (auto), 2 threads", mrf::Optimizer::automatic, 2},
+      {"paper preset, 1 thread", true, 1},
+      {"paper preset, 2 threads", true, 2},
+      {"CLI default, 1 thread", false, 1},
+      {"CLI default, 2 threads", false, 2},
   };
   std::vector<double> totals;
   std::vector<std::size_t> regions;
@@ -94,7 +95,10 @@ int main(int argc, char** argv) {
   for (const Variant& v : variants) {
     mrf::LabelOptions options;
     options.labels = C;
-    options.optimizer.method = v.optimizer;
+    // As cli/common.cpp sets them.
+    options.observation = v.paper ? mrf::ObservationEnergy::paper : mrf::ObservationEnergy::nll;
+    options.estimation = v.paper ? mrf::Estimation::paper : mrf::Estimation::automatic;
+    options.optimizer.method = v.paper ? mrf::Optimizer::anneal : mrf::Optimizer::automatic;
     options.optimizer.schedule.threads = v.threads;
     mrf::LabelResult result;
     const double label_seconds = best_of([&] { result = mrf::label(graph, y, options); });
@@ -105,7 +109,7 @@ int main(int argc, char** argv) {
     line("meshmrf label, " + v.name + ":", label_seconds, note);
     totals.push_back(graph_seconds + label_seconds);
     regions.push_back(mrf::find_regions(graph, result.labels).count());
-    kmeans_regions = mrf::find_regions(graph, result.kmeans_labels).count();
+    if (v.paper) kmeans_regions = mrf::find_regions(graph, result.kmeans_labels).count();  // the paper's k-means
     warnings = result.warnings;
   }
 
