@@ -1,9 +1,13 @@
 // Planted-partition accuracy suite (GitHub issue #6).
 //
-//   bench_planted_suite [--cases] [--only SUBSTRING] [--no-auto]
+//   bench_planted_suite [--cases] [--only SUBSTRING] [--no-auto] [--oracle]
 //     --cases  also prints one line per case
-//     --only   runs only the strategies whose name contains SUBSTRING
+//     --only   runs only the strategies whose name contains SUBSTRING (and the default)
 //     --no-auto  skips the automatic choice of C
+//     --oracle   also labels every case with the true Gaussians and equal α by a
+//                cut started from the truth, for a grid of β (and α, β by MPL on
+//                the truth): what the MAP of this model can reach with perfect
+//                estimates
 //
 // Cases: meshes elephant.off, dino.off, lion-head.off (vertex sites) ×
 // C ∈ {2, 3, 4, 5} × region sizes {balanced, unbalanced 4:1} × Δμ/σ ∈ {0.8, 1,
@@ -20,8 +24,10 @@
 //
 // Strategies: estimation {paper, ice, em} × optimizer {anneal (the paper),
 // anneal + ICM polish, exact (C = 2) / expansion (C > 2) by Optimizer::automatic},
-// plus auto/cut (Estimation::automatic: em for C = 2, paper above; the command
-// line's default), iceG/cut (ICE re-estimating the Gaussians only) and
+// plus auto/cut (Estimation::automatic = spatial: the command line's default),
+// spatial/cut, spatial/anneal, spatial3/cut (spatial_iterations = 3),
+// old-auto/cut (the previous default: em for C <= 2, paper above), iceG/cut
+// (ICE re-estimating the Gaussians only) and
 // s2/paper/cut (k-means on twice neighbour-averaged observations); default model
 // options otherwise (nll observation, one filter pass), one thread, seed =
 // case. Per run: accuracy under the best one-to-one label matching (all C!
@@ -47,7 +53,9 @@
 #include <string>
 #include <vector>
 
+#include <mrf/energy.hpp>
 #include <mrf/error.hpp>
+#include <mrf/optimize.hpp>
 #include <mrf/label.hpp>
 #include <mrf/random.hpp>
 #include <mrf/regions.hpp>
@@ -86,6 +94,8 @@ struct Strategy {
   int optimizer;  // 0 anneal, 1 anneal + polish, 2 exact / expansion
   int smoothing = 0;  // LabelOptions::smoothing_passes
   bool ice_prior = true;  // LabelOptions::ice_reestimate_prior
+  int spatial_iterations = 1;  // LabelOptions::spatial_iterations
+  bool old_auto = false;  // the previous default: em for C <= 2, paper above
 };
 
 struct Outcome {
@@ -94,7 +104,7 @@ struct Outcome {
 };
 
 // The command line's default (`meshmrf label MESH -k C`): keep in step with cli/common.hpp.
-constexpr const char* default_strategy = "auto/cut";
+constexpr const char* default_strategy = "auto/cut";  // Estimation::automatic = spatial
 
 mrf::LabelOptions options_for(const Strategy& st, int C, std::uint64_t seed) {
   mrf::LabelOptions o;
@@ -104,8 +114,10 @@ mrf::LabelOptions options_for(const Strategy& st, int C, std::uint64_t seed) {
   o.optimizer.schedule.threads = 1;
   o.optimizer.polish = st.optimizer == 1;
   o.optimizer.method = st.optimizer < 2 ? mrf::Optimizer::anneal : mrf::Optimizer::automatic;
-  o.smoothing_passes = st.smoothing;
+  if (st.smoothing > 0) o.smoothing_passes = st.smoothing;
   o.ice_reestimate_prior = st.ice_prior;
+  o.spatial_iterations = st.spatial_iterations;
+  if (st.old_auto) o.estimation = C <= 2 ? mrf::Estimation::em : mrf::Estimation::paper;
   return o;
 }
 
@@ -119,14 +131,15 @@ struct Case {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool print_cases = false, run_auto = true;
+  bool print_cases = false, run_auto = true, oracle = false;
   std::string only;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--cases") == 0) print_cases = true;
     else if (std::strcmp(argv[i], "--no-auto") == 0) run_auto = false;
+    else if (std::strcmp(argv[i], "--oracle") == 0) oracle = true;
     else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) only = argv[++i];
     else {
-      std::fprintf(stderr, "usage: bench_planted_suite [--cases] [--only SUBSTRING] [--no-auto]\n");
+      std::fprintf(stderr, "usage: bench_planted_suite [--cases] [--only SUBSTRING] [--no-auto] [--oracle]\n");
       return 2;
     }
   }
@@ -141,7 +154,11 @@ int main(int argc, char** argv) {
            {"em/cut", mrf::Estimation::em, 2},
            {"auto/cut", mrf::Estimation::automatic, 2},
            {"iceG/cut", mrf::Estimation::ice, 2, 0, false},
-           {"s2/paper/cut", mrf::Estimation::paper, 2, 2}})
+           {"s2/paper/cut", mrf::Estimation::paper, 2, 2},
+           {"spatial/cut", mrf::Estimation::spatial, 2},
+           {"spatial/anneal", mrf::Estimation::spatial, 0},
+           {"spatial3/cut", mrf::Estimation::spatial, 2, 0, true, 3},
+           {"old-auto/cut", mrf::Estimation::automatic, 2, 0, true, 1, true}})
     if (only.empty() || std::string(st.name).find(only) != std::string::npos ||
         std::string(st.name) == default_strategy)
       strategies.push_back(st);
@@ -185,6 +202,10 @@ int main(int argc, char** argv) {
   }
 
   std::vector<std::vector<Outcome>> results(cases.size(), std::vector<Outcome>(S));
+  // Oracle: the cut with the true Gaussians and equal alpha, per beta (minimum
+  // started from the truth). Last entry (-1): alpha and beta by MPL on the truth.
+  const std::vector<double> oracle_betas = {0.1, 0.15, 0.2, 0.3, 0.5, 0.8, -1.0};
+  std::vector<std::vector<Outcome>> oracle_results(cases.size(), std::vector<Outcome>(oracle_betas.size()));
   std::vector<double> strategy_seconds(S, 0.0);
   // Automatic C, per case: the C chosen by each criterion and its accuracy.
   const std::vector<mrf::LabelCriterion> criteria = {mrf::LabelCriterion::bic, mrf::LabelCriterion::icl};
@@ -233,6 +254,32 @@ int main(int argc, char** argv) {
     for (std::size_t s = 0; s < n; ++s)
       for (int j = 0; j < cs.d; ++j) y(static_cast<Eigen::Index>(s), j) = mu(truth[s], j) + normal();
 
+    if (oracle) {
+      mrf::Model m;
+      for (int l = 0; l < cs.C; ++l) {
+        m.alpha.push_back(1.0);
+        m.gaussians.push_back({mu.row(l).transpose(), Eigen::MatrixXd::Identity(cs.d, cs.d)});
+      }
+      for (std::size_t bi = 0; bi < oracle_betas.size(); ++bi) {
+        m.beta = oracle_betas[bi];
+        if (m.beta < 0) {
+          const mrf::PriorEstimate pe = mrf::estimate_prior_mpl(L.graph, truth, cs.C);
+          m.beta = pe.beta, m.alpha = pe.alpha;
+          if (print_cases) {
+            std::printf("oracle MPL beta %.3f alpha", m.beta);
+            for (double a : m.alpha) std::printf(" %.3f", a);
+            std::printf("\n");
+          }
+        }
+        const mrf::Energy e(L.graph, m, y);
+        mrf::OptimizeOptions oo;
+        oo.method = mrf::Optimizer::automatic;
+        oo.schedule.threads = 1;
+        const mrf::OptimizeResult r = mrf::optimize(e, truth, mrf::resolve_optimizer(e, oo));
+        oracle_results[k][bi].acc = best_matching_accuracy(r.labels, truth, cs.C);
+        oracle_results[k][bi].region_ratio = static_cast<double>(mrf::find_regions(L.graph, r.labels).count()) / true_regions;
+      }
+    }
     for (std::size_t si = 0; si < S; ++si) {
       mrf::LabelOptions o = options_for(strategies[si], cs.C, k);
       o.certify = cs.C == 2;
@@ -379,6 +426,40 @@ int main(int argc, char** argv) {
             ratio.push_back(results[k][si].region_ratio);
           }
         std::printf(" %.3f/%-5.1f", median(acc), median(ratio));
+      }
+    std::printf("\n");
+  }
+
+  if (oracle) {
+    std::printf("\noracle (true Gaussians, equal alpha, minimum by cut started from the truth; last beta row: alpha and beta by MPL on the truth; best/case: the best beta of the grid for each case): median accuracy / regions\n%-10s", "beta");
+    for (double snr : {0.8, 1.0, 1.2, 2.0})
+      for (bool unbalanced : {false, true}) std::printf(" %5.1f %-5s  ", snr, unbalanced ? "4:1" : "equal");
+    std::printf("\n");
+    for (std::size_t bi = 0; bi < oracle_betas.size(); ++bi) {
+      std::printf("%-10.2f", oracle_betas[bi]);
+      for (double snr : {0.8, 1.0, 1.2, 2.0})
+        for (bool unbalanced : {false, true}) {
+          std::vector<double> acc, ratio;
+          for (std::size_t k = 0; k < cases.size(); ++k)
+            if (cases[k].snr == snr && cases[k].unbalanced == unbalanced) {
+              acc.push_back(oracle_results[k][bi].acc);
+              ratio.push_back(oracle_results[k][bi].region_ratio);
+            }
+          std::printf(" %.3f/%-5.1f", median(acc), median(ratio));
+        }
+      std::printf("\n");
+    }
+    std::printf("%-10s", "best/case");
+    for (double snr : {0.8, 1.0, 1.2, 2.0})
+      for (bool unbalanced : {false, true}) {
+        std::vector<double> acc;
+        for (std::size_t k = 0; k < cases.size(); ++k)
+          if (cases[k].snr == snr && cases[k].unbalanced == unbalanced) {
+            double b = 0;
+            for (std::size_t bi = 0; bi + 1 < oracle_betas.size(); ++bi) b = std::max(b, oracle_results[k][bi].acc);
+            acc.push_back(b);
+          }
+        std::printf(" %.3f      ", median(acc));
       }
     std::printf("\n");
   }

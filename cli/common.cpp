@@ -86,7 +86,7 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& site_noun
   cmd->add_option("--beta2", a.beta2, "Fix beta2, the 2-site clique weight (default: Derin-Elliott estimate)");
   cmd->add_option("--preset", a.preset,
                   "default: the best labelling the model allows (optimizer auto = exact for C <= 2, expansion for "
-                  "C > 2; estimation auto = em for C <= 2, paper for C > 2; see docs/benchmarks.md); paper: the paper's exact settings (simulated annealing without "
+                  "C > 2; estimation auto = spatial; see docs/benchmarks.md); paper: the paper's exact settings (simulated annealing without "
                   "polish, observation energy of eq. 12 as printed, estimation once). Explicit options override it")
       ->capture_default_str()
       ->check(CLI::IsMember({"default", "paper"}));
@@ -105,10 +105,11 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& site_noun
                   "Parameter estimation: paper (once, from the filtered k-means labels, section 6), ice "
                   "(re-estimate Gaussians, alpha and beta from each labelling and label again until stable; "
                   "pseudo-likelihood where Derin-Elliott has no equations) or em (Gaussian-mixture EM for the "
-                  "Gaussians and alpha = -ln weight, beta by pseudo-likelihood); auto: em for C <= 2, paper for "
-                  "C > 2 (docs/benchmarks.md)")
+                  "Gaussians and alpha = -ln weight, beta by pseudo-likelihood) or spatial (k-means on twice "
+                  "neighbour-averaged values, Gaussians of those labels, equal alpha, beta by pseudo-likelihood); "
+                  "auto: spatial (docs/benchmarks.md)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "paper", "ice", "em"}));
+      ->check(CLI::IsMember({"auto", "paper", "ice", "em", "spatial"}));
   a.polish_option =
       cmd->add_flag("--polish", a.polish, "After anneal or gibbs, run ICM to a local minimum (zero-temperature polish)");
   cmd->add_flag("--certify", a.certify,

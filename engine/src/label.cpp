@@ -37,6 +37,7 @@ std::string_view to_string(Estimation e) {
     case Estimation::ice: return "ice";
     case Estimation::em: return "em";
     case Estimation::automatic: return "auto";
+    case Estimation::spatial: return "spatial";
   }
   return "paper";
 }
@@ -46,7 +47,8 @@ Estimation parse_estimation(std::string_view name) {
   if (name == "ice") return Estimation::ice;
   if (name == "em") return Estimation::em;
   if (name == "auto") return Estimation::automatic;
-  throw Error("unknown estimation strategy '" + std::string(name) + "' (expected paper, ice, em or auto)");
+  if (name == "spatial") return Estimation::spatial;
+  throw Error("unknown estimation strategy '" + std::string(name) + "' (expected paper, ice, em, spatial or auto)");
 }
 
 namespace {
@@ -80,24 +82,38 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
   };
 
   LabelResult r;
-  const Estimation strategy =
-      o.estimation != Estimation::automatic ? o.estimation : C <= 2 ? Estimation::em : Estimation::paper;
+  if (o.spatial_iterations < 1) throw Error("spatial iterations must be >= 1");
+  const Estimation strategy = o.estimation != Estimation::automatic ? o.estimation : Estimation::spatial;
   r.estimation = strategy;
   Stopwatch clock;
   stage("kmeans");
-  if (o.smoothing_passes < 0) throw Error("smoothing passes must be >= 0");
-  if (o.smoothing_passes == 0) {
+  const int smoothing_passes = o.smoothing_passes.value_or(strategy == Estimation::spatial ? 2 : 0);
+  if (smoothing_passes < 0) throw Error("smoothing passes must be >= 0");
+  if (smoothing_passes == 0) {
     r.kmeans_labels = kmeans(y, C, KMeansOptions{o.kmeans_iterations, o.seed}).labels;
   } else {
     // k-means on neighbour-averaged observations: on a spatially coherent
     // field the averaging divides the noise, not the contrast between regions.
+    // C is still bounded by the distinct raw values (averaging creates new ones).
+    if (y.allFinite()) {
+      const std::size_t distinct = count_distinct_rows(y, static_cast<std::size_t>(C));
+      if (distinct < static_cast<std::size_t>(C))
+        throw Error("number of labels " + std::to_string(C) + " exceeds the " + std::to_string(distinct) +
+                    " distinct attribute values");
+    }
     const NeighbourGraph& g = graph.neighbours();
     Eigen::MatrixXd smooth = y, next(y.rows(), y.cols());
-    for (int pass = 0; pass < o.smoothing_passes; ++pass) {
-      for (SiteIndex s = 0; s < n; ++s) {
-        Eigen::RowVectorXd sum = smooth.row(s);
-        for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) sum += smooth.row(boost::target(e, g));
-        next.row(s) = sum / static_cast<double>(1 + boost::out_degree(s, g));
+    for (int pass = 0; pass < smoothing_passes; ++pass) {
+      // Column by column on plain arrays (column-major storage): a row
+      // expression per site would allocate.
+      for (Eigen::Index j = 0; j < y.cols(); ++j) {
+        const double* from = smooth.col(j).data();
+        double* to = next.col(j).data();
+        for (SiteIndex s = 0; s < n; ++s) {
+          double sum = from[s];
+          for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) sum += from[boost::target(e, g)];
+          to[s] = sum / static_cast<double>(1 + boost::out_degree(s, g));
+        }
       }
       smooth.swap(next);
     }
@@ -125,6 +141,28 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
 
   stage("estimate");
   r.model.observation = o.observation;
+  const FilterRule rule_obs = o.filter.value_or(y.cols() == 1 ? FilterRule::median : FilterRule::majority);
+  // Estimation::spatial: every α = alpha1; β (β₂) by pseudo-likelihood with α
+  // held, on the filtered per-site maximum-likelihood classification under the
+  // given Gaussians (a field as noisy as the data make it, unlike the smoothed
+  // k-means labels, whose β would be ridge-bounded and over-smooth).
+  auto spatial_prior = [&](const std::vector<Gaussian>& gaussians) {
+    PseudoLikelihoodOptions po = o.pseudo_likelihood;
+    const std::vector<double> alpha = o.alpha.value_or(std::vector<double>(static_cast<std::size_t>(C), po.alpha1));
+    po.alpha = alpha;
+    const Eigen::MatrixXd logd = gaussian_log_densities(y, gaussians);
+    Labeling cls(n);
+    for (std::size_t s = 0; s < n; ++s) {
+      int best = 0;
+      for (int l = 1; l < C; ++l)
+        if (logd(static_cast<Eigen::Index>(s), l) - alpha[l] > logd(static_cast<Eigen::Index>(s), best) - alpha[best])
+          best = l;
+      cls[s] = static_cast<Label>(best);
+    }
+    cls = filter_labels(graph, std::move(cls), C, rule_obs, o.filter_passes);
+    r.prior = estimate_prior_mpl(graph, cls, C, po);
+    r.model.alpha = alpha;
+  };
   if (strategy == Estimation::em) {
     // μ, Σ and α = −ln w from the mixture; β by pseudo-likelihood on the
     // filtered field with α held at the value the labelling will use.
@@ -135,6 +173,9 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
     PseudoLikelihoodOptions po = o.pseudo_likelihood;
     po.alpha = r.model.alpha;
     r.prior = estimate_prior_mpl(graph, r.filtered_labels, C, po);
+  } else if (strategy == Estimation::spatial) {
+    r.model.gaussians = estimate_gaussians(y, r.filtered_labels, C, o.gaussian, r.warnings);
+    spatial_prior(r.model.gaussians);
   } else {
     // The two estimates are independent: when the optimizer may use more than
     // one thread, the Gaussians are estimated on a second one meanwhile (a
@@ -182,17 +223,21 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
   OptimizeOptions oo = resolved(*energy);
   OptimizeResult opt = optimize(*energy, r.filtered_labels, oo);
   r.estimation_iterations = 1;
-  if (strategy == Estimation::ice) {
+  if (strategy == Estimation::ice || strategy == Estimation::spatial) {
     // Iterated conditional estimation: every parameter re-estimated from the
     // current labelling (caller-given ones kept), then a new labelling from
-    // it, until (almost) no label changes.
-    for (int it = 2; it <= o.ice_max_iterations; ++it) {
+    // it, until (almost) no label changes. spatial_iterations > 1: the same on
+    // the Gaussians only, α and β kept.
+    const bool ice = strategy == Estimation::ice;
+    const std::string name = ice ? "ice" : "spatial";
+    const int max_iterations = ice ? o.ice_max_iterations : o.spatial_iterations;
+    for (int it = 2; it <= max_iterations; ++it) {
       Model next_model = r.model;
       std::vector<std::string> gaussian_warnings;
       next_model.gaussians = estimate_gaussians(y, opt.labels, C, o.gaussian, gaussian_warnings);
       bool used_mpl = false;
       PriorEstimate prior = r.prior;
-      if (o.ice_reestimate_prior) {
+      if (ice && o.ice_reestimate_prior) {
         prior = reestimate_prior(graph, opt.labels, C, o, used_mpl);
         ++r.prior_reestimations;
         r.pseudo_likelihood_fallbacks += used_mpl;
@@ -210,7 +255,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
       for (int l = 0; l < C && vanished < 0; ++l)
         if (before[l] > 0 && after[l] == 0) vanished = l;
       if (vanished >= 0) {
-        r.warnings.push_back("ice: label " + std::to_string(vanished) + " vanished in labelling " +
+        r.warnings.push_back(name + ": label " + std::to_string(vanished) + " vanished in labelling " +
                              std::to_string(it) + "; kept labelling " + std::to_string(it - 1) + " and its model");
         break;
       }

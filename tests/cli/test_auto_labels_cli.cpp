@@ -148,6 +148,19 @@ TEST(AutoLabelsCli, DefaultsKeepBothLabelsOfAnUnbalancedPair) {
     std::printf("%s 3:1 at dmu/sigma 1, defaults: label-1 share %.3f, accuracy %.4f\n", name, ones / n, acc);
     EXPECT_GT(std::min(ones, n - ones), 0.15 * n) << name;
     EXPECT_GT(acc, 0.95) << name;
+    // The default estimation is spatial: equal α, β by pseudo-likelihood.
+    const nlohmann::json j = nlohmann::json::parse(test::read_text(dir / "r.json"));
+    EXPECT_EQ(j["estimation"]["strategy"], "spatial") << name;
+    EXPECT_EQ(j["estimation"]["strategy_requested"], "auto") << name;
+    EXPECT_EQ(j["estimation"]["method"], "pseudo-likelihood") << name;
+    const auto alpha = j["parameters"]["alpha"].get<std::vector<double>>();
+    ASSERT_EQ(alpha.size(), 2u);
+    EXPECT_EQ(alpha[0], alpha[1]) << name;
+    // --estimation spatial is accepted and gives the same labels as the default.
+    const test::Run s = run_cli(dir, "label '" + mesh + "' -k 2 -q --estimation spatial -a '" + planted.attribute +
+                                         "' --labels '" + (dir / "s.txt") + "'");
+    ASSERT_EQ(s.exit_code, 0) << s.err;
+    EXPECT_EQ(test::read_text(dir / "s.txt"), test::read_text(dir / "l.txt")) << name;
   }
 }
 

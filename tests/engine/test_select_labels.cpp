@@ -104,8 +104,9 @@ TEST(AutoLabels, ScoreCountsParametersAndRejectsBadRanges) {
 }
 
 // The collapse of issue #6: two regions of about 3 : 1 at Δμ/σ = 1. The
-// default strategy of the command line (automatic estimation = em for C = 2,
-// automatic optimizer = exact cut) must keep both labels and find the boundary.
+// default strategy of the command line (automatic estimation = spatial,
+// automatic optimizer = exact cut) must keep both labels and find the boundary;
+// so must em (the previous default for C = 2).
 TEST(Collapse, UnbalancedTwoRegionsKeepBothLabels) {
   const int w = 100;
   const Labeling truth = bands(w, {0.75, 0.25});
@@ -115,7 +116,12 @@ TEST(Collapse, UnbalancedTwoRegionsKeepBothLabels) {
     o.seed = seed;
     o.estimation = Estimation::automatic;
     const LabelResult r = label(test::torus_grid(w, w), y, o);
-    EXPECT_EQ(r.estimation, Estimation::em);
+    EXPECT_EQ(r.estimation, Estimation::spatial);
+    LabelOptions em = o;
+    em.estimation = Estimation::em;
+    const LabelResult e = label(test::torus_grid(w, w), y, em);
+    EXPECT_GT(std::min(e.label_counts[0], e.label_counts[1]), truth.size() / 8);
+    EXPECT_GT(test::best_match_accuracy(e.labels, truth, 2), 0.95);
     LabelOptions paper = o;
     paper.estimation = Estimation::paper;
     const LabelResult p = label(test::torus_grid(w, w), y, paper);
@@ -160,4 +166,69 @@ TEST(Strategies, EmAndIceReportTheirIterationsAndParameters) {
   EXPECT_EQ(parse_estimation("em"), Estimation::em);
   EXPECT_EQ(to_string(Estimation::ice), "ice");
   EXPECT_THROW(parse_estimation("mle"), Error);
+}
+
+// Estimation::spatial on four unbalanced bands (widths 4 : 3 : 2 : 1) at
+// Δμ/σ = 1: equal α and Gaussians from the smoothed k-means labels keep every
+// band. With α = −ln(proportion) (the em strategy's α, given here) the narrow
+// band is swallowed: the test fails if the spatial estimate goes back to
+// proportion-based α.
+TEST(Spatial, KeepsFourUnbalancedBandsAtLowContrast) {
+  const int w = 80;
+  const SiteGraph g = test::torus_grid(w, w);
+  const Labeling truth = bands(w, {0.4, 0.3, 0.2, 0.1});
+  const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.0, 2.0, 3.0}, 1.0, 77);
+  LabelOptions o = cut_options();
+  o.labels = 4;
+  o.estimation = Estimation::spatial;
+  const LabelResult r = label(g, y, o);
+  EXPECT_EQ(r.estimation, Estimation::spatial);
+  EXPECT_EQ(r.prior.method, PriorMethod::pseudo_likelihood);
+  EXPECT_EQ(r.estimation_iterations, 1);
+  for (int l = 0; l < 4; ++l) EXPECT_EQ(r.model.alpha[l], 1.0);
+  EXPECT_GT(r.model.beta, 0.05);
+  EXPECT_LT(r.model.beta, 1.0);
+  const double acc = test::best_match_accuracy(r.labels, truth, 4);
+  LabelOptions weighted = o;
+  weighted.alpha = std::vector<double>{-std::log(0.4), -std::log(0.3), -std::log(0.2), -std::log(0.1)};
+  const LabelResult p = label(g, y, weighted);
+  const double acc_weighted = test::best_match_accuracy(p.labels, truth, 4);
+  std::printf("4:3:2:1 bands, dmu/sigma 1: spatial accuracy %.4f (beta %.3f, counts %zu %zu %zu %zu); "
+              "with alpha = -ln proportion %.4f\n",
+              acc, r.model.beta, r.label_counts[0], r.label_counts[1], r.label_counts[2], r.label_counts[3],
+              acc_weighted);
+  EXPECT_GT(acc, 0.93);
+  for (int l = 0; l < 4; ++l) EXPECT_GT(r.label_counts[l], truth.size() / 20) << l;
+  EXPECT_GT(acc, acc_weighted);
+
+  // ICE on the Gaussians: at most spatial_iterations labellings, same labels given the same seed.
+  o.spatial_iterations = 3;
+  const LabelResult ice = label(g, y, o);
+  EXPECT_GE(ice.estimation_iterations, 1);
+  EXPECT_LE(ice.estimation_iterations, 3);
+  EXPECT_EQ(label(g, y, o).labels, ice.labels);
+  EXPECT_GT(test::best_match_accuracy(ice.labels, truth, 4), 0.93);
+  o.spatial_iterations = 0;
+  EXPECT_THROW(label(g, y, o), Error);
+
+  // The automatic strategy is spatial; smoothing can be turned off (k-means on raw values).
+  o.spatial_iterations = 1;
+  o.estimation = Estimation::automatic;
+  EXPECT_EQ(label(g, y, o).estimation, Estimation::spatial);
+  o.smoothing_passes = 0;
+  EXPECT_NO_THROW(label(g, y, o));
+  o.smoothing_passes = -1;
+  EXPECT_THROW(label(g, y, o), Error);
+  // C is bounded by the distinct raw values, not by those of the averaged ones.
+  o.smoothing_passes.reset();
+  Eigen::MatrixXd three(static_cast<Eigen::Index>(g.size()), 1);
+  for (Eigen::Index s = 0; s < three.rows(); ++s) three(s, 0) = static_cast<double>(s % 3);
+  try {
+    label(g, three, o);
+    ADD_FAILURE() << "4 labels on 3 distinct values must throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("exceeds the 3 distinct attribute values"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(parse_estimation("spatial"), Estimation::spatial);
+  EXPECT_EQ(to_string(Estimation::spatial), "spatial");
 }

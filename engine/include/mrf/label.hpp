@@ -42,15 +42,24 @@ enum class Estimation {
   /// from which β (β₂) is estimated by maximum pseudo-likelihood with α held
   /// fixed; then one MRF labelling from that field.
   em,
-  /// em for C ≤ 2, paper for C > 2: the best of the three on the planted suite
-  /// at the cost of paper (docs/benchmarks.md §3). The two-component mixture is
-  /// well identified even at Δμ/σ = 1 and its weights keep an unbalanced pair
-  /// from collapsing; with more, overlapping components the mixture likelihood
-  /// is too flat for EM and the spatially filtered estimate of paper does better.
+  /// spatial, for every C: the most accurate strategy on the planted suite,
+  /// with the fewest spurious regions (docs/benchmarks.md §3). It used to be em
+  /// for C ≤ 2 and paper above.
   automatic,
+  /// Estimation from a spatially coherent start (docs/algorithm.md, "spatial"):
+  /// k-means on neighbour-averaged observations (smoothing_passes, default 2)
+  /// and the label filter give labels that follow regions, not value ranges;
+  /// μ_l, Σ_l are the maximum-likelihood Gaussians of the raw observations on
+  /// those labels; every α equals alpha1 (region sizes are left to the
+  /// boundaries: α = −ln(proportion) makes a 4:1 pair collapse at Δμ/σ ≤ 1);
+  /// β (β₂) by maximum pseudo-likelihood with α held, on the filtered per-site
+  /// maximum-likelihood classification under those Gaussians. Then one MRF
+  /// labelling; with spatial_iterations > 1, ICE on the Gaussians (re-estimated
+  /// from each labelling, α and β kept) with the collapse guard of ice.
+  spatial,
 };
 
-/// "paper", "ice", "em" or "auto".
+/// "paper", "ice", "em", "spatial" or "auto".
 std::string_view to_string(Estimation e);
 /// Parses a name of to_string; throws mrf::Error otherwise.
 Estimation parse_estimation(std::string_view name);
@@ -72,7 +81,13 @@ struct LabelOptions {
   /// (y_s ← (y_s + Σ_t y_t) / (1 + deg s), synchronous; 0 = k-means on the raw
   /// observations, as the paper). Only the initial clustering sees the averaged
   /// values; every estimate and the labelling use the raw observations.
-  int smoothing_passes = 0;
+  /// Unset: 0 for paper, ice and em (the paper's k-means on the raw values), 2 for spatial.
+  std::optional<int> smoothing_passes;
+  /// spatial: labellings made at most (the first included); each later one
+  /// re-estimates the Gaussians from the previous labelling (α, β kept) and stops
+  /// early when at most ice_tolerance · n labels change. 1 = no re-estimation
+  /// (the planted suite shows no gain from more, docs/benchmarks.md §3).
+  int spatial_iterations = 1;
   GaussianOptions gaussian;
   DerinElliottOptions derin_elliott;
   /// Maximum pseudo-likelihood: β of `em`, and α, β of `ice` when Derin–Elliott has no equations.
@@ -128,7 +143,7 @@ struct LabelResult {
   /// The optimizer that ran (Optimizer::automatic resolved), and whether polished.
   Optimizer optimizer = Optimizer::anneal;
   bool polished = false;
-  /// Labellings made (1 for Estimation::paper and em).
+  /// Labellings made (1 for Estimation::paper and em; spatial: up to spatial_iterations).
   int estimation_iterations = 1;
   /// ICE: re-estimations of α, β made, and how many of them fell back to pseudo-likelihood.
   int prior_reestimations = 0, pseudo_likelihood_fallbacks = 0;
