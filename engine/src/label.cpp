@@ -277,6 +277,9 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
                            " labellings; alpha and beta were estimated by maximum pseudo-likelihood there");
   }
   r.warnings.insert(r.warnings.end(), prior_warnings.begin(), prior_warnings.end());
+  if (graph.pairs().empty() && graph.triples().empty() && n > 1)
+    r.warnings.push_back("the site graph has no cliques: there is no spatial prior, and the labelling is the "
+                         "per-site classification of the observations");
   if (r.model.beta < 0.0 || r.model.beta2 < 0.0)
     r.warnings.push_back("beta < 0: the prior favours label changes between neighbours");
   if (cut_fallback)

@@ -90,3 +90,28 @@ TEST(Label, RejectsBadInput) {
   y(3, 0) = std::nan("");
   EXPECT_THROW(label(g, y, o), Error);
 }
+
+// Sites without any clique have no prior: the result is the per-site
+// classification, and the report must say so rather than look like an MRF run.
+TEST(Label, GraphWithoutCliquesWarns) {
+  const SiteGraph none(40, {}, {});
+  Labeling truth(40);
+  for (std::size_t s = 0; s < 40; ++s) truth[s] = static_cast<Label>(s % 2);
+  const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 4.0}, 0.5, 3);
+  for (const Estimation e : {Estimation::paper, Estimation::automatic}) {
+    LabelOptions o;
+    o.labels = 2;
+    o.estimation = e;
+    const LabelResult r = label(none, y, o);
+    bool warned = false;
+    for (const std::string& w : r.warnings) warned |= w.find("no cliques") != std::string::npos;
+    EXPECT_TRUE(warned) << to_string(e);
+    EXPECT_GT(test::best_match_accuracy(r.labels, truth, 2), 0.95);
+  }
+  // A graph with cliques gets no such warning.
+  LabelOptions o;
+  o.labels = 2;
+  const Eigen::MatrixXd y64 = test::planted_observations(Labeling(64, 0), {0.0}, 1.0, 1);
+  for (const std::string& w : label(test::torus_grid(8, 8), y64, o).warnings)
+    EXPECT_EQ(w.find("no cliques"), std::string::npos) << w;
+}
