@@ -68,6 +68,9 @@ experiment blade blade.off 3 curvature:max:0.005 top 160x1200
 experiment dino dino.off 2 curvature:max:0.06 iso 640x480
 experiment lion lion-head.off 2 roughness::0.05 iso 640x480
 python3 "$ROOT/docs/gallery/plot_trace.py" "$WORK/dino-paper.json" "$PICS/dino-energy.png"
+# The exact minimum of the same energy as the paper's run (C = 2: one cut).
+"$MESHMRF" label "$MESHES/dino.off" -k 2 -a curvature:max:0.06 --seed 1 --preset paper --certify \
+  --report "$WORK/dino-paper-certify.json" -q
 
 # Pictures over 300 KB are not committed (see .gitignore); say so.
 for png in "$PICS"/*.png; do
@@ -99,9 +102,10 @@ MD
 U (vertical) after each of the 50 sweeps (horizontal) of the paper's annealing on Dyno
 (the run of the second row); the dashed line is U of the k-means labels. The paper's
 schedule ends at T(50) = 4 · 0.97⁴⁹ ≈ 0.9, still warm: the curve flattens but the
-labelling is a sample, which is why meshmrf's default minimises U exactly instead
-(\`energy.final\` $(json "$WORK/dino-paper.json" "'%.1f' % r['energy']['final']") for the paper's
-pipeline against $(json "$WORK/dino-default.json" "'%.1f' % r['energy']['final']") for the exact minimum cut).
+labelling is a sample, which is why meshmrf's default minimises U with cuts instead
+(\`energy.final\` $(json "$WORK/dino-paper-certify.json" "'%.1f' % r['energy']['final']") for the paper's
+pipeline against the exact minimum $(json "$WORK/dino-paper-certify.json" "'%.1f' % r['energy']['optimum']") of the same energy,
+\`--certify\`: a gap of $(json "$WORK/dino-paper-certify.json" "'%.1f' % (100 * r['energy']['gap'])") %).
 MD
 } >"$tmp"
 mv "$tmp" "$ROOT/docs/gallery.md"
