@@ -89,6 +89,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
   stage("kmeans");
   const int smoothing_passes = o.smoothing_passes.value_or(strategy == Estimation::spatial ? 2 : 0);
   if (smoothing_passes < 0) throw Error("smoothing passes must be >= 0");
+  r.smoothing_passes = smoothing_passes;
   if (smoothing_passes == 0) {
     r.kmeans_labels = kmeans(y, C, KMeansOptions{o.kmeans_iterations, o.seed}).labels;
   } else {

@@ -145,6 +145,8 @@ struct LabelResult {
   bool polished = false;
   /// Labellings made (1 for Estimation::paper and em; spatial: up to spatial_iterations).
   int estimation_iterations = 1;
+  /// Neighbour-averaging passes before k-means (LabelOptions::smoothing_passes resolved).
+  int smoothing_passes = 0;
   /// ICE: re-estimations of α, β made, and how many of them fell back to pseudo-likelihood.
   int prior_reestimations = 0, pseudo_likelihood_fallbacks = 0;
   /// em: EM iterations, whether EM converged, its log-likelihood and the C mixture weights.
