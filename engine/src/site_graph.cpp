@@ -28,41 +28,28 @@ void build_incidence(std::size_t n, const std::vector<std::array<SiteIndex, K>>&
     for (SiteIndex s : cliques[i]) incidence[fill[s]++] = i;
 }
 
-// The other site of each 2-site clique of s, in the same layout as the
-// incidence index: the rows then read these consecutively, where clique
-// indices would send them to the clique list in random order (a cache miss
-// per entry, a sixth of building a face graph).
-void build_pair_neighbours(std::size_t n, const std::vector<std::array<SiteIndex, 2>>& pairs,
-                           std::vector<std::uint32_t>& offsets, std::vector<SiteIndex>& other) {
+// The other K − 1 sites of each K-site clique of s, in clique order, in the
+// layout of the incidence index (offsets count cliques): the rows then read
+// them consecutively, where clique indices would send them to the clique
+// list in random order (a cache miss per entry, a sixth of building a face
+// graph).
+template <std::size_t K>
+void build_other_sites(std::size_t n, const std::vector<std::array<SiteIndex, K>>& cliques,
+                       std::vector<std::uint32_t>& offsets, std::vector<SiteIndex>& other) {
   detail::reserve_huge(offsets, n + 1);
   offsets.assign(n + 1, 0);
-  for (const auto& p : pairs) ++offsets[p[0] + 1], ++offsets[p[1] + 1];
+  for (const auto& c : cliques)
+    for (SiteIndex s : c) ++offsets[s + 1];
   for (std::size_t s = 0; s < n; ++s) offsets[s + 1] += offsets[s];
-  detail::reserve_huge(other, offsets[n]);
-  other.resize(offsets[n]);
+  detail::reserve_huge(other, (K - 1) * std::size_t{offsets[n]});
+  other.resize((K - 1) * std::size_t{offsets[n]});
   std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
-  for (const auto& p : pairs) other[fill[p[0]]++] = p[1], other[fill[p[1]]++] = p[0];
-}
-
-// The other two sites of each 3-site clique of s (offsets count cliques):
-// read in order by the rows, as build_pair_neighbours.
-void build_triple_neighbours(std::size_t n, const std::vector<std::array<SiteIndex, 3>>& triples,
-                             std::vector<std::uint32_t>& offsets, std::vector<SiteIndex>& other) {
-  detail::reserve_huge(offsets, n + 1);
-  offsets.assign(n + 1, 0);
-  for (const auto& t : triples) ++offsets[t[0] + 1], ++offsets[t[1] + 1], ++offsets[t[2] + 1];
-  for (std::size_t s = 0; s < n; ++s) offsets[s + 1] += offsets[s];
-  detail::reserve_huge(other, 2 * std::size_t{offsets[n]});
-  other.resize(2 * std::size_t{offsets[n]});
-  std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
-  for (const auto& t : triples) {
-    SiteIndex* a = &other[2 * std::size_t{fill[t[0]]++}];
-    a[0] = t[1], a[1] = t[2];
-    SiteIndex* b = &other[2 * std::size_t{fill[t[1]]++}];
-    b[0] = t[0], b[1] = t[2];
-    SiteIndex* c = &other[2 * std::size_t{fill[t[2]]++}];
-    c[0] = t[0], c[1] = t[1];
-  }
+  for (const auto& c : cliques)
+    for (std::size_t a = 0; a < K; ++a) {
+      SiteIndex* o = &other[(K - 1) * std::size_t{fill[c[a]]++}];
+      for (std::size_t b = 0; b < K; ++b)
+        if (b != a) *o++ = c[b];
+    }
 }
 
 template <std::size_t K>
@@ -112,9 +99,9 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
   std::vector<SiteIndex> rowstart(sites_ + 1, 0), targets;
   std::vector<NeighbourCliques> props;
   {
-    Index tri, pr;  // the other sites of each clique (build_triple_neighbours, build_pair_neighbours)
-    build_triple_neighbours(sites_, triples_, tri.offsets, tri.entries);
-    build_pair_neighbours(sites_, pairs_, pr.offsets, pr.entries);
+    Index tri, pr;  // the other sites of each clique (build_other_sites)
+    build_other_sites(sites_, triples_, tri.offsets, tri.entries);
+    build_other_sites(sites_, pairs_, pr.offsets, pr.entries);
     // An upper bound: reserved pages that are never written cost no memory.
     const std::size_t bound = tri.entries.size() + pr.entries.size();
     detail::reserve_huge(targets, bound);

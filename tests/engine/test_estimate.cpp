@@ -46,11 +46,6 @@ TEST(EstimateGaussians, FloorKeepsConstantAndEmptyClustersRegular) {
   EXPECT_NE(warnings[0].find("label 2"), std::string::npos);
 }
 
-namespace {
-
-
-}  // namespace
-
 class DerinElliottRecovery : public ::testing::TestWithParam<std::tuple<double, double, int>> {};
 
 TEST_P(DerinElliottRecovery, RecoversBetaWithinTenPercent) {
