@@ -120,7 +120,7 @@ class Sweeper {
         // then runs on three pointers the compiler keeps in registers.
         rowstart_(g_.m_forward.m_rowstart.data()), column_(g_.m_forward.m_column.data()),
         cliques_(boost::num_edges(g_) ? &g_[NeighbourGraph::edge_descriptor(0, 0)] : nullptr),
-        kinds_(kinds_of(energy.graph(), cliques_)) {}
+        kinds_(kinds_of(energy.graph(), cliques_)), packed_(C_ <= 3 && packable(g_, cliques_)) {}
 
   // Updates sites[0, count) at temperature 1 / inv_t in sweep `sweep`.
   BlockResult run(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
@@ -140,9 +140,25 @@ class Sweeper {
  private:
   template <Kinds K>
   BlockResult dispatch(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
-    return C_ == 2   ? metropolis<K, 2>(sites, count, sweep, inv_t)
-           : C_ == 3 ? metropolis<K, 3>(sites, count, sweep, inv_t)
-                     : metropolis<K, 0>(sites, count, sweep, inv_t);
+    if (packed_)
+      return C_ == 2   ? metropolis<K, 2>(sites, count, sweep, inv_t)
+             : C_ == 3 ? metropolis<K, 3>(sites, count, sweep, inv_t)
+                       : metropolis<K, 0>(sites, count, sweep, inv_t);
+    return metropolis<K, 0>(sites, count, sweep, inv_t);
+  }
+
+  // Whether every site's clique counts, summed over its neighbours, fit in a
+  // 16-bit field: the kernels for C ≤ 3 then add them into one 64-bit word,
+  // a field per label.
+  static bool packable(const NeighbourGraph& g, const NeighbourCliques* cliques) {
+    const SiteIndex* rowstart = g.m_forward.m_rowstart.data();
+    const std::size_t n = boost::num_vertices(g);
+    for (std::size_t s = 0; s < n; ++s) {
+      std::uint32_t t3 = 0, t2 = 0;
+      for (SiteIndex e = rowstart[s]; e < rowstart[s + 1]; ++e) t3 += cliques[e].triples, t2 += cliques[e].pairs;
+      if (t3 > 0xffff || t2 > 0xffff) return false;
+    }
+    return true;
   }
 
   static Kinds kinds_of(const SiteGraph& graph, const NeighbourCliques* cliques) {
@@ -185,12 +201,28 @@ class Sweeper {
       }
       // Σ_t n_st ([x_t = prop] − [x_t = cur]), for both clique counts n.
       std::int32_t d3 = 0, d2 = 0;
-      for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
-        const unsigned t = x[column[e]];
-        const std::int32_t sel = std::int32_t{t == prop} - std::int32_t{t == cur};
-        if constexpr (K == Kinds::triples || K == Kinds::both) d3 += sel * cliques[e].triples;
-        if constexpr (K == Kinds::pairs || K == Kinds::both) d2 += sel * cliques[e].pairs;
-        if constexpr (K == Kinds::unit_pairs) d2 += sel;
+      if constexpr (N != 0) {
+        // Σ_t n_st·2^(16·x_t): the count of every label in a 16-bit field of
+        // one word (packable), two operations per neighbour fewer than the
+        // comparisons below, in the loop that dominates the sweep.
+        std::uint64_t a3 = 0, a2 = 0;
+        for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
+          const unsigned shift = unsigned{x[column[e]]} << 4;
+          if constexpr (K == Kinds::triples || K == Kinds::both) a3 += std::uint64_t{cliques[e].triples} << shift;
+          if constexpr (K == Kinds::pairs || K == Kinds::both) a2 += std::uint64_t{cliques[e].pairs} << shift;
+          if constexpr (K == Kinds::unit_pairs) a2 += std::uint64_t{1} << shift;
+        }
+        auto field = [](std::uint64_t a, unsigned l) { return static_cast<std::int32_t>((a >> (l << 4)) & 0xffff); };
+        if constexpr (K == Kinds::triples || K == Kinds::both) d3 = field(a3, prop) - field(a3, cur);
+        if constexpr (K != Kinds::triples) d2 = field(a2, prop) - field(a2, cur);
+      } else {
+        for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
+          const unsigned t = x[column[e]];
+          const std::int32_t sel = std::int32_t{t == prop} - std::int32_t{t == cur};
+          if constexpr (K == Kinds::triples || K == Kinds::both) d3 += sel * cliques[e].triples;
+          if constexpr (K == Kinds::pairs || K == Kinds::both) d2 += sel * cliques[e].pairs;
+          if constexpr (K == Kinds::unit_pairs) d2 += sel;
+        }
       }
       const double* u = unary + static_cast<std::size_t>(s) * C;
       double delta = u[prop] - u[cur];
@@ -269,6 +301,7 @@ class Sweeper {
   const SiteIndex* column_;
   const NeighbourCliques* cliques_;
   const Kinds kinds_;
+  const bool packed_;
 };
 
 }  // namespace
@@ -352,7 +385,7 @@ OptimizeResult anneal(const Energy& energy, Labeling x, const AnnealOptions& o) 
     }
     result.trace.push_back(static_cast<double>(running));
     result.sweeps = i;
-    if (o.on_sweep && !o.on_sweep(SweepInfo{i, o.iterations, temperature, static_cast<double>(running), changes})) {
+    if (o.on_sweep && !o.on_sweep(SweepInfo{i, o.iterations, temperature, static_cast<double>(running), changes, &x})) {
       result.stopped = true;
       break;
     }

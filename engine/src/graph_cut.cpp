@@ -244,7 +244,7 @@ OptimizeResult alpha_expansion(const Energy& energy, Labeling x, const Expansion
     }
     result.trace.push_back(current);
     result.sweeps = cycle;
-    if (o.on_sweep && !o.on_sweep(SweepInfo{cycle, o.max_cycles, 0.0, current, changes})) {
+    if (o.on_sweep && !o.on_sweep(SweepInfo{cycle, o.max_cycles, 0.0, current, changes, &x})) {
       result.stopped = true;
       break;
     }

@@ -43,7 +43,7 @@ OptimizeResult icm(const Energy& energy, Labeling x, const IcmOptions& o) {
     }
     result.trace.push_back(static_cast<double>(running));
     result.sweeps = sweep;
-    if (o.on_sweep && !o.on_sweep(SweepInfo{sweep, o.max_sweeps, 0.0, static_cast<double>(running), changes})) {
+    if (o.on_sweep && !o.on_sweep(SweepInfo{sweep, o.max_sweeps, 0.0, static_cast<double>(running), changes, &x})) {
       result.stopped = true;
       break;
     }

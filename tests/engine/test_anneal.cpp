@@ -72,6 +72,90 @@ TEST(Anneal, ReportedEnergiesAreTheRecomputedOnes) {
   EXPECT_NEAR(r.trace.back(), r.energy, 1e-9 * std::abs(r.energy));
 }
 
+// Every sweep kernel (Metropolis for C = 2, 3 and the general case, with
+// 3-site cliques, 2-site cliques with and without multiplicities, or both; heat
+// bath) keeps the running energy equal to the energy recomputed from the
+// labels after each sweep: a wrong local difference shows at once.
+TEST(Anneal, EveryKernelKeepsTheEnergyOfItsLabels) {
+  const int w = 12, h = 10;
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  std::vector<Pair> grid_pairs, twice;
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const SiteIndex s = static_cast<SiteIndex>(j * w + i);
+      grid_pairs.push_back({s, static_cast<SiteIndex>(j * w + (i + 1) % w)});
+      grid_pairs.push_back({s, static_cast<SiteIndex>(((j + 1) % h) * w + i)});
+    }
+  twice = grid_pairs;
+  twice.insert(twice.end(), grid_pairs.begin(), grid_pairs.begin() + 40);  // some pairs count twice
+  const std::vector<std::pair<const char*, SiteGraph>> graphs = {
+      {"triples", test::torus_grid(w, h)},
+      {"unit pairs", SiteGraph(n, grid_pairs, {})},
+      {"pairs", SiteGraph(n, twice, {})},
+      {"both", SiteGraph(n, grid_pairs, test::torus_grid_triangles(w, h))}};
+  for (const auto& [kind, g] : graphs)
+    for (int C : {2, 3, 4, 5})
+      for (SiteUpdate update : {SiteUpdate::metropolis, SiteUpdate::heat_bath}) {
+        Model m;
+        m.beta = 0.45;
+        m.beta2 = 0.35;
+        std::vector<double> means;
+        for (int l = 0; l < C; ++l) {
+          m.alpha.push_back(1.0 + 0.1 * l);
+          m.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Constant(1, 1, 0.8)});
+          means.push_back(l);
+        }
+        Labeling truth(n);
+        for (std::size_t s = 0; s < n; ++s) truth[s] = static_cast<Label>((s % static_cast<std::size_t>(w)) * C / w);
+        const Energy e(g, m, test::planted_observations(truth, means, 1.0, 3));
+        AnnealOptions o;
+        o.update = update;
+        o.iterations = 30;
+        int checked = 0;
+        std::size_t changes = 0;
+        o.on_sweep = [&](const SweepInfo& info) {
+          changes += info.changes;
+          EXPECT_NEAR(info.energy, e.total(*info.labels), 1e-9 * std::max(1.0, std::abs(info.energy)))
+              << kind << ", C = " << C << ", sweep " << info.sweep;
+          ++checked;
+          return true;
+        };
+        anneal(e, Labeling(n, 0), o);
+        EXPECT_EQ(checked, 30);
+        // The run must have moved: a kernel that changes nothing keeps its energy trivially.
+        EXPECT_GT(changes, n / 4) << kind << ", C = " << C;
+      }
+}
+
+// A site whose neighbours' clique counts sum past 65535 (a hub of 40,000
+// triangles) still gets its exact local differences for C ≤ 3.
+TEST(Anneal, HubSiteOfManyCliquesKeepsTheEnergyOfItsLabels) {
+  const SiteIndex ring = 40000;
+  std::vector<Triple> fan;
+  for (SiteIndex i = 0; i < ring; ++i) fan.push_back({0, 1 + i, 1 + (i + 1) % ring});
+  const SiteGraph g(ring + 1, {}, fan);
+  for (int C : {2, 3}) {
+    Model m;
+    m.beta = 0.3;
+    std::vector<double> means;
+    for (int l = 0; l < C; ++l) {
+      m.alpha.push_back(1.0);
+      m.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Ones(1, 1)});
+      means.push_back(l);
+    }
+    Labeling truth(g.size());
+    for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>(s * C / g.size());
+    const Energy e(g, m, test::planted_observations(truth, means, 1.0, 5));
+    AnnealOptions o;
+    o.iterations = 10;
+    o.on_sweep = [&](const SweepInfo& info) {
+      EXPECT_NEAR(info.energy, e.total(*info.labels), 1e-9 * std::abs(info.energy)) << "C = " << C;
+      return true;
+    };
+    anneal(e, truth, o);
+  }
+}
+
 TEST(Anneal, SameSeedSameLabelsAndCallbackCanStop) {
   Tiny t;
   const Energy e(t.graph, t.model, t.y);

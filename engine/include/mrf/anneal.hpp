@@ -23,6 +23,8 @@ struct SweepInfo {
   double energy = 0.0;
   /// Label changes made in this sweep.
   std::size_t changes = 0;
+  /// The labels after the sweep (n entries); valid during the call only.
+  const Labeling* labels = nullptr;
 };
 /// Called after every sweep; return false to stop the run early.
 using SweepCallback = std::function<bool(const SweepInfo&)>;
