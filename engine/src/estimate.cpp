@@ -1,6 +1,7 @@
 #include <mrf/estimate.hpp>
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <array>
 #include <map>
@@ -107,7 +108,78 @@ struct ConfigurationCounts {
   std::vector<std::size_t> counts;  // configs.size() by C
 };
 
+// The configurations in lexicographic order, each with its row of counts.
+ConfigurationCounts sorted_configurations(std::vector<std::vector<std::int32_t>> configs,
+                                          const std::vector<std::size_t>& counts, std::size_t K) {
+  std::vector<std::uint32_t> order(configs.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) { return configs[x] < configs[y]; });
+  ConfigurationCounts out;
+  out.configs.reserve(configs.size());
+  out.counts.reserve(counts.size());
+  for (const std::uint32_t k : order) {
+    out.configs.push_back(std::move(configs[k]));
+    out.counts.insert(out.counts.end(), counts.begin() + k * K, counts.begin() + (k + 1) * K);
+  }
+  return out;
+}
+
+// configuration_counts for C ≤ 4 when no site's clique counts sum past 65535:
+// A_t and B_t are 16-bit fields of two words, hashed and compared as two
+// integers instead of a vector of 2C (a fifth of Derin–Elliott's time at 8K
+// sites). Returns nothing when a site's counts do not fit.
+std::optional<ConfigurationCounts> packed_configuration_counts(const SiteGraph& graph, const Labeling& labels,
+                                                               int C) {
+  if (C > 4) return std::nullopt;
+  struct Key {
+    std::uint64_t a = 0, b = 0;
+    bool operator==(const Key&) const = default;
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      return static_cast<std::size_t>((k.a * 0x9e3779b97f4a7c15ULL) ^ (k.b * 0xc2b2ae3d27d4eb4fULL) ^ (k.a >> 31));
+    }
+  };
+  const NeighbourGraph& g = graph.neighbours();
+  const SiteIndex* rowstart = g.m_forward.m_rowstart.data();
+  const SiteIndex* column = g.m_forward.m_column.data();
+  const NeighbourCliques* cliques = boost::num_edges(g) ? &g[NeighbourGraph::edge_descriptor(0, 0)] : nullptr;
+  const std::size_t K = static_cast<std::size_t>(C);
+  std::unordered_map<Key, std::uint32_t, KeyHash> ids;
+  std::vector<Key> keys;
+  std::vector<std::size_t> counts;
+  Key last;
+  std::uint32_t last_id = 0;
+  bool have_last = false;  // neighbouring sites mostly share a configuration: skip the hash
+  for (std::size_t s = 0; s < graph.size(); ++s) {
+    if (rowstart[s] == rowstart[s + 1]) continue;
+    Key k;
+    std::uint32_t w3 = 0, w2 = 0;
+    for (SiteIndex e = rowstart[s]; e < rowstart[s + 1]; ++e) {
+      const unsigned shift = unsigned{labels[column[e]]} << 4;
+      k.a += std::uint64_t{cliques[e].triples} << shift;
+      k.b += std::uint64_t{cliques[e].pairs} << shift;
+      w3 += cliques[e].triples, w2 += cliques[e].pairs;
+    }
+    if (w3 > 0xffff || w2 > 0xffff) return std::nullopt;
+    if (!have_last || !(k == last)) {
+      const auto [it, inserted] = ids.try_emplace(k, static_cast<std::uint32_t>(keys.size()));
+      if (inserted) keys.push_back(k), counts.resize(counts.size() + K, 0);
+      last = k, last_id = it->second, have_last = true;
+    }
+    ++counts[last_id * K + labels[s]];
+  }
+  std::vector<std::vector<std::int32_t>> configs(keys.size(), std::vector<std::int32_t>(2 * K));
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    for (std::size_t t = 0; t < K; ++t) {
+      configs[i][t] = static_cast<std::int32_t>((keys[i].a >> (16 * t)) & 0xffff);
+      configs[i][K + t] = static_cast<std::int32_t>((keys[i].b >> (16 * t)) & 0xffff);
+    }
+  return sorted_configurations(std::move(configs), counts, K);
+}
+
 ConfigurationCounts configuration_counts(const SiteGraph& graph, const Labeling& labels, int C) {
+  if (auto packed = packed_configuration_counts(graph, labels, C)) return std::move(*packed);
   const NeighbourGraph& g = graph.neighbours();
   const std::size_t K = static_cast<std::size_t>(C);
   std::unordered_map<std::vector<std::int32_t>, std::uint32_t, ConfigHash> ids;
@@ -131,17 +203,7 @@ ConfigurationCounts configuration_counts(const SiteGraph& graph, const Labeling&
     }
     ++counts[last * K + labels[s]];
   }
-  std::vector<std::uint32_t> order(configs.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) { return configs[x] < configs[y]; });
-  ConfigurationCounts out;
-  out.configs.reserve(configs.size());
-  out.counts.reserve(counts.size());
-  for (const std::uint32_t k : order) {
-    out.configs.push_back(std::move(configs[k]));
-    out.counts.insert(out.counts.end(), counts.begin() + k * K, counts.begin() + (k + 1) * K);
-  }
-  return out;
+  return sorted_configurations(std::move(configs), counts, K);
 }
 
 struct AttemptOptions {

@@ -15,13 +15,27 @@ Labeling filter_labels(const SiteGraph& graph, Labeling labels, int C, FilterRul
   if (passes < 0) throw Error("filter passes must be >= 0");
   label_counts(labels, C);  // validates the range
   const NeighbourGraph& g = graph.neighbours();
+  const SiteIndex* rowstart = g.m_forward.m_rowstart.data();
+  const SiteIndex* column = g.m_forward.m_column.data();
+  // C ≤ 4 and every site's degree below 2^16 − 1: the histogram is four 16-bit
+  // fields of one word, added to without the store-to-load chain of
+  // incrementing an array (the filter's cost on a mesh).
+  std::size_t max_degree = 0;
+  for (SiteIndex s = 0; s < graph.size(); ++s) max_degree = std::max<std::size_t>(max_degree, graph.degree(s));
+  const bool packed = C <= 4 && max_degree < 0xffff;
   std::vector<std::uint32_t> hist(static_cast<std::size_t>(C));
   Labeling next(labels.size());
   for (int pass = 0; pass < passes; ++pass) {
     for (SiteIndex s = 0; s < graph.size(); ++s) {
-      std::fill(hist.begin(), hist.end(), 0);
-      ++hist[labels[s]];
-      for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) ++hist[labels[boost::target(e, g)]];
+      if (packed) {
+        std::uint64_t word = std::uint64_t{1} << (unsigned{labels[s]} << 4);
+        for (SiteIndex e = rowstart[s]; e < rowstart[s + 1]; ++e) word += std::uint64_t{1} << (unsigned{labels[column[e]]} << 4);
+        for (int l = 0; l < C; ++l) hist[l] = static_cast<std::uint32_t>((word >> (16 * l)) & 0xffff);
+      } else {
+        std::fill(hist.begin(), hist.end(), 0);
+        ++hist[labels[s]];
+        for (SiteIndex e = rowstart[s]; e < rowstart[s + 1]; ++e) ++hist[labels[column[e]]];
+      }
       const std::uint32_t m = static_cast<std::uint32_t>(graph.degree(s) + 1);
       if (rule == FilterRule::median) {
         // Lower median: first label whose cumulative count reaches ceil(m/2);

@@ -41,3 +41,30 @@ TEST(LabelFilter, MajorityVote) {
   // Own label among the tied ones is kept.
   EXPECT_EQ(filter_labels(g, {2, 2, 1, 1, 0}, 3, FilterRule::majority, 1)[0], 2);
 }
+
+TEST(LabelFilter, SameRuleForEveryNumberOfLabels) {
+  // The star cases again with labels that leave room for more: C ≤ 4 and
+  // C > 4 take different counting code, and must agree.
+  const SiteGraph g(5, {{0, 1}, {0, 2}, {0, 3}, {0, 4}}, {});
+  for (int C : {3, 4, 5, 9}) {
+    EXPECT_EQ(filter_labels(g, {0, 2, 2, 1, 0}, C, FilterRule::median, 1), (Labeling{1, 2, 2, 1, 0})) << C;
+    EXPECT_EQ(filter_labels(g, {0, 2, 2, 1, 1}, C, FilterRule::majority, 1)[0], 1) << C;
+    EXPECT_EQ(filter_labels(g, {2, 2, 1, 1, 0}, C, FilterRule::majority, 1)[0], 2) << C;
+  }
+}
+
+TEST(LabelFilter, HubOfMoreThan65535Neighbours) {
+  // 70,000 leaves of label 1 around a hub of label 0: the hub's histogram
+  // overflows a 16-bit count, and the filter must still give it label 1.
+  const SiteIndex leaves = 70000;
+  std::vector<Pair> star;
+  for (SiteIndex i = 1; i <= leaves; ++i) star.push_back({0, i});
+  const SiteGraph g(leaves + 1, star, {});
+  Labeling x(leaves + 1, 1);
+  x[0] = 0;
+  for (FilterRule rule : {FilterRule::median, FilterRule::majority}) {
+    const Labeling out = filter_labels(g, x, 2, rule, 1);
+    EXPECT_EQ(out[0], 1);
+    EXPECT_EQ(out[1], 1);
+  }
+}
