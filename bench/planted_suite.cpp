@@ -1,6 +1,6 @@
 // Planted-partition accuracy suite (GitHub issue #6).
 //
-//   bench_planted_suite [--cases] [--only SUBSTRING] [--no-auto] [--oracle]
+//   bench_planted_suite [--cases] [--only SUBSTRING] [--no-auto] [--oracle] [--subdivide L]
 //     --cases  also prints one line per case
 //     --only   runs only the strategies whose name contains SUBSTRING (and the default)
 //     --no-auto  skips the automatic choice of C
@@ -8,6 +8,9 @@
 //                cut started from the truth, for a grid of β (and α, β by MPL on
 //                the truth): what the MAP of this model can reach with perfect
 //                estimates
+//     --subdivide  Loop-subdivides every mesh L times first (each level has
+//                about 4× the vertices): the same slabs on finer meshes, where
+//                a boundary's ring of sites is a smaller share of the mesh
 //
 // Cases: meshes elephant.off, dino.off, lion-head.off (vertex sites) ×
 // C ∈ {2, 3, 4, 5} × region sizes {balanced, unbalanced 4:1} × Δμ/σ ∈ {0.8, 1,
@@ -60,6 +63,7 @@
 #include <mrf/random.hpp>
 #include <mrf/regions.hpp>
 #include <mrf/select_labels.hpp>
+#include <mrf/mesh/generate.hpp>
 #include <mrf/mesh/read_mesh.hpp>
 #include <mrf/mesh/vertex_sites.hpp>
 
@@ -132,14 +136,17 @@ struct Case {
 
 int main(int argc, char** argv) {
   bool print_cases = false, run_auto = true, oracle = false;
+  int subdivide = 0;
   std::string only;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--cases") == 0) print_cases = true;
     else if (std::strcmp(argv[i], "--no-auto") == 0) run_auto = false;
     else if (std::strcmp(argv[i], "--oracle") == 0) oracle = true;
     else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) only = argv[++i];
+    else if (std::strcmp(argv[i], "--subdivide") == 0 && i + 1 < argc) subdivide = std::atoi(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: bench_planted_suite [--cases] [--only SUBSTRING] [--no-auto] [--oracle]\n");
+      std::fprintf(stderr,
+                   "usage: bench_planted_suite [--cases] [--only SUBSTRING] [--no-auto] [--oracle] [--subdivide L]\n");
       return 2;
     }
   }
@@ -184,6 +191,9 @@ int main(int argc, char** argv) {
   std::map<std::string, Loaded> loaded;
   for (const std::string& m : mesh_names) {
     Loaded L{mrf::mesh::read_mesh(dir + "/" + m), {}, {}};
+    if (subdivide > 0) L.in.mesh = mrf::mesh::loop_subdivide(L.in.mesh, subdivide);
+    std::printf("%s%s: %zu vertices\n", m.c_str(), subdivide > 0 ? (", Loop x" + std::to_string(subdivide)).c_str() : "",
+                static_cast<std::size_t>(L.in.mesh.number_of_vertices()));
     L.graph = mrf::mesh::vertex_site_graph(L.in.mesh);
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     std::vector<std::array<double, 3>> p;

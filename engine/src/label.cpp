@@ -83,6 +83,8 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
 
   LabelResult r;
   if (o.spatial_iterations < 1) throw Error("spatial iterations must be >= 1");
+  if (!(o.spatial_beta_scale > 0.0) || !std::isfinite(o.spatial_beta_scale))
+    throw Error("spatial beta scale must be > 0");
   const Estimation strategy = o.estimation != Estimation::automatic ? o.estimation : Estimation::spatial;
   r.estimation = strategy;
   Stopwatch clock;
@@ -162,6 +164,8 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
     }
     cls = filter_labels(graph, std::move(cls), C, rule_obs, o.filter_passes);
     r.prior = estimate_prior_mpl(graph, cls, C, po);
+    r.prior.beta *= o.spatial_beta_scale;
+    r.prior.beta2 *= o.spatial_beta_scale;
     r.model.alpha = alpha;
   };
   if (strategy == Estimation::em) {

@@ -173,6 +173,33 @@ TEST(Strategies, EmAndIceReportTheirIterationsAndParameters) {
 // band. With α = −ln(proportion) (the em strategy's α, given here) the narrow
 // band is swallowed: the test fails if the spatial estimate goes back to
 // proportion-based α.
+// β of spatial = spatial_beta_scale × the pseudo-likelihood estimate on the
+// filtered per-site classification (the same estimate for every scale).
+TEST(Spatial, BetaIsTheScaledPseudoLikelihoodEstimate) {
+  const int w = 40;
+  const SiteGraph g = test::torus_grid(w, w);
+  const Labeling truth = bands(w, {0.5, 0.5});
+  const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.0}, 1.0, 5);
+  LabelOptions o = cut_options();
+  o.estimation = Estimation::spatial;
+  o.spatial_beta_scale = 1.0;
+  const double plain = label(g, y, o).model.beta;
+  EXPECT_GT(plain, 0.0);
+  o.spatial_beta_scale = 1.7;
+  EXPECT_DOUBLE_EQ(label(g, y, o).model.beta, 1.7 * plain);
+  EXPECT_DOUBLE_EQ(LabelOptions{}.spatial_beta_scale, 1.2);
+  for (double bad : {0.0, -1.0, std::nan("")}) {
+    o.spatial_beta_scale = bad;
+    EXPECT_THROW(label(g, y, o), Error) << bad;
+  }
+  // Other strategies ignore it.
+  o.estimation = Estimation::paper;
+  o.spatial_beta_scale = 1.0;
+  const double paper = label(g, y, o).model.beta;
+  o.spatial_beta_scale = 2.0;
+  EXPECT_EQ(label(g, y, o).model.beta, paper);
+}
+
 TEST(Spatial, KeepsFourUnbalancedBandsAtLowContrast) {
   const int w = 80;
   const SiteGraph g = test::torus_grid(w, w);

@@ -88,6 +88,12 @@ struct LabelOptions {
   /// early when at most ice_tolerance · n labels change. 1 = no re-estimation
   /// (the planted suite shows no gain from more, docs/benchmarks.md §3).
   int spatial_iterations = 1;
+  /// spatial: β (β₂) is this many times the pseudo-likelihood estimate (> 0;
+  /// 1 = the estimate). The per-site classification it is estimated on is
+  /// noisier than the regions, and its β leaves single-site islands in the MAP
+  /// labelling whose number grows with the mesh; 1.2 removes them on meshes of
+  /// the paper's sizes at no cost in accuracy (docs/benchmarks.md §3).
+  double spatial_beta_scale = 1.2;
   GaussianOptions gaussian;
   DerinElliottOptions derin_elliott;
   /// Maximum pseudo-likelihood: β of `em`, and α, β of `ice` when Derin–Elliott has no equations.
