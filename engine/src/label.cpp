@@ -166,6 +166,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
     r.prior = estimate_prior_mpl(graph, cls, C, po);
     r.prior.beta *= o.spatial_beta_scale;
     r.prior.beta2 *= o.spatial_beta_scale;
+    r.beta_scale = o.spatial_beta_scale;
     r.model.alpha = alpha;
   };
   if (strategy == Estimation::em) {

@@ -154,6 +154,7 @@ TEST(AutoLabelsCli, DefaultsKeepBothLabelsOfAnUnbalancedPair) {
     EXPECT_EQ(j["estimation"]["strategy_requested"], "auto") << name;
     EXPECT_EQ(j["estimation"]["method"], "pseudo-likelihood") << name;
     EXPECT_EQ(j["estimation"]["smoothing_passes"], 2) << name;
+    EXPECT_EQ(j["estimation"]["beta_scale"], 1.2) << name;
     const auto alpha = j["parameters"]["alpha"].get<std::vector<double>>();
     ASSERT_EQ(alpha.size(), 2u);
     EXPECT_EQ(alpha[0], alpha[1]) << name;
@@ -176,6 +177,7 @@ TEST(AutoLabelsCli, EmEstimationReportsTheMixture) {
   const nlohmann::json& e = j["estimation"];
   EXPECT_EQ(e["strategy"], "em");
   EXPECT_EQ(e["smoothing_passes"], 0);  // the paper's k-means on the raw values
+  EXPECT_EQ(e["beta_scale"], 1.0);
   EXPECT_EQ(e["method"], "pseudo-likelihood");
   EXPECT_GT(e["pseudo_likelihood_iterations"].get<int>(), 0);
   ASSERT_TRUE(e["mixture"].is_object());

@@ -186,7 +186,9 @@ TEST(Spatial, BetaIsTheScaledPseudoLikelihoodEstimate) {
   const double plain = label(g, y, o).model.beta;
   EXPECT_GT(plain, 0.0);
   o.spatial_beta_scale = 1.7;
-  EXPECT_DOUBLE_EQ(label(g, y, o).model.beta, 1.7 * plain);
+  const LabelResult scaled = label(g, y, o);
+  EXPECT_DOUBLE_EQ(scaled.model.beta, 1.7 * plain);
+  EXPECT_EQ(scaled.beta_scale, 1.7);
   EXPECT_DOUBLE_EQ(LabelOptions{}.spatial_beta_scale, 1.2);
   for (double bad : {0.0, -1.0, std::nan("")}) {
     o.spatial_beta_scale = bad;
@@ -197,7 +199,9 @@ TEST(Spatial, BetaIsTheScaledPseudoLikelihoodEstimate) {
   o.spatial_beta_scale = 1.0;
   const double paper = label(g, y, o).model.beta;
   o.spatial_beta_scale = 2.0;
-  EXPECT_EQ(label(g, y, o).model.beta, paper);
+  const LabelResult other = label(g, y, o);
+  EXPECT_EQ(other.model.beta, paper);
+  EXPECT_EQ(other.beta_scale, 1.0);
 }
 
 TEST(Spatial, KeepsFourUnbalancedBandsAtLowContrast) {

@@ -153,6 +153,8 @@ struct LabelResult {
   int estimation_iterations = 1;
   /// Neighbour-averaging passes before k-means (LabelOptions::smoothing_passes resolved).
   int smoothing_passes = 0;
+  /// The factor applied to the estimated β, β₂: spatial_beta_scale for spatial, else 1.
+  double beta_scale = 1.0;
   /// ICE: re-estimations of α, β made, and how many of them fell back to pseudo-likelihood.
   int prior_reestimations = 0, pseudo_likelihood_fallbacks = 0;
   /// em: EM iterations, whether EM converged, its log-likelihood and the C mixture weights.
