@@ -7,7 +7,10 @@
 #include <thread>
 #include <memory>
 #include <cmath>
+#include <numbers>
 #include <string>
+
+#include <Eigen/Cholesky>
 
 #include <mrf/energy.hpp>
 #include <mrf/error.hpp>
@@ -52,6 +55,55 @@ Estimation parse_estimation(std::string_view name) {
 }
 
 namespace {
+
+// q with P(Z > q) = p for a standard normal Z (0 < p ≤ 1/2), by bisection.
+double normal_upper_quantile(double p) {
+  double lo = 0.0, hi = 40.0;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * std::erfc(mid / std::numbers::sqrt2) > p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// The factor by which β, β₂ must grow for spatial's island bound. A site of
+// label a inside a region of a becomes a single-site island of label b when
+// its observation favours b by more than the prior cost of standing alone,
+// 2βA_s + 2β₂B_s (A_s, B_s: the site's 3- and 2-site clique counts summed over
+// its neighbours). With y_s ~ N(μ_a, Σ_a) the log-likelihood gain is about
+// δZ − δ²/2, δ the Mahalanobis distance of μ_b from μ_a, so the chance is
+// P(Z > t/δ + δ/2) at cost t. The factor makes the median site's cost at
+// least δ(q − δ/2) for every ordered pair, q = the normal quantile of 1/n:
+// about one island expected in the whole graph, whatever its size (the
+// estimate's β leaves islands at a rate per site, so their number grows with n).
+double island_scale(const SiteGraph& graph, const std::vector<Gaussian>& gaussians, double beta, double beta2) {
+  const NeighbourGraph& g = graph.neighbours();
+  const std::size_t n = graph.size();
+  if (n < 2 || gaussians.size() < 2) return 1.0;
+  std::vector<double> cost;
+  cost.reserve(n);
+  for (SiteIndex s = 0; s < n; ++s) {
+    double a = 0.0, b = 0.0;
+    for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) a += g[e].triples, b += g[e].pairs;
+    if (a + b > 0.0) cost.push_back(2.0 * beta * a + 2.0 * beta2 * b);
+  }
+  if (cost.empty()) return 1.0;
+  std::nth_element(cost.begin(), cost.begin() + static_cast<std::ptrdiff_t>(cost.size() / 2), cost.end());
+  const double median = cost[cost.size() / 2];
+  if (!(median > 0.0)) return 1.0;
+  const double q = normal_upper_quantile(1.0 / static_cast<double>(n));
+  double need = 0.0;
+  for (std::size_t a = 0; a < gaussians.size(); ++a) {
+    const auto ldlt = gaussians[a].covariance.ldlt();
+    for (std::size_t b = 0; b < gaussians.size(); ++b) {
+      if (a == b) continue;
+      const Eigen::VectorXd d = gaussians[b].mean - gaussians[a].mean;
+      const double delta = std::sqrt(std::max(0.0, d.dot(ldlt.solve(d))));
+      need = std::max(need, delta * (q - delta / 2.0));
+    }
+  }
+  return std::max(1.0, need / median);
+}
 
 // α, β re-estimated from a labelling for ICE: Derin–Elliott, or maximum
 // pseudo-likelihood when Derin–Elliott finds no usable set of equations.
@@ -164,9 +216,11 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
     }
     cls = filter_labels(graph, std::move(cls), C, rule_obs, o.filter_passes);
     r.prior = estimate_prior_mpl(graph, cls, C, po);
-    r.prior.beta *= o.spatial_beta_scale;
-    r.prior.beta2 *= o.spatial_beta_scale;
-    r.beta_scale = o.spatial_beta_scale;
+    double scale = o.spatial_beta_scale;
+    if (o.spatial_island_bound) scale *= island_scale(graph, gaussians, r.prior.beta * scale, r.prior.beta2 * scale);
+    r.prior.beta *= scale;
+    r.prior.beta2 *= scale;
+    r.beta_scale = scale;
     r.model.alpha = alpha;
   };
   if (strategy == Estimation::em) {

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <mrf/regions.hpp>
+
 #include <mrf/error.hpp>
 
 #include "test_support.hpp"
@@ -182,6 +184,7 @@ TEST(Spatial, BetaIsTheScaledPseudoLikelihoodEstimate) {
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.0}, 1.0, 5);
   LabelOptions o = cut_options();
   o.estimation = Estimation::spatial;
+  o.spatial_island_bound = false;
   o.spatial_beta_scale = 1.0;
   const double plain = label(g, y, o).model.beta;
   EXPECT_GT(plain, 0.0);
@@ -189,7 +192,8 @@ TEST(Spatial, BetaIsTheScaledPseudoLikelihoodEstimate) {
   const LabelResult scaled = label(g, y, o);
   EXPECT_DOUBLE_EQ(scaled.model.beta, 1.7 * plain);
   EXPECT_EQ(scaled.beta_scale, 1.7);
-  EXPECT_DOUBLE_EQ(LabelOptions{}.spatial_beta_scale, 1.2);
+  EXPECT_DOUBLE_EQ(LabelOptions{}.spatial_beta_scale, 1.0);
+  EXPECT_TRUE(LabelOptions{}.spatial_island_bound);
   for (double bad : {0.0, -1.0, std::nan("")}) {
     o.spatial_beta_scale = bad;
     EXPECT_THROW(label(g, y, o), Error) << bad;
@@ -202,6 +206,33 @@ TEST(Spatial, BetaIsTheScaledPseudoLikelihoodEstimate) {
   const LabelResult other = label(g, y, o);
   EXPECT_EQ(other.model.beta, paper);
   EXPECT_EQ(other.beta_scale, 1.0);
+}
+
+// The island bound: on a 40,000-site field of two bands at Δμ/σ = 2, the
+// estimate's β leaves single sites of the other label inside the bands; the
+// bound raises β until about one is expected, and the labelling then has
+// (almost) only the true regions, at no loss of accuracy.
+TEST(Spatial, IslandBoundRemovesSingleSiteIslands) {
+  const int w = 200;
+  const SiteGraph g = test::torus_grid(w, w);
+  const Labeling truth = bands(w, {0.5, 0.5});
+  const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 2.0}, 1.0, 11);
+  LabelOptions o = cut_options();
+  o.estimation = Estimation::spatial;
+  o.spatial_island_bound = false;
+  const LabelResult off = label(g, y, o);
+  o.spatial_island_bound = true;
+  const LabelResult on = label(g, y, o);
+  const std::size_t regions_off = find_regions(g, off.labels).count(), regions_on = find_regions(g, on.labels).count();
+  const double acc_off = test::best_match_accuracy(off.labels, truth, 2), acc_on = test::best_match_accuracy(on.labels, truth, 2);
+  std::printf("two bands, dmu/sigma 2, 40,000 sites: beta %.3f -> %.3f (x %.2f), regions %zu -> %zu, accuracy %.4f -> %.4f\n",
+              off.model.beta, on.model.beta, on.beta_scale, regions_off, regions_on, acc_off, acc_on);
+  EXPECT_EQ(off.beta_scale, 1.0);
+  EXPECT_GT(on.beta_scale, 1.0);
+  EXPECT_DOUBLE_EQ(on.model.beta, on.beta_scale * off.model.beta);
+  EXPECT_GT(regions_off, 10u);  // the islands the bound is for
+  EXPECT_LE(regions_on, 4u);    // two bands on a torus: 2 regions
+  EXPECT_GE(acc_on, acc_off - 1e-3);
 }
 
 TEST(Spatial, KeepsFourUnbalancedBandsAtLowContrast) {

@@ -89,11 +89,13 @@ struct LabelOptions {
   /// (the planted suite shows no gain from more, docs/benchmarks.md §3).
   int spatial_iterations = 1;
   /// spatial: β (β₂) is this many times the pseudo-likelihood estimate (> 0;
-  /// 1 = the estimate). The per-site classification it is estimated on is
-  /// noisier than the regions, and its β leaves single-site islands in the MAP
-  /// labelling whose number grows with the mesh; 1.2 removes them on meshes of
-  /// the paper's sizes at no cost in accuracy (docs/benchmarks.md §3).
-  double spatial_beta_scale = 1.2;
+  /// 1 = the estimate), before the island bound.
+  double spatial_beta_scale = 1.0;
+  /// spatial: raise β (β₂) further, if needed, until about one single-site
+  /// island is expected in the whole graph: the estimate's β leaves islands at
+  /// a rate per site, so their number grows with the mesh (docs/algorithm.md,
+  /// "Island bound"; docs/benchmarks.md §3).
+  bool spatial_island_bound = true;
   GaussianOptions gaussian;
   DerinElliottOptions derin_elliott;
   /// Maximum pseudo-likelihood: β of `em`, and α, β of `ice` when Derin–Elliott has no equations.
@@ -153,7 +155,8 @@ struct LabelResult {
   int estimation_iterations = 1;
   /// Neighbour-averaging passes before k-means (LabelOptions::smoothing_passes resolved).
   int smoothing_passes = 0;
-  /// The factor applied to the estimated β, β₂: spatial_beta_scale for spatial, else 1.
+  /// The factor applied to the estimated β, β₂: for spatial, spatial_beta_scale
+  /// times the island bound's factor (≥ 1); 1 for the other strategies.
   double beta_scale = 1.0;
   /// ICE: re-estimations of α, β made, and how many of them fell back to pseudo-likelihood.
   int prior_reestimations = 0, pseudo_likelihood_fallbacks = 0;
