@@ -170,21 +170,34 @@ TEST(Strategies, EmAndIceReportTheirIterationsAndParameters) {
   EXPECT_THROW(parse_estimation("mle"), Error);
 }
 
-// Estimation::spatial on four unbalanced bands (widths 4 : 3 : 2 : 1) at
-// Δμ/σ = 1: equal α and Gaussians from the smoothed k-means labels keep every
-// band. With α = −ln(proportion) (the em strategy's α, given here) the narrow
-// band is swallowed: the test fails if the spatial estimate goes back to
-// proportion-based α.
-// β of spatial = spatial_beta_scale × the pseudo-likelihood estimate on the
-// filtered per-site classification (the same estimate for every scale).
-TEST(Spatial, BetaIsTheScaledPseudoLikelihoodEstimate) {
-  const int w = 40;
-  const SiteGraph g = test::torus_grid(w, w);
-  const Labeling truth = bands(w, {0.5, 0.5});
-  const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.0}, 1.0, 5);
+namespace {
+
+// Two equal bands on a w by w torus grid, observations 0 and Δμ plus unit noise.
+struct TwoBands {
+  SiteGraph graph;
+  Labeling truth;
+  Eigen::MatrixXd y;
+  TwoBands(int w, double contrast, std::uint64_t seed)
+      : graph(test::torus_grid(w, w)), truth(bands(w, {0.5, 0.5})),
+        y(test::planted_observations(truth, {0.0, contrast}, 1.0, seed)) {}
+};
+
+LabelOptions spatial_without_island_bound() {
   LabelOptions o = cut_options();
   o.estimation = Estimation::spatial;
   o.spatial_island_bound = false;
+  return o;
+}
+
+}  // namespace
+
+// β of spatial = spatial_beta_scale × the pseudo-likelihood estimate on the
+// filtered per-site classification (the same estimate for every scale).
+TEST(Spatial, BetaIsTheScaledPseudoLikelihoodEstimate) {
+  const TwoBands t(40, 1.0, 5);
+  const SiteGraph& g = t.graph;
+  const Eigen::MatrixXd& y = t.y;
+  LabelOptions o = spatial_without_island_bound();
   o.spatial_beta_scale = 1.0;
   const double plain = label(g, y, o).model.beta;
   EXPECT_GT(plain, 0.0);
@@ -213,13 +226,11 @@ TEST(Spatial, BetaIsTheScaledPseudoLikelihoodEstimate) {
 // bound raises β until about one is expected, and the labelling then has
 // (almost) only the true regions, at no loss of accuracy.
 TEST(Spatial, IslandBoundRemovesSingleSiteIslands) {
-  const int w = 200;
-  const SiteGraph g = test::torus_grid(w, w);
-  const Labeling truth = bands(w, {0.5, 0.5});
-  const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 2.0}, 1.0, 11);
-  LabelOptions o = cut_options();
-  o.estimation = Estimation::spatial;
-  o.spatial_island_bound = false;
+  const TwoBands t(200, 2.0, 11);
+  const SiteGraph& g = t.graph;
+  const Labeling& truth = t.truth;
+  const Eigen::MatrixXd& y = t.y;
+  LabelOptions o = spatial_without_island_bound();
   const LabelResult off = label(g, y, o);
   o.spatial_island_bound = true;
   const LabelResult on = label(g, y, o);
@@ -235,6 +246,11 @@ TEST(Spatial, IslandBoundRemovesSingleSiteIslands) {
   EXPECT_GE(acc_on, acc_off - 1e-3);
 }
 
+// Estimation::spatial on four unbalanced bands (widths 4 : 3 : 2 : 1) at
+// Δμ/σ = 1: equal α and Gaussians from the smoothed k-means labels keep every
+// band. With α = −ln(proportion) (the em strategy's α, given here) the narrow
+// band is swallowed: the test fails if the spatial estimate goes back to
+// proportion-based α.
 TEST(Spatial, KeepsFourUnbalancedBandsAtLowContrast) {
   const int w = 80;
   const SiteGraph g = test::torus_grid(w, w);
