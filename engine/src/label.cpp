@@ -196,7 +196,6 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
 
   stage("estimate");
   r.model.observation = o.observation;
-  const FilterRule rule_obs = o.filter.value_or(y.cols() == 1 ? FilterRule::median : FilterRule::majority);
   // Estimation::spatial: every α = alpha1; β (β₂) by pseudo-likelihood with α
   // held, on the filtered per-site maximum-likelihood classification under the
   // given Gaussians (a field as noisy as the data make it, unlike the smoothed
@@ -214,7 +213,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
           best = l;
       cls[s] = static_cast<Label>(best);
     }
-    cls = filter_labels(graph, std::move(cls), C, rule_obs, o.filter_passes);
+    cls = filter_labels(graph, std::move(cls), C, rule, o.filter_passes);
     r.prior = estimate_prior_mpl(graph, cls, C, po);
     double scale = o.spatial_beta_scale;
     if (o.spatial_island_bound) scale *= island_scale(graph, gaussians, r.prior.beta * scale, r.prior.beta2 * scale);
