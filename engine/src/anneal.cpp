@@ -111,6 +111,13 @@ class PhaseBarrier {
 // multiplicities.
 enum class Kinds { triples, pairs, unit_pairs, both };
 
+// Whether every site's clique counts, summed over its neighbours, fit in a
+// 16-bit field: the kernels for C ≤ 3 then add them into one 64-bit word, a
+// field per label.
+bool packable(const SiteGraph& graph) {
+  return graph.max_clique_sums().triples <= 0xffff && graph.max_clique_sums().pairs <= 0xffff;
+}
+
 class Sweeper {
  public:
   Sweeper(const Energy& energy, Labeling& x, const AnnealOptions& o)
@@ -120,7 +127,7 @@ class Sweeper {
         // then runs on three pointers the compiler keeps in registers.
         rowstart_(g_.m_forward.m_rowstart.data()), column_(g_.m_forward.m_column.data()),
         cliques_(boost::num_edges(g_) ? &g_[NeighbourGraph::edge_descriptor(0, 0)] : nullptr),
-        kinds_(kinds_of(energy.graph(), cliques_)), packed_(C_ <= 3 && packable(g_, cliques_)) {}
+        kinds_(kinds_of(energy.graph(), cliques_)), packed_(C_ <= 3 && packable(energy.graph())) {}
 
   // Updates sites[0, count) at temperature 1 / inv_t in sweep `sweep`.
   BlockResult run(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
@@ -145,20 +152,6 @@ class Sweeper {
              : C_ == 3 ? metropolis<K, 3>(sites, count, sweep, inv_t)
                        : metropolis<K, 0>(sites, count, sweep, inv_t);
     return metropolis<K, 0>(sites, count, sweep, inv_t);
-  }
-
-  // Whether every site's clique counts, summed over its neighbours, fit in a
-  // 16-bit field: the kernels for C ≤ 3 then add them into one 64-bit word,
-  // a field per label.
-  static bool packable(const NeighbourGraph& g, const NeighbourCliques* cliques) {
-    const SiteIndex* rowstart = g.m_forward.m_rowstart.data();
-    const std::size_t n = boost::num_vertices(g);
-    for (std::size_t s = 0; s < n; ++s) {
-      std::uint32_t t3 = 0, t2 = 0;
-      for (SiteIndex e = rowstart[s]; e < rowstart[s + 1]; ++e) t3 += cliques[e].triples, t2 += cliques[e].pairs;
-      if (t3 > 0xffff || t2 > 0xffff) return false;
-    }
-    return true;
   }
 
   static Kinds kinds_of(const SiteGraph& graph, const NeighbourCliques* cliques) {

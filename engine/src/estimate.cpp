@@ -127,10 +127,11 @@ ConfigurationCounts sorted_configurations(std::vector<std::vector<std::int32_t>>
 // configuration_counts for C ≤ 4 when no site's clique counts sum past 65535:
 // A_t and B_t are 16-bit fields of two words, hashed and compared as two
 // integers instead of a vector of 2C (a fifth of Derin–Elliott's time at 8K
-// sites). Returns nothing when a site's counts do not fit.
+// sites). Returns nothing when the counts do not fit.
 std::optional<ConfigurationCounts> packed_configuration_counts(const SiteGraph& graph, const Labeling& labels,
                                                                int C) {
-  if (C > 4) return std::nullopt;
+  if (C > 4 || graph.max_clique_sums().triples > 0xffff || graph.max_clique_sums().pairs > 0xffff)
+    return std::nullopt;
   struct Key {
     std::uint64_t a = 0, b = 0;
     bool operator==(const Key&) const = default;
@@ -154,14 +155,11 @@ std::optional<ConfigurationCounts> packed_configuration_counts(const SiteGraph& 
   for (std::size_t s = 0; s < graph.size(); ++s) {
     if (rowstart[s] == rowstart[s + 1]) continue;
     Key k;
-    std::uint32_t w3 = 0, w2 = 0;
     for (SiteIndex e = rowstart[s]; e < rowstart[s + 1]; ++e) {
       const unsigned shift = unsigned{labels[column[e]]} << 4;
       k.a += std::uint64_t{cliques[e].triples} << shift;
       k.b += std::uint64_t{cliques[e].pairs} << shift;
-      w3 += cliques[e].triples, w2 += cliques[e].pairs;
     }
-    if (w3 > 0xffff || w2 > 0xffff) return std::nullopt;
     if (!have_last || !(k == last)) {
       const auto [it, inserted] = ids.try_emplace(k, static_cast<std::uint32_t>(keys.size()));
       if (inserted) keys.push_back(k), counts.resize(counts.size() + K, 0);

@@ -102,6 +102,14 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
     Index tri, pr;  // the other sites of each clique (build_other_sites)
     build_other_sites(sites_, triples_, tri.offsets, tri.entries);
     build_other_sites(sites_, pairs_, pr.offsets, pr.entries);
+    // A site's summed counts are its entries in these indexes: 2 per 3-site
+    // clique, 1 per 2-site clique.
+    for (std::size_t s = 0; s < sites_; ++s) {
+      max_clique_sums_.triples =
+          std::max<std::uint64_t>(max_clique_sums_.triples, 2 * std::uint64_t{tri.offsets[s + 1] - tri.offsets[s]});
+      max_clique_sums_.pairs =
+          std::max<std::uint64_t>(max_clique_sums_.pairs, std::uint64_t{pr.offsets[s + 1] - pr.offsets[s]});
+    }
     // An upper bound: reserved pages that are never written cost no memory.
     const std::size_t bound = tri.entries.size() + pr.entries.size();
     detail::reserve_huge(targets, bound);

@@ -34,6 +34,9 @@ TEST(SiteGraph, TwoTrianglesShareAnEdge) {
   EXPECT_EQ(find_edge(g, 3, 4)->pairs, 1);
   EXPECT_EQ(find_edge(g, 3, 4)->triples, 0);
   EXPECT_EQ(find_edge(g, 1, 3), nullptr);
+  // Sites 0 and 2 lie in both triangles: 2 + 1 + 1 over their neighbours.
+  EXPECT_EQ(g.max_clique_sums().triples, 4u);
+  EXPECT_EQ(g.max_clique_sums().pairs, 1u);
   EXPECT_EQ(g.triples_of(0).size(), 2u);
   EXPECT_EQ(g.triples_of(1).size(), 1u);
   EXPECT_EQ(g.pairs_of(4).size(), 1u);
@@ -47,6 +50,8 @@ TEST(SiteGraph, TwoTrianglesShareAnEdge) {
 TEST(SiteGraph, SiteWithoutCliquesHasNoNeighbours) {
   SiteGraph g(3, {}, {});
   for (SiteIndex s = 0; s < 3; ++s) EXPECT_EQ(g.degree(s), 0u);
+  EXPECT_EQ(g.max_clique_sums().triples, 0u);
+  EXPECT_EQ(g.max_clique_sums().pairs, 0u);
 }
 
 TEST(SiteGraph, TorusGridIsSixRegular) {
@@ -73,13 +78,19 @@ TEST(SiteGraph, LargeGraphMatchesANaiveConstruction) {
   for (const Pair& p : pairs) ++expect[p[0]][p[1]].second, ++expect[p[1]][p[0]].second;
   const NeighbourGraph& n = g.neighbours();
   std::size_t wrong = 0;
+  std::uint64_t max_triples = 0, max_pairs = 0;
   for (SiteIndex s = 0; s < g.size(); ++s) {
     std::map<SiteIndex, std::pair<int, int>> got;
     for (auto e : boost::make_iterator_range(boost::out_edges(s, n)))
       got[boost::target(e, n)] = {n[e].triples, n[e].pairs};
     wrong += got != expect[s];
+    std::uint64_t triples = 0, pairs = 0;
+    for (const auto& [t, counts] : expect[s]) triples += counts.first, pairs += counts.second;
+    max_triples = std::max(max_triples, triples), max_pairs = std::max(max_pairs, pairs);
   }
   EXPECT_EQ(wrong, 0u);
+  EXPECT_EQ(g.max_clique_sums().triples, max_triples);
+  EXPECT_EQ(g.max_clique_sums().pairs, max_pairs);
 }
 
 TEST(SiteGraph, RejectsBadCliquesNamingThem) {

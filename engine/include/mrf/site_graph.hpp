@@ -30,6 +30,12 @@ struct NeighbourCliques {
   std::uint16_t pairs = 0;
 };
 
+/// Sums of NeighbourCliques counts (wider than one edge's 16 bits).
+struct NeighbourCliqueSums {
+  std::uint64_t triples = 0;
+  std::uint64_t pairs = 0;
+};
+
 /// Boost.Graph CSR graph of the neighbourhood: both directions of every
 /// neighbour relation are stored, so out_edges(s) lists every neighbour of s once.
 using NeighbourGraph =
@@ -73,6 +79,11 @@ class SiteGraph {
   const NeighbourGraph& neighbours() const { return graph_; }
   /// Number of neighbours of site s.
   std::size_t degree(SiteIndex s) const { return boost::out_degree(s, graph_); }
+  /// The largest, over the sites s, of Σ_t triples(s, t) and of Σ_t pairs(s, t)
+  /// (the edge bundles of s summed over its neighbours: twice the 3-site
+  /// cliques containing s, and its 2-site cliques). Counters packed into
+  /// 16-bit fields per label hold a site's counts when both are ≤ 65535.
+  const NeighbourCliqueSums& max_clique_sums() const { return max_clique_sums_; }
 
  private:
   struct Index {
@@ -93,6 +104,7 @@ class SiteGraph {
   std::vector<Triple> triples_;
   std::shared_ptr<Incidence> incidence_ = std::make_shared<Incidence>();
   NeighbourGraph graph_;
+  NeighbourCliqueSums max_clique_sums_;
 };
 
 }  // namespace mrf
