@@ -128,7 +128,8 @@ TEST(Anneal, EveryKernelKeepsTheEnergyOfItsLabels) {
 }
 
 // A site whose neighbours' clique counts sum past 65535 (a hub of 40,000
-// triangles) still gets its exact local differences for C ≤ 3.
+// triangles, its ring all of one label, so that one label's count alone is
+// 80,000) still gets its exact local differences for C ≤ 3.
 TEST(Anneal, HubSiteOfManyCliquesKeepsTheEnergyOfItsLabels) {
   const SiteIndex ring = 40000;
   std::vector<Triple> fan;
@@ -143,8 +144,8 @@ TEST(Anneal, HubSiteOfManyCliquesKeepsTheEnergyOfItsLabels) {
       m.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Ones(1, 1)});
       means.push_back(l);
     }
-    Labeling truth(g.size());
-    for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>(s * C / g.size());
+    Labeling truth(g.size(), static_cast<Label>(C - 1));
+    truth[0] = 0;  // the hub
     const Energy e(g, m, test::planted_observations(truth, means, 1.0, 5));
     AnnealOptions o;
     o.iterations = 10;
