@@ -53,6 +53,7 @@
 #include <map>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -400,77 +401,79 @@ int main(int argc, char** argv) {
                 failed, strategy_seconds[si]);
   }
 
+  // The goal groups of issue #6 (Δμ/σ × region sizes), in print order, and
+  // the accuracies and region ratios of a group's cases; outcome(k) gives
+  // case k's Outcome, or nothing to leave the case out.
+  struct GoalGroup {
+    double snr;
+    bool unbalanced;
+  };
+  std::vector<GoalGroup> goal_groups;
+  for (double snr : {0.8, 1.0, 1.2, 2.0})
+    for (bool unbalanced : {false, true}) goal_groups.push_back({snr, unbalanced});
+  auto group_values = [&](const GoalGroup& g, auto&& outcome) {
+    std::pair<std::vector<double>, std::vector<double>> v;  // (accuracies, region ratios)
+    for (std::size_t k = 0; k < cases.size(); ++k)
+      if (cases[k].snr == g.snr && cases[k].unbalanced == g.unbalanced)
+        if (const std::optional<Outcome> o = outcome(k)) v.first.push_back(o->acc), v.second.push_back(o->region_ratio);
+    return v;
+  };
+  auto of_strategy = [&](std::size_t si) {
+    return [&, si](std::size_t k) { return results[k][si].failed ? std::nullopt : std::optional<Outcome>(results[k][si]); };
+  };
+  auto print_group_header = [&](const char* first, int width) {
+    std::printf("%-*s", width, first);
+    for (const GoalGroup& g : goal_groups) std::printf(" %5.1f %-5s  ", g.snr, g.unbalanced ? "4:1" : "equal");
+    std::printf("\n");
+  };
+
   // Goals of issue #6 for the default strategy.
   std::printf("\ngoals for the default strategy %s: median accuracy >= 0.98 for dmu/sigma >= 1, >= 0.95 at 0.8; "
               "median regions/true <= 2\n%-10s %-6s %5s %9s %9s %13s  %s\n",
               default_strategy, "dmu/sigma", "sizes", "cases", "accuracy", "acc p10", "regions/true", "goal");
-  for (double snr : {0.8, 1.0, 1.2, 2.0})
-    for (bool unbalanced : {false, true}) {
-      std::vector<double> acc, ratio;
-      for (std::size_t k = 0; k < cases.size(); ++k)
-        if (cases[k].snr == snr && cases[k].unbalanced == unbalanced && !results[k][default_index].failed) {
-          acc.push_back(results[k][default_index].acc);
-          ratio.push_back(results[k][default_index].region_ratio);
-        }
-      std::vector<double> sorted = acc;
-      std::sort(sorted.begin(), sorted.end());
-      const double target = snr < 1.0 ? 0.95 : 0.98;
-      const bool met = median(acc) >= target && median(ratio) <= 2.0;
-      std::printf("%-10.1f %-6s %5zu %9.3f %9.3f %13.2f  %s\n", snr, unbalanced ? "4:1" : "equal", acc.size(),
-                  median(acc), sorted.empty() ? 0.0 : sorted[sorted.size() / 10], median(ratio), met ? "met" : "MISSED");
-    }
+  for (const GoalGroup& g : goal_groups) {
+    const auto [acc, ratio] = group_values(g, of_strategy(default_index));
+    std::vector<double> sorted = acc;
+    std::sort(sorted.begin(), sorted.end());
+    const double target = g.snr < 1.0 ? 0.95 : 0.98;
+    const bool met = median(acc) >= target && median(ratio) <= 2.0;
+    std::printf("%-10.1f %-6s %5zu %9.3f %9.3f %13.2f  %s\n", g.snr, g.unbalanced ? "4:1" : "equal", acc.size(),
+                median(acc), sorted.empty() ? 0.0 : sorted[sorted.size() / 10], median(ratio), met ? "met" : "MISSED");
+  }
 
   // The same goal groups for every strategy (median accuracy / median regions/true).
-  std::printf("\ngoal groups, every strategy: median accuracy / median regions/true\n%-20s", "strategy");
-  for (double snr : {0.8, 1.0, 1.2, 2.0})
-    for (bool unbalanced : {false, true}) std::printf(" %5.1f %-5s  ", snr, unbalanced ? "4:1" : "equal");
-  std::printf("\n");
+  std::printf("\ngoal groups, every strategy: median accuracy / median regions/true\n");
+  print_group_header("strategy", 20);
   for (std::size_t si = 0; si < S; ++si) {
     std::printf("%-20s", strategies[si].name);
-    for (double snr : {0.8, 1.0, 1.2, 2.0})
-      for (bool unbalanced : {false, true}) {
-        std::vector<double> acc, ratio;
-        for (std::size_t k = 0; k < cases.size(); ++k)
-          if (cases[k].snr == snr && cases[k].unbalanced == unbalanced && !results[k][si].failed) {
-            acc.push_back(results[k][si].acc);
-            ratio.push_back(results[k][si].region_ratio);
-          }
-        std::printf(" %.3f/%-5.1f", median(acc), median(ratio));
-      }
+    for (const GoalGroup& g : goal_groups) {
+      const auto [acc, ratio] = group_values(g, of_strategy(si));
+      std::printf(" %.3f/%-5.1f", median(acc), median(ratio));
+    }
     std::printf("\n");
   }
 
   if (oracle) {
-    std::printf("\noracle (true Gaussians, equal alpha, minimum by cut started from the truth; last beta row: alpha and beta by MPL on the truth; best/case: the best beta of the grid for each case): median accuracy / regions\n%-10s", "beta");
-    for (double snr : {0.8, 1.0, 1.2, 2.0})
-      for (bool unbalanced : {false, true}) std::printf(" %5.1f %-5s  ", snr, unbalanced ? "4:1" : "equal");
-    std::printf("\n");
+    std::printf("\noracle (true Gaussians, equal alpha, minimum by cut started from the truth; last beta row: alpha and beta by MPL on the truth; best/case: the best beta of the grid for each case): median accuracy / regions\n");
+    print_group_header("beta", 10);
     for (std::size_t bi = 0; bi < oracle_betas.size(); ++bi) {
       std::printf("%-10.2f", oracle_betas[bi]);
-      for (double snr : {0.8, 1.0, 1.2, 2.0})
-        for (bool unbalanced : {false, true}) {
-          std::vector<double> acc, ratio;
-          for (std::size_t k = 0; k < cases.size(); ++k)
-            if (cases[k].snr == snr && cases[k].unbalanced == unbalanced) {
-              acc.push_back(oracle_results[k][bi].acc);
-              ratio.push_back(oracle_results[k][bi].region_ratio);
-            }
-          std::printf(" %.3f/%-5.1f", median(acc), median(ratio));
-        }
+      for (const GoalGroup& g : goal_groups) {
+        const auto [acc, ratio] =
+            group_values(g, [&](std::size_t k) { return std::optional<Outcome>(oracle_results[k][bi]); });
+        std::printf(" %.3f/%-5.1f", median(acc), median(ratio));
+      }
       std::printf("\n");
     }
     std::printf("%-10s", "best/case");
-    for (double snr : {0.8, 1.0, 1.2, 2.0})
-      for (bool unbalanced : {false, true}) {
-        std::vector<double> acc;
-        for (std::size_t k = 0; k < cases.size(); ++k)
-          if (cases[k].snr == snr && cases[k].unbalanced == unbalanced) {
-            double b = 0;
-            for (std::size_t bi = 0; bi + 1 < oracle_betas.size(); ++bi) b = std::max(b, oracle_results[k][bi].acc);
-            acc.push_back(b);
-          }
-        std::printf(" %.3f      ", median(acc));
-      }
+    for (const GoalGroup& g : goal_groups) {
+      const auto values = group_values(g, [&](std::size_t k) {
+        Outcome best;
+        for (std::size_t bi = 0; bi + 1 < oracle_betas.size(); ++bi) best.acc = std::max(best.acc, oracle_results[k][bi].acc);
+        return std::optional<Outcome>(best);
+      });
+      std::printf(" %.3f      ", median(values.first));
+    }
     std::printf("\n");
   }
 
