@@ -82,8 +82,8 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& site_noun
   cmd->add_option("--cooling", a.cooling, "Cooling factor K in T(i) = T(1) K^(i-1)")
       ->capture_default_str()
       ->check(CLI::Range(1e-9, 1.0));
-  cmd->add_option("--beta", a.beta, "Fix beta, the 3-site (triangle) clique weight (default: Derin-Elliott estimate)");
-  cmd->add_option("--beta2", a.beta2, "Fix beta2, the 2-site clique weight (default: Derin-Elliott estimate)");
+  cmd->add_option("--beta", a.beta, "Fix beta, the 3-site (triangle) clique weight (default: estimated, see --estimation)");
+  cmd->add_option("--beta2", a.beta2, "Fix beta2, the 2-site clique weight (default: estimated, see --estimation)");
   cmd->add_option("--preset", a.preset,
                   "default: the best labelling the model allows (optimizer auto = exact for C <= 2, expansion for "
                   "C > 2; estimation auto = spatial; see docs/benchmarks.md); paper: the paper's exact settings (simulated annealing without "
@@ -106,7 +106,8 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& site_noun
                   "(re-estimate Gaussians, alpha and beta from each labelling and label again until stable; "
                   "pseudo-likelihood where Derin-Elliott has no equations) or em (Gaussian-mixture EM for the "
                   "Gaussians and alpha = -ln weight, beta by pseudo-likelihood) or spatial (k-means on twice "
-                  "neighbour-averaged values, Gaussians of those labels, equal alpha, beta by pseudo-likelihood); "
+                  "neighbour-averaged values, Gaussians of those labels, equal alpha, beta by pseudo-likelihood raised to "
+                  "an island bound); "
                   "auto: spatial (docs/benchmarks.md)")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "paper", "ice", "em", "spatial"}));
