@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <utility>
 #include <limits>
+#include <memory>
+#include <span>
 #include <string>
 
 #include <mrf/error.hpp>
 
 #include <mrf/detail/huge_pages.hpp>
+#include <mrf/detail/parallel.hpp>
 
 namespace mrf {
 namespace {
@@ -33,42 +36,83 @@ void build_incidence(std::size_t n, const std::vector<std::array<SiteIndex, K>>&
 // them consecutively, where clique indices would send them to the clique
 // list in random order (a cache miss per entry, a sixth of building a face
 // graph).
+// The other K − 1 sites of each K-site clique of every site s, in clique
+// order: entries[(K − 1)·offsets[s], (K − 1)·offsets[s + 1]).
+struct OtherSites {
+  std::vector<std::uint32_t> offsets;
+  // Not zero-filled: its pages are first written by the filling threads, so
+  // their page faults are taken in parallel too.
+  std::unique_ptr<SiteIndex[]> entries;
+  std::size_t width = 0;  // K − 1
+  std::span<const SiteIndex> of(std::size_t s) const {
+    if (offsets.empty()) return {};
+    return {entries.get() + width * offsets[s], entries.get() + width * offsets[s + 1]};
+  }
+};
+
 template <std::size_t K>
-void build_other_sites(std::size_t n, const std::vector<std::array<SiteIndex, K>>& cliques,
-                       std::vector<std::uint32_t>& offsets, std::vector<SiteIndex>& other) {
+OtherSites build_other_sites(std::size_t n, const std::vector<std::array<SiteIndex, K>>& cliques,
+                             std::size_t workers) {
+  OtherSites out;
+  out.width = K - 1;
+  if (cliques.empty()) return out;  // of(s) is empty for every s
+  // Parts: contiguous site ranges, one per worker. Every part scans all the
+  // cliques and writes only its own sites' entries, in clique order: the
+  // same index for any number of parts, and no cache line written by two
+  // threads (with clique ranges instead, every site's entries were, and two
+  // threads ran no faster than one).
+  const std::size_t parts = cliques.size() < (std::size_t{1} << 16) ? 1 : workers;
+  auto range = [&](std::size_t w) { return std::pair{n * w / parts, n * (w + 1) / parts}; };
+  std::vector<std::uint32_t>& offsets = out.offsets;
   detail::reserve_huge(offsets, n + 1);
   offsets.assign(n + 1, 0);
-  for (const auto& c : cliques)
-    for (SiteIndex s : c) ++offsets[s + 1];
+  detail::run_tasks(parts, parts, [&](std::size_t w, std::size_t) {
+    const auto [begin, end] = range(w);
+    for (const auto& c : cliques)
+      for (SiteIndex s : c)
+        if (s >= begin && s < end) ++offsets[s + 1];
+  });
   for (std::size_t s = 0; s < n; ++s) offsets[s + 1] += offsets[s];
-  detail::reserve_huge(other, (K - 1) * std::size_t{offsets[n]});
-  other.resize((K - 1) * std::size_t{offsets[n]});
-  std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
-  for (const auto& c : cliques)
-    for (std::size_t a = 0; a < K; ++a) {
-      SiteIndex* o = &other[(K - 1) * std::size_t{fill[c[a]]++}];
-      for (std::size_t b = 0; b < K; ++b)
-        if (b != a) *o++ = c[b];
-    }
+  const std::size_t size = (K - 1) * std::size_t{offsets[n]};
+  out.entries = std::make_unique_for_overwrite<SiteIndex[]>(size);
+  SiteIndex* const other = out.entries.get();
+  detail::advise_huge_pages(other, size * sizeof(SiteIndex));
+  detail::run_tasks(parts, parts, [&](std::size_t w, std::size_t) {
+    const auto [begin, end] = range(w);
+    std::vector<std::uint32_t> fill(offsets.begin() + begin, offsets.begin() + end);
+    for (const auto& c : cliques)
+      for (std::size_t a = 0; a < K; ++a) {
+        if (c[a] < begin || c[a] >= end) continue;
+        SiteIndex* o = &other[(K - 1) * std::size_t{fill[c[a] - begin]++}];
+        for (std::size_t b = 0; b < K; ++b)
+          if (b != a) *o++ = c[b];
+      }
+  });
+  return out;
 }
 
 template <std::size_t K>
-void check_cliques(std::size_t n, const std::vector<std::array<SiteIndex, K>>& cliques,
-                   const char* kind) {
+void check_cliques(std::size_t n, const std::vector<std::array<SiteIndex, K>>& cliques, const char* kind,
+                   std::size_t workers) {
   if (cliques.size() > std::numeric_limits<std::uint32_t>::max())
     throw Error(std::string("too many ") + kind + " cliques");
-  for (std::size_t i = 0; i < cliques.size(); ++i) {
-    const auto& c = cliques[i];
-    for (std::size_t a = 0; a < K; ++a) {
-      if (c[a] >= n)
-        throw Error(std::string(kind) + " clique " + std::to_string(i) + ": site " +
-                    std::to_string(c[a]) + " out of range (" + std::to_string(n) + " sites)");
-      for (std::size_t b = a + 1; b < K; ++b)
-        if (c[a] == c[b])
-          throw Error(std::string(kind) + " clique " + std::to_string(i) + ": site " +
-                      std::to_string(c[a]) + " repeated");
+  // In chunks: run_tasks rethrows the lowest chunk's error, the first bad
+  // clique, as a serial scan would.
+  constexpr std::size_t chunk = std::size_t{1} << 16;
+  detail::run_tasks(workers, (cliques.size() + chunk - 1) / chunk, [&](std::size_t task, std::size_t) {
+    for (std::size_t i = task * chunk, end = std::min(cliques.size(), i + chunk); i < end; ++i) {
+      const auto& c = cliques[i];
+      for (std::size_t a = 0; a < K; ++a) {
+        if (c[a] >= n)
+          throw Error(std::string(kind) + " clique " + std::to_string(i) + ": site " + std::to_string(c[a]) +
+                      " out of range (" + std::to_string(n) + " sites)");
+        for (std::size_t b = a + 1; b < K; ++b)
+          if (c[a] == c[b])
+            throw Error(std::string(kind) + " clique " + std::to_string(i) + ": site " + std::to_string(c[a]) +
+                        " repeated");
+      }
     }
-  }
+  });
 }
 
 // Insertion sort: rows hold about a dozen keys, where it beats std::sort.
@@ -84,67 +128,115 @@ void sort_small(std::uint64_t* a, std::size_t n) {
 
 }  // namespace
 
-SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Triple> triples)
+// The edge bundles of a CSR graph are a protected member of its edge
+// storage's base class; a pointer to that member, formed in a class derived
+// from it, lets the constructor swap a filled vector in (as Boost's in-place
+// constructor does itself) instead of handing Boost a list of sources to sort.
+namespace {
+using EdgeStorage = decltype(NeighbourGraph::m_forward);
+struct EdgeBundles : EdgeStorage::inherited_edge_properties {
+  static constexpr auto member = &EdgeBundles::m_edge_properties;
+};
+}  // namespace
+
+SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Triple> triples, int threads)
     : sites_(sites), pairs_(std::move(pairs)), triples_(std::move(triples)) {
   if (sites_ >= std::numeric_limits<SiteIndex>::max()) throw Error("too many sites");
-  check_cliques(sites_, pairs_, "2-site");
-  check_cliques(sites_, triples_, "3-site");
+  if (threads < 0) throw Error("threads must be >= 0");
+  // Rows are built in chunks of sites, the unit of work of every pass: the
+  // graph is the same for any number of threads.
+  constexpr std::size_t chunk = std::size_t{1} << 15;
+  const std::size_t chunks = (sites_ + chunk - 1) / chunk;
+  const std::size_t workers = detail::worker_count(threads, chunks);
+  check_cliques(sites_, pairs_, "2-site", workers);
+  check_cliques(sites_, triples_, "3-site", workers);
 
   // Row by row from a temporary index of the other sites of each clique of s
-  // (52 bytes per site of a triangle mesh, the directed clique edges, and no
-  // global sort): gather them, sort them, merge equal ones into one edge with
-  // its counts. (Rows built on two threads into
-  // buffers joined afterwards measured slower on two cores, 0.209 s against
-  // 0.119 s for a million sites, and used 50 bytes per site more: one thread.)
-  std::vector<SiteIndex> rowstart(sites_ + 1, 0), targets;
+  // (52 bytes per site of a triangle mesh, and no global sort). A first pass
+  // counts each row's distinct neighbours, so that the second can write every
+  // chunk's rows in place, in parallel: gather them, sort them, merge equal
+  // ones into one edge with its counts.
+  std::vector<SiteIndex> rowstart, targets;
   std::vector<NeighbourCliques> props;
+  detail::reserve_huge(rowstart, sites_ + 1);
+  rowstart.resize(sites_ + 1);
   {
-    Index tri, pr;  // the other sites of each clique (build_other_sites)
-    build_other_sites(sites_, triples_, tri.offsets, tri.entries);
-    build_other_sites(sites_, pairs_, pr.offsets, pr.entries);
+    const OtherSites tri = build_other_sites(sites_, triples_, workers);
+    const OtherSites pr = build_other_sites(sites_, pairs_, workers);
     // A site's summed counts are its entries in these indexes: 2 per 3-site
     // clique, 1 per 2-site clique.
     for (std::size_t s = 0; s < sites_; ++s) {
-      max_clique_sums_.triples =
-          std::max<std::uint64_t>(max_clique_sums_.triples, 2 * std::uint64_t{tri.offsets[s + 1] - tri.offsets[s]});
-      max_clique_sums_.pairs =
-          std::max<std::uint64_t>(max_clique_sums_.pairs, std::uint64_t{pr.offsets[s + 1] - pr.offsets[s]});
+      max_clique_sums_.triples = std::max<std::uint64_t>(max_clique_sums_.triples, tri.of(s).size());
+      max_clique_sums_.pairs = std::max<std::uint64_t>(max_clique_sums_.pairs, pr.of(s).size());
     }
-    // An upper bound: reserved pages that are never written cost no memory.
-    const std::size_t bound = tri.entries.size() + pr.entries.size();
-    detail::reserve_huge(targets, bound);
-    detail::reserve_huge(props, bound);
-    std::vector<std::uint64_t> row;  // (site << 1) | is_pair
+    auto others = [&](std::size_t s) {
+      return std::pair{tri.of(s), pr.of(s)};
+    };
+    {
+      // Distinct neighbours, marked in an array per thread (site → the last
+      // row that saw it).
+      std::vector<std::vector<SiteIndex>> seen(workers);
+      detail::run_tasks(workers, chunks, [&](std::size_t task, std::size_t w) {
+        if (seen[w].empty()) {
+          detail::reserve_huge(seen[w], sites_);
+          seen[w].assign(sites_, std::numeric_limits<SiteIndex>::max());
+        }
+        SiteIndex* mark = seen[w].data();
+        for (std::size_t s = task * chunk, end = std::min(sites_, s + chunk); s < end; ++s) {
+          SiteIndex degree = 0;
+          const auto [t, p] = others(s);
+          auto see = [&](SiteIndex u) {
+            degree += mark[u] != s;
+            mark[u] = static_cast<SiteIndex>(s);
+          };
+          for (SiteIndex u : t) see(u);
+          for (SiteIndex u : p) see(u);
+          rowstart[s + 1] = degree;
+        }
+      });
+    }
+    rowstart[0] = 0;
+    std::uint64_t edges = 0;
     for (std::size_t s = 0; s < sites_; ++s) {
-      row.clear();
-      for (std::size_t k = 2 * std::size_t{tri.offsets[s]}; k < 2 * std::size_t{tri.offsets[s + 1]}; ++k)
-        row.push_back(std::uint64_t{tri.entries[k]} << 1);
-      for (SiteIndex v : pr.of(static_cast<SiteIndex>(s))) row.push_back((std::uint64_t{v} << 1) | 1);
-      sort_small(row.data(), row.size());
-      for (std::size_t a = 0; a < row.size();) {
-        const SiteIndex u = static_cast<SiteIndex>(row[a] >> 1);
-        std::size_t b = a, in_pairs = 0;
-        for (; b < row.size() && (row[b] >> 1) == u; ++b) in_pairs += row[b] & 1;
-        const std::size_t in_triples = b - a - in_pairs;
-        if (in_triples > std::numeric_limits<std::uint16_t>::max() ||
-            in_pairs > std::numeric_limits<std::uint16_t>::max())
-          throw Error("sites " + std::to_string(s) + " and " + std::to_string(u) + " share more than 65535 cliques");
-        targets.push_back(u);
-        props.push_back({static_cast<std::uint16_t>(in_triples), static_cast<std::uint16_t>(in_pairs)});
-        a = b;
-      }
-      if (targets.size() >= std::numeric_limits<SiteIndex>::max()) throw Error("too many neighbour relations");
-      rowstart[s + 1] = static_cast<SiteIndex>(targets.size());
+      edges += rowstart[s + 1];
+      if (edges >= std::numeric_limits<SiteIndex>::max()) throw Error("too many neighbour relations");
+      rowstart[s + 1] = static_cast<SiteIndex>(edges);
     }
+    // (Zero-filled by std::vector on one thread: on two, each filling one of
+    // them, it measured slower.)
+    detail::reserve_huge(targets, edges);
+    targets.resize(edges);
+    detail::reserve_huge(props, edges);
+    props.resize(edges);
+    detail::run_tasks(workers, chunks, [&](std::size_t task, std::size_t) {
+      std::vector<std::uint64_t> row;  // (site << 1) | is_pair
+      for (std::size_t s = task * chunk, end = std::min(sites_, s + chunk); s < end; ++s) {
+        row.clear();
+        const auto [t, p] = others(s);
+        for (SiteIndex u : t) row.push_back(std::uint64_t{u} << 1);
+        for (SiteIndex u : p) row.push_back((std::uint64_t{u} << 1) | 1);
+        sort_small(row.data(), row.size());
+        std::size_t k = rowstart[s];
+        for (std::size_t a = 0; a < row.size(); ++k) {
+          const SiteIndex u = static_cast<SiteIndex>(row[a] >> 1);
+          std::size_t b = a, in_pairs = 0;
+          for (; b < row.size() && (row[b] >> 1) == u; ++b) in_pairs += row[b] & 1;
+          const std::size_t in_triples = b - a - in_pairs;
+          if (in_triples > std::numeric_limits<std::uint16_t>::max() ||
+              in_pairs > std::numeric_limits<std::uint16_t>::max())
+            throw Error("sites " + std::to_string(s) + " and " + std::to_string(u) + " share more than 65535 cliques");
+          targets[k] = u;
+          props[k] = {static_cast<std::uint16_t>(in_triples), static_cast<std::uint16_t>(in_pairs)};
+          a = b;
+        }
+      }
+    });
   }
-  std::vector<SiteIndex> sources;
-  detail::reserve_huge(sources, targets.size());
-  for (std::size_t s = 0; s < sites_; ++s) sources.insert(sources.end(), rowstart[s + 1] - rowstart[s], static_cast<SiteIndex>(s));
-  rowstart = {};
-  // Boost takes over targets and props (swapped in, not copied); sorted by
-  // source already, its in-place histogram sort moves nothing.
-  graph_ = NeighbourGraph(boost::construct_inplace_from_sources_and_targets, sources, targets, props,
-                          static_cast<SiteIndex>(sites_));
+  // The arrays are Boost's compressed rows as they are: swapped in.
+  graph_ = NeighbourGraph(static_cast<SiteIndex>(sites_));
+  graph_.m_forward.m_rowstart.swap(rowstart);
+  graph_.m_forward.m_column.swap(targets);
+  (graph_.m_forward.*EdgeBundles::member).swap(props);
 }
 
 const SiteGraph::Incidence& SiteGraph::incidence() const {

@@ -70,6 +70,23 @@ TEST(SiteGraph, LargeGraphMatchesANaiveConstruction) {
   std::vector<Pair> pairs;
   for (SiteIndex s = 0; s + 7 < static_cast<SiteIndex>(w * h); s += 5) pairs.push_back({s, s + 7});
   const SiteGraph g(static_cast<std::size_t>(w) * h, pairs, triangles);
+  // Built on several threads (in chunks of sites, each
+  // thread writing its own range of sites): the
+  // same arrays, entry for entry.
+  for (int threads : {2, 3, 0}) {
+    const SiteGraph p(static_cast<std::size_t>(w) * h, pairs, triangles, threads);
+    const NeighbourGraph &a = g.neighbours(), &b = p.neighbours();
+    EXPECT_EQ(a.m_forward.m_rowstart, b.m_forward.m_rowstart) << threads;
+    EXPECT_EQ(a.m_forward.m_column, b.m_forward.m_column) << threads;
+    std::size_t differ = 0;
+    for (std::size_t e = 0; e < boost::num_edges(a); ++e) {
+      const auto ea = NeighbourGraph::edge_descriptor(0, e);
+      differ += a[ea].triples != b[ea].triples || a[ea].pairs != b[ea].pairs;
+    }
+    EXPECT_EQ(differ, 0u) << threads;
+    EXPECT_EQ(p.max_clique_sums().triples, g.max_clique_sums().triples) << threads;
+    EXPECT_EQ(p.max_clique_sums().pairs, g.max_clique_sums().pairs) << threads;
+  }
   std::vector<std::map<SiteIndex, std::pair<int, int>>> expect(g.size());  // (triples, pairs)
   for (const Triple& t : triangles)
     for (int a = 0; a < 3; ++a)
@@ -106,5 +123,39 @@ TEST(SiteGraph, RejectsBadCliquesNamingThem) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("repeated"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SiteGraph, ParallelBuildReportsTheFirstBadRow) {
+  // Sites 0, 1 and, in a later chunk of sites, 90000, 90001 share 70,000
+  // cliques each; every thread count names the first pair, as one thread does.
+  std::vector<Pair> pairs(70000, Pair{0, 1});
+  pairs.insert(pairs.end(), 70000, Pair{90000, 90001});
+  for (int threads : {1, 2, 0}) {
+    try {
+      SiteGraph(100000, pairs, {}, threads);
+      FAIL() << threads;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("sites 0 and 1 share more than 65535 cliques"), std::string::npos)
+          << threads << ": " << e.what();
+    }
+  }
+  EXPECT_THROW(SiteGraph(3, {}, {}, -1), Error);
+}
+
+TEST(SiteGraph, ParallelBuildReportsTheFirstBadClique) {
+  // Cliques are checked in chunks on several threads; the message still names
+  // the first bad one (here in the second chunk; the fourth is bad too).
+  std::vector<Triple> triples(300000, Triple{0, 1, 2});
+  triples[70000] = {0, 5, 9};
+  triples[250000] = {3, 3, 4};
+  for (int threads : {1, 2, 0}) {
+    try {
+      SiteGraph(9, {}, triples, threads);
+      FAIL() << threads;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("3-site clique 70000: site 9 out of range"), std::string::npos)
+          << threads << ": " << e.what();
+    }
   }
 }

@@ -60,8 +60,10 @@ class SiteGraph {
   /// \param sites    number of sites n (sites without cliques are allowed)
   /// \param pairs    2-site cliques, #P entries with indices in [0, n)
   /// \param triples  3-site cliques, #T entries with indices in [0, n)
+  /// \param threads  threads for the build (0 = all cores); the graph is the
+  ///                 same for any number (it is built in fixed chunks of sites)
   /// \throws mrf::Error naming the clique on an index >= n or a repeated site
-  SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Triple> triples);
+  SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Triple> triples, int threads = 1);
 
   /// Number of sites n.
   std::size_t size() const { return sites_; }
