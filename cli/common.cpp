@@ -118,7 +118,7 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& site_noun
   cmd->add_option("--filter-passes", a.filter_passes, "Median filter passes on the k-means labels")
       ->capture_default_str()
       ->check(CLI::Range(0, 1000));
-  cmd->add_option("--threads", a.threads, "Threads for the annealing sweeps, 0 = all cores (same result for any count)")
+  cmd->add_option("--threads", a.threads, "Threads for the site graph, the estimation and the annealing sweeps, 0 = all cores (same result for any count)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1024));
   cmd->add_flag("-q,--quiet", a.quiet, "No progress on stderr");

@@ -84,7 +84,7 @@ int run_label(const LabelArgs& a) {
   auto t = std::chrono::steady_clock::now();
   progress.line("reading " + a.mesh);
   const mrf::mesh::MeshInput input = mrf::mesh::read_mesh(a.mesh);
-  const mrf::SiteGraph graph = mrf::mesh::site_graph(input.mesh, kind);
+  const mrf::SiteGraph graph = mrf::mesh::site_graph(input.mesh, kind, a.model.threads);
   if (graph.size() == 0) throw mrf::Error(a.mesh + ": no faces, so no " + a.sites + " sites");
   if (!a.render.empty() && input.mesh.number_of_faces() == 0)
     throw mrf::Error(a.mesh + ": no faces to draw for --render");

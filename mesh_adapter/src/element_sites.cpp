@@ -48,7 +48,7 @@ std::vector<SortedEdge> sorted_edges(const SurfaceMesh& mesh) {
   return edges;
 }
 
-SiteGraph face_site_graph(const SurfaceMesh& mesh) {
+SiteGraph face_site_graph(const SurfaceMesh& mesh, int threads) {
   // One pair per interior edge, in edge index order (the order of the
   // pairs does not change the model).
   std::vector<Pair> pairs;
@@ -59,10 +59,10 @@ SiteGraph face_site_graph(const SurfaceMesh& mesh) {
     const SiteIndex g = mesh.face(mesh.halfedge(e, 1)).idx();
     if (f != g) pairs.push_back({std::min(f, g), std::max(f, g)});  // f == g: a face glued to itself
   }
-  return SiteGraph(mesh.number_of_faces(), std::move(pairs), {});
+  return SiteGraph(mesh.number_of_faces(), std::move(pairs), {}, threads);
 }
 
-SiteGraph edge_site_graph(const SurfaceMesh& mesh) {
+SiteGraph edge_site_graph(const SurfaceMesh& mesh, int threads) {
   const std::vector<SortedEdge> edges = sorted_edges(mesh);
   std::vector<SiteIndex> site_of(mesh.number_of_edges());
   for (std::size_t i = 0; i < edges.size(); ++i) site_of[edges[i].edge.idx()] = static_cast<SiteIndex>(i);
@@ -83,7 +83,7 @@ SiteGraph edge_site_graph(const SurfaceMesh& mesh) {
       if (a != b) pairs.push_back({a, b});
     }
   }
-  return SiteGraph(edges.size(), std::move(pairs), std::move(triples));
+  return SiteGraph(edges.size(), std::move(pairs), std::move(triples), threads);
 }
 
 }  // namespace
@@ -130,11 +130,11 @@ std::vector<std::array<std::uint32_t, 2>> edge_vertex_pairs(const SurfaceMesh& m
   return out;
 }
 
-SiteGraph site_graph(const SurfaceMesh& mesh, SiteKind kind) {
+SiteGraph site_graph(const SurfaceMesh& mesh, SiteKind kind, int threads) {
   switch (kind) {
-    case SiteKind::vertex: return vertex_site_graph(mesh);
-    case SiteKind::edge: check_mesh(mesh, "site_graph"); return edge_site_graph(mesh);
-    case SiteKind::face: check_mesh(mesh, "site_graph"); return face_site_graph(mesh);
+    case SiteKind::vertex: return vertex_site_graph(mesh, threads);
+    case SiteKind::edge: check_mesh(mesh, "site_graph"); return edge_site_graph(mesh, threads);
+    case SiteKind::face: check_mesh(mesh, "site_graph"); return face_site_graph(mesh, threads);
   }
   throw Error("site_graph: unknown site kind");
 }

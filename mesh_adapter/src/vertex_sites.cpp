@@ -4,31 +4,70 @@
 #include <vector>
 
 #include <mrf/error.hpp>
+#include <mrf/detail/parallel.hpp>
 
 namespace mrf::mesh {
 
-SiteGraph vertex_site_graph(const SurfaceMesh& mesh) {
+SiteGraph vertex_site_graph(const SurfaceMesh& mesh, int threads) {
   // With garbage, Vertex_index(i) would not be the i-th vertex.
   if (mesh.has_garbage())
     throw Error("vertex_site_graph: the mesh has removed elements; call collect_garbage() first");
   if (mesh.number_of_vertices() >= std::numeric_limits<SiteIndex>::max())
     throw Error("vertex_site_graph: too many vertices");
+  if (threads < 0) throw Error("vertex_site_graph: threads must be >= 0");
 
-  std::vector<Triple> triples;
-  triples.reserve(mesh.number_of_faces());  // exact for a triangle mesh
-  std::vector<SiteIndex> ring;
-  for (const auto f : mesh.faces()) {
-    const auto h0 = mesh.halfedge(f), h1 = mesh.next(h0), h2 = mesh.next(h1);
-    if (mesh.next(h2) == h0) {  // triangle: the common case, without the ring
-      triples.push_back({SiteIndex(mesh.target(h0).idx()), SiteIndex(mesh.target(h1).idx()),
-                         SiteIndex(mesh.target(h2).idx())});
-      continue;
+  // The triples of faces [begin, end), written from `out` on.
+  auto fan = [&](std::size_t begin, std::size_t end, Triple* out) {
+    std::vector<SiteIndex> ring;
+    for (std::size_t i = begin; i < end; ++i) {
+      const auto h0 = mesh.halfedge(SurfaceMesh::Face_index(static_cast<SurfaceMesh::size_type>(i)));
+      const auto h1 = mesh.next(h0), h2 = mesh.next(h1);
+      if (mesh.next(h2) == h0) {  // triangle: the common case, without the ring
+        *out++ = {SiteIndex(mesh.target(h0).idx()), SiteIndex(mesh.target(h1).idx()), SiteIndex(mesh.target(h2).idx())};
+        continue;
+      }
+      ring.clear();
+      for (const auto v : mesh.vertices_around_face(h0)) ring.push_back(SiteIndex(v.idx()));
+      for (std::size_t k = 1; k + 1 < ring.size(); ++k) *out++ = {ring[0], ring[k], ring[k + 1]};
     }
-    ring.clear();
-    for (const auto v : mesh.vertices_around_face(h0)) ring.push_back(SiteIndex(v.idx()));
-    for (std::size_t i = 1; i + 1 < ring.size(); ++i) triples.push_back({ring[0], ring[i], ring[i + 1]});
+  };
+  const std::size_t F = mesh.number_of_faces();
+  constexpr std::size_t chunk = std::size_t{1} << 16;
+  const std::size_t chunks = (F + chunk - 1) / chunk;
+  const std::size_t workers = detail::worker_count(threads, chunks);
+  std::vector<Triple> triples;
+  if (workers == 1) {
+    // One pass: a triangle mesh has exactly F triples; polygons add more.
+    triples.reserve(F);
+    std::vector<SiteIndex> ring;
+    for (const auto f : mesh.faces()) {
+      const auto h0 = mesh.halfedge(f), h1 = mesh.next(h0), h2 = mesh.next(h1);
+      if (mesh.next(h2) == h0) {
+        triples.push_back({SiteIndex(mesh.target(h0).idx()), SiteIndex(mesh.target(h1).idx()),
+                           SiteIndex(mesh.target(h2).idx())});
+        continue;
+      }
+      ring.clear();
+      for (const auto v : mesh.vertices_around_face(h0)) ring.push_back(SiteIndex(v.idx()));
+      for (std::size_t k = 1; k + 1 < ring.size(); ++k) triples.push_back({ring[0], ring[k], ring[k + 1]});
+    }
+  } else {
+    // Two passes over chunks of faces: count each chunk's triples, then write
+    // them at their final place (the same list in the same order).
+    std::vector<std::size_t> first(chunks + 1, 0);
+    detail::run_tasks(workers, chunks, [&](std::size_t c, std::size_t) {
+      std::size_t count = 0;
+      for (std::size_t i = c * chunk, end = std::min(F, i + chunk); i < end; ++i)
+        count += mesh.degree(SurfaceMesh::Face_index(static_cast<SurfaceMesh::size_type>(i))) - 2;
+      first[c + 1] = count;
+    });
+    for (std::size_t c = 0; c < chunks; ++c) first[c + 1] += first[c];
+    triples.resize(first[chunks]);
+    detail::run_tasks(workers, chunks, [&](std::size_t c, std::size_t) {
+      fan(c * chunk, std::min(F, (c + 1) * chunk), triples.data() + first[c]);
+    });
   }
-  return SiteGraph(mesh.number_of_vertices(), {}, std::move(triples));
+  return SiteGraph(mesh.number_of_vertices(), {}, std::move(triples), threads);
 }
 
 }  // namespace mrf::mesh

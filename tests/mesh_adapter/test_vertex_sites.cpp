@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <mrf/error.hpp>
 #include <mrf/mesh/read_mesh.hpp>
 
 #include "io_test_util.hpp"
@@ -109,3 +110,33 @@ TEST(VertexSites, GarbageIsRefused) {
 }
 
 }  // namespace
+
+TEST(VertexSites, SameGraphOnAnyNumberOfThreads) {
+  // A grid of 300 × 240 faces, every third a quad and the rest split into
+  // two triangles: more than one chunk of faces, polygons included.
+  SurfaceMesh m;
+  const int W = 300, H = 240;
+  std::vector<VI> v;
+  for (int j = 0; j <= H; ++j)
+    for (int i = 0; i <= W; ++i) v.push_back(m.add_vertex({double(i), double(j), 0.0}));
+  auto at = [&](int i, int j) { return v[static_cast<std::size_t>(j * (W + 1) + i)]; };
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      if ((i + j) % 3 == 0) {
+        m.add_face(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+      } else {
+        m.add_face(at(i, j), at(i + 1, j), at(i + 1, j + 1));
+        m.add_face(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+      }
+    }
+  ASSERT_GT(m.number_of_faces(), 65536u);  // more than one chunk of faces
+  const mrf::SiteGraph one = vertex_site_graph(m, 1);
+  EXPECT_EQ(one.triples().size(), static_cast<std::size_t>(2 * W * H));
+  for (int threads : {2, 0}) {
+    const mrf::SiteGraph many = vertex_site_graph(m, threads);
+    EXPECT_EQ(many.triples(), one.triples()) << threads;
+    EXPECT_EQ(many.neighbours().m_forward.m_column, one.neighbours().m_forward.m_column) << threads;
+    EXPECT_EQ(many.neighbours().m_forward.m_rowstart, one.neighbours().m_forward.m_rowstart) << threads;
+  }
+  EXPECT_THROW(vertex_site_graph(m, -1), mrf::Error);
+}

@@ -66,8 +66,9 @@ std::vector<std::array<std::uint32_t, 2>> edge_vertex_pairs(const SurfaceMesh& m
 ///
 /// Cliques are listed in face order (edge kind) or mesh edge index order (face kind).
 /// \param mesh     mesh without removed elements (as read_mesh returns it)
+/// \param threads  threads for the build (0 = all cores); the graph is the same for any number
 /// \returns site_count(mesh, kind)-site graph
-/// \throws mrf::Error if the mesh has garbage or more than 2^32 - 1 elements
-SiteGraph site_graph(const SurfaceMesh& mesh, SiteKind kind);
+/// \throws mrf::Error if the mesh has garbage or more than 2^32 - 1 elements, or threads < 0
+SiteGraph site_graph(const SurfaceMesh& mesh, SiteKind kind, int threads = 1);
 
 }  // namespace mrf::mesh

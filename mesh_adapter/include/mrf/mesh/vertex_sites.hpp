@@ -16,8 +16,9 @@ namespace mrf::mesh {
 /// neighbours too. An interior edge lies in two cliques, a border edge in one.
 ///
 /// \param mesh     mesh without removed elements (as read_mesh returns it)
+/// \param threads  threads for the build (0 = all cores); the graph is the same for any number
 /// \returns #V-site graph with #T = sum over faces of (k - 2) triples, in face order
-/// \throws mrf::Error if the mesh has garbage (removed, uncollected elements)
-SiteGraph vertex_site_graph(const SurfaceMesh& mesh);
+/// \throws mrf::Error if the mesh has garbage (removed, uncollected elements), or threads < 0
+SiteGraph vertex_site_graph(const SurfaceMesh& mesh, int threads = 1);
 
 }  // namespace mrf::mesh
