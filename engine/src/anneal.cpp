@@ -11,6 +11,8 @@
 #include <mrf/error.hpp>
 #include <mrf/random.hpp>
 
+#include <mrf/detail/huge_pages.hpp>
+
 namespace mrf {
 namespace {
 
@@ -25,14 +27,16 @@ struct BlockResult {
 
 // Sites listed colour class by colour class, index order within a class.
 struct ColourOrder {
-  std::vector<SiteIndex> sites;
+  detail::HugeVector<SiteIndex> sites;
   std::vector<std::size_t> class_begin;  // #classes + 1
 };
 
 ColourOrder colour_order(const SiteGraph& graph) {
   const NeighbourGraph& g = graph.neighbours();
   const std::size_t n = graph.size();
-  std::vector<std::size_t> colour(n);
+  // Huge pages: on a million sites, 4 KiB pages cost more in faults than the
+  // colouring itself.
+  detail::HugeVector<SiteIndex> colour(n);
   const std::size_t colours = n == 0 ? 0
                                      : boost::sequential_vertex_coloring(
                                            g, boost::make_iterator_property_map(colour.begin(),

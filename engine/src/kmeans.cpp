@@ -149,9 +149,9 @@ detail::HugeVector<ValueRow> sort_values(const double* y, std::size_t n) {
 // iteration costs C binary searches and prefix-sum differences instead of a
 // pass over all n values. centre: C values, updated in place; returns the
 // iterations made and fills assign (n cluster indices into centre).
-int lloyd_1d(const double* y, std::size_t n, int C, double* centre, int max_iterations, std::vector<int>& assign) {
+int lloyd_1d(const double* y, std::size_t n, int C, double* centre, int max_iterations, detail::HugeVector<int>& assign) {
   const detail::HugeVector<ValueRow> v = sort_values(y, n);  // (value, row)
-  std::vector<double> prefix(n + 1, 0.0);
+  detail::HugeVector<double> prefix(n + 1, 0.0);
   for (std::size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + v[k].first;
 
   const std::size_t K = static_cast<std::size_t>(C);
@@ -235,7 +235,9 @@ KMeansResult kmeans(const Eigen::MatrixXd& y, int C, const KMeansOptions& option
   SplitMix64 rng(options.seed);
   Eigen::MatrixXd centres(C, d);
   // k-means++: each next centre drawn with probability ∝ squared distance.
-  std::vector<double> dist2(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
+  // Work arrays of n entries get huge pages (detail::HugeVector): fresh 4 KiB
+  // pages cost more in faults than the passes over them.
+  detail::HugeVector<double> dist2(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
   Eigen::Index first = static_cast<Eigen::Index>(rng.uniform() * static_cast<double>(n));
   centres.row(0) = y.row(std::min(first, n - 1));
   // d = 1 (the usual scalar attribute) runs on plain arrays: Eigen's 1-element
@@ -268,7 +270,7 @@ KMeansResult kmeans(const Eigen::MatrixXd& y, int C, const KMeansOptions& option
 
   KMeansResult result;
   result.labels.assign(static_cast<std::size_t>(n), 0);
-  std::vector<int> assign(static_cast<std::size_t>(n), -1);
+  detail::HugeVector<int> assign(static_cast<std::size_t>(n), -1);
   if (y1) {
     // Sorted iterations from the start while the bucket sort's 24 n bytes of
     // work arrays stay in cache (n <= 2^17): measured on one core, values in
