@@ -42,14 +42,18 @@ int main(int argc, char** argv) {
               n, static_cast<std::size_t>(mesh.number_of_faces()), rss_mesh);
 
   // Best of `repeats` per thread count: one run is about a second, and other
-  // processes on the machine can take a core away from it.
+  // processes on the machine can take a core away from it. The thread counts
+  // alternate, so that both see the allocator in the same state (the first
+  // runs of a process take page faults that later runs, reusing freed memory,
+  // do not).
   const int repeats = argc > 4 ? std::stoi(argv[4]) : 3;
   double seconds[2] = {INFINITY, INFINITY};
+  double peak_after[2] = {0, 0};
   mrf::Labeling labels[2];
-  for (int threads = 1; threads <= 2; ++threads) {
-    for (int rep = 0; rep < repeats; ++rep) {
+  for (int rep = 0; rep < repeats; ++rep) {
+    for (int threads = 1; threads <= 2; ++threads) {
       const double t0 = now();
-      const mrf::SiteGraph graph = mrf::mesh::vertex_site_graph(mesh);
+      const mrf::SiteGraph graph = mrf::mesh::vertex_site_graph(mesh, threads);
       const double t1 = now();
       mrf::LabelOptions o;
       o.labels = C;
@@ -57,6 +61,7 @@ int main(int argc, char** argv) {
       o.optimizer.schedule.threads = threads;
       const mrf::LabelResult r = mrf::label(graph, y, o);
       const double t2 = now();
+      if (rep == 0) peak_after[threads - 1] = peak_rss_mb();
       if (t2 - t0 >= seconds[threads - 1]) continue;
       seconds[threads - 1] = t2 - t0;
       labels[threads - 1] = r.labels;
@@ -65,9 +70,12 @@ int main(int argc, char** argv) {
                   threads, t1 - t0, r.seconds.kmeans, r.seconds.filter, r.seconds.estimate, r.seconds.anneal, t2 - t0,
                   static_cast<double>(n) * 50 / r.seconds.anneal / 1e6);
     }
-    std::printf("after the %d-thread runs: peak RSS %.1f MB: %.0f bytes per vertex beyond the mesh\n", threads,
-                peak_rss_mb(), (peak_rss_mb() - rss_mesh) * 1024 * 1024 / static_cast<double>(n));
   }
+  // Peak RSS only grows: the first 1-thread run shows the 1-thread peak.
+  for (int threads = 1; threads <= 2; ++threads)
+    std::printf("after the first %d-thread run: peak RSS %.1f MB: %.0f bytes per vertex beyond the mesh\n", threads,
+                peak_after[threads - 1], (peak_after[threads - 1] - rss_mesh) * 1024 * 1024 / static_cast<double>(n));
+  std::printf("best of %d: 1 thread %.3f s, 2 threads %.3f s\n", repeats, seconds[0], seconds[1]);
   std::printf("2-thread speed-up %.2fx, labels identical: %s\n", seconds[0] / seconds[1],
               labels[0] == labels[1] ? "yes" : "NO");
   return labels[0] == labels[1] ? 0 : 1;
