@@ -4,6 +4,7 @@
 #include <vector>
 
 #include <mrf/error.hpp>
+#include <mrf/detail/huge_pages.hpp>
 #include <mrf/detail/parallel.hpp>
 
 namespace mrf::mesh {
@@ -38,7 +39,7 @@ SiteGraph vertex_site_graph(const SurfaceMesh& mesh, int threads) {
   std::vector<Triple> triples;
   if (workers == 1) {
     // One pass: a triangle mesh has exactly F triples; polygons add more.
-    triples.reserve(F);
+    mrf::detail::reserve_huge(triples, F);
     std::vector<SiteIndex> ring;
     for (const auto f : mesh.faces()) {
       const auto h0 = mesh.halfedge(f), h1 = mesh.next(h0), h2 = mesh.next(h1);
@@ -62,6 +63,7 @@ SiteGraph vertex_site_graph(const SurfaceMesh& mesh, int threads) {
       first[c + 1] = count;
     });
     for (std::size_t c = 0; c < chunks; ++c) first[c + 1] += first[c];
+    mrf::detail::reserve_huge(triples, first[chunks]);
     triples.resize(first[chunks]);
     detail::run_tasks(workers, chunks, [&](std::size_t c, std::size_t) {
       fan(c * chunk, std::min(F, (c + 1) * chunk), triples.data() + first[c]);

@@ -19,11 +19,12 @@ namespace mrf::detail {
 /// page otherwise: on virtual machines about 3 µs each, a quarter of building
 /// a million-site graph. Only advice: no effect where THP is off or not Linux.
 /// Only whole pages inside the buffer are advised, so neighbouring
-/// allocations are untouched.
+/// allocations are untouched; a buffer of 2 to 4 MiB (a 4-byte array per site
+/// of a million-site graph) still holds one aligned huge page, half its faults.
 inline void advise_huge_pages(const void* data, std::size_t bytes) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
   constexpr std::size_t huge = std::size_t{2} << 20, page = 4096;
-  if (bytes < 2 * huge) return;
+  if (bytes < huge) return;
   const auto begin = (reinterpret_cast<std::uintptr_t>(data) + page - 1) & ~(page - 1);
   const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(page - 1);
   if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
