@@ -6,12 +6,9 @@
 #include <string>
 #include <thread>
 
-#include <boost/graph/sequential_vertex_coloring.hpp>
-
 #include <mrf/error.hpp>
 #include <mrf/random.hpp>
 
-#include <mrf/detail/huge_pages.hpp>
 
 namespace mrf {
 namespace {
@@ -24,32 +21,6 @@ struct BlockResult {
   double delta = 0.0;
   std::size_t changes = 0;
 };
-
-// Sites listed colour class by colour class, index order within a class.
-struct ColourOrder {
-  detail::HugeVector<SiteIndex> sites;
-  std::vector<std::size_t> class_begin;  // #classes + 1
-};
-
-ColourOrder colour_order(const SiteGraph& graph) {
-  const NeighbourGraph& g = graph.neighbours();
-  const std::size_t n = graph.size();
-  // Huge pages: on a million sites, 4 KiB pages cost more in faults than the
-  // colouring itself.
-  detail::HugeVector<SiteIndex> colour(n);
-  const std::size_t colours = n == 0 ? 0
-                                     : boost::sequential_vertex_coloring(
-                                           g, boost::make_iterator_property_map(colour.begin(),
-                                                                                boost::get(boost::vertex_index, g)));
-  ColourOrder order;
-  order.class_begin.assign(colours + 1, 0);
-  for (std::size_t s = 0; s < n; ++s) ++order.class_begin[colour[s] + 1];
-  for (std::size_t c = 0; c < colours; ++c) order.class_begin[c + 1] += order.class_begin[c];
-  order.sites.resize(n);
-  std::vector<std::size_t> fill(order.class_begin.begin(), order.class_begin.end() - 1);
-  for (std::size_t s = 0; s < n; ++s) order.sites[fill[colour[s]]++] = static_cast<SiteIndex>(s);
-  return order;
-}
 
 // Bounds of −ln(u) over buckets of uniforms u = k·2^−32 (k a 32-bit
 // integer), bucketed by the top bucket_bits bits of k: for u in
@@ -310,13 +281,13 @@ OptimizeResult anneal(const Energy& energy, Labeling x, const AnnealOptions& o) 
   if (o.iterations < 0) throw Error("iterations must be >= 0");
   if (o.threads < 0) throw Error("threads must be >= 0");
 
-  const ColourOrder order = colour_order(energy.graph());
+  const ColourClasses& order = energy.graph().colour_classes();
   // Blocks never straddle two colour classes.
   std::vector<std::pair<std::size_t, std::size_t>> blocks;  // [begin, end) into order.sites
   std::vector<std::size_t> class_blocks{0};
-  for (std::size_t c = 0; c + 1 < order.class_begin.size(); ++c) {
-    for (std::size_t b = order.class_begin[c]; b < order.class_begin[c + 1]; b += block_size)
-      blocks.emplace_back(b, std::min(b + block_size, order.class_begin[c + 1]));
+  for (std::size_t c = 0; c + 1 < order.begin.size(); ++c) {
+    for (std::size_t b = order.begin[c]; b < order.begin[c + 1]; b += block_size)
+      blocks.emplace_back(b, std::min(b + block_size, order.begin[c + 1]));
     class_blocks.push_back(blocks.size());
   }
   const std::size_t classes = class_blocks.size() - 1;

@@ -139,6 +139,16 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
     throw Error("spatial beta scale must be > 0");
   const Estimation strategy = o.estimation != Estimation::automatic ? o.estimation : Estimation::spatial;
   r.estimation = strategy;
+  // With more than one thread on a large graph, work that does not wait for
+  // the stage before runs beside it (same results): the annealing's colour
+  // classes, which depend on the graph only, are computed on another thread
+  // while k-means, the filter and the estimation run on this one.
+  const int threads = o.optimizer.schedule.threads;
+  const bool concurrent =
+      n >= 65536 && (threads > 1 || (threads == 0 && std::thread::hardware_concurrency() > 1));
+  std::future<void> colouring;  // waited for by its destructor on every path
+  if (concurrent && (o.optimizer.method == Optimizer::anneal || o.optimizer.method == Optimizer::gibbs))
+    colouring = std::async(std::launch::async, [&graph] { graph.colour_classes(); });
   Stopwatch clock;
   stage("kmeans");
   const int smoothing_passes = o.smoothing_passes.value_or(strategy == Estimation::spatial ? 2 : 0);
@@ -191,7 +201,8 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
   stage("filter");
   const FilterRule rule = o.filter.value_or(y.cols() == 1 ? FilterRule::median : FilterRule::majority);
   r.filtered_labels =
-      filter_labels(graph, strategy == Estimation::em ? mixture.labels : r.kmeans_labels, C, rule, o.filter_passes);
+      filter_labels(graph, strategy == Estimation::em ? mixture.labels : r.kmeans_labels, C, rule, o.filter_passes,
+                    o.optimizer.schedule.threads);
   r.seconds.filter = clock.lap();
 
   stage("estimate");
@@ -213,7 +224,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
           best = l;
       cls[s] = static_cast<Label>(best);
     }
-    cls = filter_labels(graph, std::move(cls), C, rule, o.filter_passes);
+    cls = filter_labels(graph, std::move(cls), C, rule, o.filter_passes, o.optimizer.schedule.threads);
     r.prior = estimate_prior_mpl(graph, cls, C, po);
     double scale = o.spatial_beta_scale;
     if (o.spatial_island_bound) scale *= island_scale(graph, gaussians, r.prior.beta * scale, r.prior.beta2 * scale);
@@ -236,11 +247,9 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
     r.model.gaussians = estimate_gaussians(y, r.filtered_labels, C, o.gaussian, r.warnings);
     spatial_prior(r.model.gaussians);
   } else {
-    // The two estimates are independent: when the optimizer may use more than
-    // one thread, the Gaussians are estimated on a second one meanwhile (a
-    // serial stage less for the two-thread speed-up at a million sites).
-    const int threads = o.optimizer.schedule.threads;
-    if (n >= 65536 && (threads > 1 || (threads == 0 && std::thread::hardware_concurrency() > 1))) {
+    // The two estimates are independent: the Gaussians are estimated on a
+    // second thread meanwhile.
+    if (concurrent) {
       std::vector<std::string> gaussian_warnings;
       auto gaussians = std::async(std::launch::async, [&] {
         return estimate_gaussians(y, r.filtered_labels, C, o.gaussian, gaussian_warnings);
@@ -280,6 +289,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
     return oo;
   };
   OptimizeOptions oo = resolved(*energy);
+  if (colouring.valid()) colouring.get();  // its error, if any, here
   OptimizeResult opt = optimize(*energy, r.filtered_labels, oo);
   r.estimation_iterations = 1;
   if (strategy == Estimation::ice || strategy == Estimation::spatial) {

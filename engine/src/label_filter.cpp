@@ -6,13 +6,16 @@
 
 #include <mrf/error.hpp>
 
+#include <mrf/detail/parallel.hpp>
+
 namespace mrf {
 
-Labeling filter_labels(const SiteGraph& graph, Labeling labels, int C, FilterRule rule, int passes) {
+Labeling filter_labels(const SiteGraph& graph, Labeling labels, int C, FilterRule rule, int passes, int threads) {
   if (labels.size() != graph.size())
     throw Error("labelling has " + std::to_string(labels.size()) + " entries for " + std::to_string(graph.size()) +
                 " sites");
   if (passes < 0) throw Error("filter passes must be >= 0");
+  if (threads < 0) throw Error("threads must be >= 0");
   label_counts(labels, C);  // validates the range
   const NeighbourGraph& g = graph.neighbours();
   const SiteIndex* rowstart = g.m_forward.m_rowstart.data();
@@ -23,38 +26,47 @@ Labeling filter_labels(const SiteGraph& graph, Labeling labels, int C, FilterRul
   std::size_t max_degree = 0;
   for (SiteIndex s = 0; s < graph.size(); ++s) max_degree = std::max<std::size_t>(max_degree, graph.degree(s));
   const bool packed = C <= 4 && max_degree < 0xffff;
-  std::vector<std::uint32_t> hist(static_cast<std::size_t>(C));
+  // Each site's new label depends on the previous pass only: chunks of sites
+  // on any number of threads give the same labels.
+  constexpr std::size_t chunk = std::size_t{1} << 15;
+  const std::size_t n = graph.size(), chunks = (n + chunk - 1) / chunk;
+  const std::size_t workers = detail::worker_count(threads, chunks);
   Labeling next(labels.size());
   for (int pass = 0; pass < passes; ++pass) {
-    for (SiteIndex s = 0; s < graph.size(); ++s) {
-      if (packed) {
-        std::uint64_t word = std::uint64_t{1} << (unsigned{labels[s]} << 4);
-        for (SiteIndex e = rowstart[s]; e < rowstart[s + 1]; ++e) word += std::uint64_t{1} << (unsigned{labels[column[e]]} << 4);
-        for (int l = 0; l < C; ++l) hist[l] = static_cast<std::uint32_t>((word >> (16 * l)) & 0xffff);
-      } else {
-        std::fill(hist.begin(), hist.end(), 0);
-        ++hist[labels[s]];
-        for (SiteIndex e = rowstart[s]; e < rowstart[s + 1]; ++e) ++hist[labels[column[e]]];
-      }
-      const std::uint32_t m = static_cast<std::uint32_t>(graph.degree(s) + 1);
-      if (rule == FilterRule::median) {
-        // Lower median: first label whose cumulative count reaches ceil(m/2);
-        // upper median: first reaching floor(m/2)+1. Equal when m is odd.
-        int lower = -1, upper = -1;
-        std::uint32_t cum = 0;
-        for (int l = 0; l < C && upper < 0; ++l) {
-          cum += hist[l];
-          if (lower < 0 && cum >= (m + 1) / 2) lower = l;
-          if (cum >= m / 2 + 1) upper = l;
+    detail::run_tasks(workers, chunks, [&](std::size_t task, std::size_t) {
+      std::vector<std::uint32_t> hist(static_cast<std::size_t>(C));
+      for (SiteIndex s = static_cast<SiteIndex>(task * chunk), end = static_cast<SiteIndex>(std::min(n, (task + 1) * chunk));
+           s < end; ++s) {
+        if (packed) {
+          std::uint64_t word = std::uint64_t{1} << (unsigned{labels[s]} << 4);
+          for (SiteIndex e = rowstart[s]; e < rowstart[s + 1]; ++e)
+            word += std::uint64_t{1} << (unsigned{labels[column[e]]} << 4);
+          for (int l = 0; l < C; ++l) hist[l] = static_cast<std::uint32_t>((word >> (16 * l)) & 0xffff);
+        } else {
+          std::fill(hist.begin(), hist.end(), 0);
+          ++hist[labels[s]];
+          for (SiteIndex e = rowstart[s]; e < rowstart[s + 1]; ++e) ++hist[labels[column[e]]];
         }
-        next[s] = static_cast<Label>(std::clamp<int>(labels[s], lower, upper));
-      } else {
-        int best = labels[s];
-        for (int l = 0; l < C; ++l)
-          if (hist[l] > hist[best]) best = l;
-        next[s] = static_cast<Label>(best);
+        const std::uint32_t m = rowstart[s + 1] - rowstart[s] + 1;
+        if (rule == FilterRule::median) {
+          // Lower median: first label whose cumulative count reaches ceil(m/2);
+          // upper median: first reaching floor(m/2)+1. Equal when m is odd.
+          int lower = -1, upper = -1;
+          std::uint32_t cum = 0;
+          for (int l = 0; l < C && upper < 0; ++l) {
+            cum += hist[l];
+            if (lower < 0 && cum >= (m + 1) / 2) lower = l;
+            if (cum >= m / 2 + 1) upper = l;
+          }
+          next[s] = static_cast<Label>(std::clamp<int>(labels[s], lower, upper));
+        } else {
+          int best = labels[s];
+          for (int l = 0; l < C; ++l)
+            if (hist[l] > hist[best]) best = l;
+          next[s] = static_cast<Label>(best);
+        }
       }
-    }
+    });
     labels.swap(next);
   }
   return labels;

@@ -7,6 +7,8 @@
 #include <span>
 #include <string>
 
+#include <boost/graph/sequential_vertex_coloring.hpp>
+
 #include <mrf/error.hpp>
 
 #include <mrf/detail/huge_pages.hpp>
@@ -39,7 +41,7 @@ void build_incidence(std::size_t n, const std::vector<std::array<SiteIndex, K>>&
 // The other K − 1 sites of each K-site clique of every site s, in clique
 // order: entries[(K − 1)·offsets[s], (K − 1)·offsets[s + 1]).
 struct OtherSites {
-  std::vector<std::uint32_t> offsets;
+  detail::HugeVector<std::uint32_t> offsets;
   // Not zero-filled: its pages are first written by the filling threads, so
   // their page faults are taken in parallel too.
   std::unique_ptr<SiteIndex[]> entries;
@@ -63,8 +65,7 @@ OtherSites build_other_sites(std::size_t n, const std::vector<std::array<SiteInd
   // threads ran no faster than one).
   const std::size_t parts = cliques.size() < (std::size_t{1} << 16) ? 1 : workers;
   auto range = [&](std::size_t w) { return std::pair{n * w / parts, n * (w + 1) / parts}; };
-  std::vector<std::uint32_t>& offsets = out.offsets;
-  detail::reserve_huge(offsets, n + 1);
+  detail::HugeVector<std::uint32_t>& offsets = out.offsets;
   offsets.assign(n + 1, 0);
   detail::run_tasks(parts, parts, [&](std::size_t w, std::size_t) {
     const auto [begin, end] = range(w);
@@ -79,7 +80,7 @@ OtherSites build_other_sites(std::size_t n, const std::vector<std::array<SiteInd
   detail::advise_huge_pages(other, size * sizeof(SiteIndex));
   detail::run_tasks(parts, parts, [&](std::size_t w, std::size_t) {
     const auto [begin, end] = range(w);
-    std::vector<std::uint32_t> fill(offsets.begin() + begin, offsets.begin() + end);
+    detail::HugeVector<std::uint32_t> fill(offsets.begin() + begin, offsets.begin() + end);
     for (const auto& c : cliques)
       for (std::size_t a = 0; a < K; ++a) {
         if (c[a] < begin || c[a] >= end) continue;
@@ -175,12 +176,9 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
     {
       // Distinct neighbours, marked in an array per thread (site → the last
       // row that saw it).
-      std::vector<std::vector<SiteIndex>> seen(workers);
+      std::vector<detail::HugeVector<SiteIndex>> seen(workers);
       detail::run_tasks(workers, chunks, [&](std::size_t task, std::size_t w) {
-        if (seen[w].empty()) {
-          detail::reserve_huge(seen[w], sites_);
-          seen[w].assign(sites_, std::numeric_limits<SiteIndex>::max());
-        }
+        if (seen[w].empty()) seen[w].assign(sites_, std::numeric_limits<SiteIndex>::max());
         SiteIndex* mark = seen[w].data();
         for (std::size_t s = task * chunk, end = std::min(sites_, s + chunk); s < end; ++s) {
           SiteIndex degree = 0;
@@ -237,6 +235,30 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
   graph_.m_forward.m_rowstart.swap(rowstart);
   graph_.m_forward.m_column.swap(targets);
   (graph_.m_forward.*EdgeBundles::member).swap(props);
+}
+
+const ColourClasses& SiteGraph::colour_classes() const {
+  static const ColourClasses none{{}, {0}};  // moved-from graphs
+  if (!colouring_) return none;
+  std::call_once(colouring_->built, [this] {
+    const std::size_t n = sites_;
+    // Huge pages: on a million sites, 4 KiB pages cost more in faults than the
+    // colouring itself.
+    detail::HugeVector<SiteIndex> colour(n);
+    const std::size_t colours =
+        n == 0 ? 0
+               : boost::sequential_vertex_coloring(
+                     graph_, boost::make_iterator_property_map(colour.begin(), boost::get(boost::vertex_index, graph_)));
+    ColourClasses& out = colouring_->classes;
+    out.begin.assign(colours + 1, 0);
+    for (std::size_t s = 0; s < n; ++s) ++out.begin[colour[s] + 1];
+    for (std::size_t c = 0; c < colours; ++c) out.begin[c + 1] += out.begin[c];
+    detail::reserve_huge(out.sites, n);
+    out.sites.resize(n);
+    std::vector<std::size_t> fill(out.begin.begin(), out.begin.end() - 1);
+    for (std::size_t s = 0; s < n; ++s) out.sites[fill[colour[s]]++] = static_cast<SiteIndex>(s);
+  });
+  return colouring_->classes;
 }
 
 const SiteGraph::Incidence& SiteGraph::incidence() const {

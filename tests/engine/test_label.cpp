@@ -115,3 +115,28 @@ TEST(Label, GraphWithoutCliquesWarns) {
   for (const std::string& w : label(test::torus_grid(8, 8), y64, o).warnings)
     EXPECT_EQ(w.find("no cliques"), std::string::npos) << w;
 }
+
+TEST(Label, SameResultOnAnyNumberOfThreads) {
+  // Large enough (≥ 65,536 sites) for the concurrent stages: the colour
+  // classes computed beside k-means, the Gaussians beside Derin–Elliott, the
+  // filter in chunks of sites.
+  const SiteGraph g = test::torus_grid(320, 220);
+  Labeling truth(g.size());
+  for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 320) / 110);
+  const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.0, 2.0}, 0.8, 21);
+  LabelOptions o;
+  o.labels = 3;
+  o.seed = 9;
+  o.optimizer.schedule.iterations = 10;
+  o.optimizer.schedule.threads = 1;
+  const LabelResult one = label(g, y, o);
+  for (int threads : {2, 0}) {
+    o.optimizer.schedule.threads = threads;
+    const SiteGraph fresh = test::torus_grid(320, 220);  // its colour classes not yet computed
+    const LabelResult many = label(fresh, y, o);
+    EXPECT_EQ(many.filtered_labels, one.filtered_labels) << threads;
+    EXPECT_EQ(many.labels, one.labels) << threads;
+    EXPECT_EQ(many.trace, one.trace) << threads;
+    EXPECT_EQ(many.model.beta, one.model.beta) << threads;
+  }
+}

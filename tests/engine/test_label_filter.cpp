@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <mrf/error.hpp>
+#include <mrf/random.hpp>
+
 #include "test_support.hpp"
 
 using namespace mrf;
@@ -67,4 +70,18 @@ TEST(LabelFilter, HubOfMoreThan65535Neighbours) {
     EXPECT_EQ(out[0], 1);
     EXPECT_EQ(out[1], 1);
   }
+}
+
+TEST(LabelFilter, SameLabelsOnAnyNumberOfThreads) {
+  // More than one chunk of sites (32,768), both rules, two passes.
+  const SiteGraph g = test::torus_grid(400, 250);
+  Labeling x(g.size());
+  SplitMix64 rng(3);
+  for (Label& l : x) l = static_cast<Label>(rng.next() % 3);
+  for (FilterRule rule : {FilterRule::median, FilterRule::majority}) {
+    const Labeling one = filter_labels(g, x, 3, rule, 2, 1);
+    EXPECT_NE(one, x);
+    for (int threads : {2, 3, 0}) EXPECT_EQ(filter_labels(g, x, 3, rule, 2, threads), one) << threads;
+  }
+  EXPECT_THROW(filter_labels(g, x, 3, FilterRule::median, 1, -1), Error);
 }

@@ -1,6 +1,8 @@
 #include <mrf/site_graph.hpp>
 
+#include <algorithm>
 #include <map>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -158,4 +160,53 @@ TEST(SiteGraph, ParallelBuildReportsTheFirstBadClique) {
           << threads << ": " << e.what();
     }
   }
+}
+
+TEST(SiteGraph, ColourClassesAreTheGreedyColouringInSiteOrder) {
+  // A torus grid with extra long-range pairs (colours beyond the grid's own).
+  const int w = 60, h = 40;
+  std::vector<Pair> pairs;
+  for (SiteIndex s = 0; s + 97 < static_cast<SiteIndex>(w * h); s += 13) pairs.push_back({s, s + 97});
+  const SiteGraph g(static_cast<std::size_t>(w) * h, pairs, test::torus_grid_triangles(w, h));
+  const ColourClasses& k = g.colour_classes();
+  EXPECT_EQ(&k, &g.colour_classes());  // computed once
+  ASSERT_GE(k.begin.size(), 2u);
+  EXPECT_EQ(k.begin.front(), 0u);
+  EXPECT_EQ(k.begin.back(), g.size());
+  std::vector<int> colour(g.size(), -1);
+  for (std::size_t c = 0; c + 1 < k.begin.size(); ++c)
+    for (std::size_t i = k.begin[c]; i < k.begin[c + 1]; ++i) {
+      ASSERT_EQ(colour[k.sites[i]], -1) << "site listed twice";
+      colour[k.sites[i]] = static_cast<int>(c);
+      if (i > k.begin[c]) EXPECT_LT(k.sites[i - 1], k.sites[i]);  // site order within a class
+    }
+  // Greedy in site order: no neighbour shares a site's colour, and every
+  // smaller colour is taken by a neighbour of smaller index.
+  const NeighbourGraph& n = g.neighbours();
+  std::size_t wrong = 0;
+  for (SiteIndex s = 0; s < g.size(); ++s) {
+    std::vector<bool> below(static_cast<std::size_t>(colour[s]), false);
+    for (auto e : boost::make_iterator_range(boost::out_edges(s, n))) {
+      const SiteIndex t = boost::target(e, n);
+      wrong += colour[t] == colour[s];
+      if (t < s && colour[t] < colour[s]) below[static_cast<std::size_t>(colour[t])] = true;
+    }
+    wrong += std::find(below.begin(), below.end(), false) != below.end();
+  }
+  EXPECT_EQ(wrong, 0u);
+  // Copies share the classes; a graph without sites has one empty list.
+  const SiteGraph copy = g;
+  EXPECT_EQ(&copy.colour_classes(), &k);
+  EXPECT_EQ(SiteGraph().colour_classes().begin, std::vector<std::size_t>{0});
+}
+
+TEST(SiteGraph, ColourClassesFromTwoThreadsAtOnce) {
+  const SiteGraph g = test::torus_grid(300, 300);
+  const ColourClasses* seen[2] = {nullptr, nullptr};
+  {
+    std::jthread a([&] { seen[0] = &g.colour_classes(); });
+    std::jthread b([&] { seen[1] = &g.colour_classes(); });
+  }
+  EXPECT_EQ(seen[0], seen[1]);
+  EXPECT_EQ(seen[0]->sites.size(), g.size());
 }

@@ -24,7 +24,10 @@ enum class FilterRule {
 /// \param graph  n sites; neighbours as in graph.neighbours()
 /// \param labels n labels, each < C
 /// \param C      number of labels
+/// \param threads threads (0 = all cores); the labels are the same for any number
 /// \return n filtered labels
-Labeling filter_labels(const SiteGraph& graph, Labeling labels, int C, FilterRule rule, int passes = 1);
+/// \throws mrf::Error on a labelling of the wrong size or range, passes < 0 or threads < 0
+Labeling filter_labels(const SiteGraph& graph, Labeling labels, int C, FilterRule rule, int passes = 1,
+                       int threads = 1);
 
 }  // namespace mrf

@@ -36,6 +36,14 @@ struct NeighbourCliqueSums {
   std::uint64_t pairs = 0;
 };
 
+/// The sites in colour classes: no two sites of a class are neighbours, so a
+/// class can be updated in parallel. Class c is sites[begin[c], begin[c + 1]),
+/// in increasing site order.
+struct ColourClasses {
+  std::vector<SiteIndex> sites;     ///< n sites, class by class
+  std::vector<std::size_t> begin;   ///< #classes + 1 offsets into sites
+};
+
 /// Boost.Graph CSR graph of the neighbourhood: both directions of every
 /// neighbour relation are stored, so out_edges(s) lists every neighbour of s once.
 using NeighbourGraph =
@@ -87,6 +95,13 @@ class SiteGraph {
   /// 16-bit fields per label hold a site's counts when both are ≤ 65535.
   const NeighbourCliqueSums& max_clique_sums() const { return max_clique_sums_; }
 
+  /// The greedy colouring of the neighbour graph by Boost's
+  /// sequential_vertex_coloring (sites in index order, each taking the
+  /// smallest colour no neighbour has), as colour classes. Computed on first
+  /// use, once, thread-safely (4 bytes per site), so that the annealing of a
+  /// pipeline can have it computed beforehand on another thread; copies share it.
+  const ColourClasses& colour_classes() const;
+
  private:
   struct Index {
     std::vector<std::uint32_t> offsets, entries;  // entries[offsets[s]..offsets[s+1])
@@ -100,11 +115,16 @@ class SiteGraph {
     Index pairs, triples;
   };
   const Incidence& incidence() const;
+  struct Colouring {
+    std::once_flag built;
+    ColourClasses classes;
+  };
 
   std::size_t sites_ = 0;
   std::vector<Pair> pairs_;
   std::vector<Triple> triples_;
   std::shared_ptr<Incidence> incidence_ = std::make_shared<Incidence>();
+  std::shared_ptr<Colouring> colouring_ = std::make_shared<Colouring>();
   NeighbourGraph graph_;
   NeighbourCliqueSums max_clique_sums_;
 };
