@@ -301,7 +301,7 @@ OptimizeResult anneal(const Energy& energy, Labeling x, const AnnealOptions& o) 
   OptimizeResult result;
   result.trace.reserve(static_cast<std::size_t>(o.iterations));
   // long double: the running sum absorbs up to 50·n small increments.
-  long double running = energy.total(x);
+  long double running = energy.total(x, static_cast<int>(threads));
   const Sweeper sweeper(energy, x, o);
   std::vector<BlockResult> block_results(blocks.size());
   const bool update = energy.labels() > 1;
@@ -361,7 +361,7 @@ OptimizeResult anneal(const Energy& energy, Labeling x, const AnnealOptions& o) 
   stop = true;
   sync.arrive_and_wait();  // releases the workers, which see stop and return
   pool.clear();
-  result.energy = energy.total(x);
+  result.energy = energy.total(x, static_cast<int>(threads));
   result.labels = std::move(x);
   return result;
 }

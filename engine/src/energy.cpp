@@ -8,6 +8,8 @@
 
 #include <mrf/error.hpp>
 
+#include <mrf/detail/parallel.hpp>
+
 #include <mrf/detail/huge_pages.hpp>
 
 namespace mrf {
@@ -60,8 +62,9 @@ double observation_energy(const Eigen::VectorXd& y, const Gaussian& g, Observati
   return energy_of(factor(g, 0), y - g.mean, convention);
 }
 
-Energy::Energy(const SiteGraph& graph, const Model& model, const Eigen::MatrixXd& observations)
+Energy::Energy(const SiteGraph& graph, const Model& model, const Eigen::MatrixXd& observations, int threads)
     : graph_(&graph), labels_(model.labels()), beta_(model.beta), beta2_(model.beta2) {
+  if (threads < 0) throw Error("threads must be >= 0");
   const std::size_t n = graph.size();
   if (labels_ < 1 || labels_ > max_labels)
     throw Error("number of labels must be in [1, " + std::to_string(max_labels) + "], got " +
@@ -70,9 +73,11 @@ Energy::Energy(const SiteGraph& graph, const Model& model, const Eigen::MatrixXd
   for (int l = 0; l < labels_; ++l)
     if (!std::isfinite(model.alpha[l])) throw Error("alpha of label " + std::to_string(l) + " is not finite");
   unary_.assign(n * labels_, 0.0);
-  for (std::size_t s = 0; s < n; ++s)
-    for (int l = 0; l < labels_; ++l) unary_[s * labels_ + l] = model.alpha[l];
-  if (model.gaussians.empty()) return;
+  if (model.gaussians.empty()) {
+    for (std::size_t s = 0; s < n; ++s)
+      for (int l = 0; l < labels_; ++l) unary_[s * labels_ + l] = model.alpha[l];
+    return;
+  }
 
   if (static_cast<int>(model.gaussians.size()) != labels_)
     throw Error("model has " + std::to_string(model.gaussians.size()) + " Gaussians for " +
@@ -81,28 +86,41 @@ Energy::Energy(const SiteGraph& graph, const Model& model, const Eigen::MatrixXd
     throw Error("observations have " + std::to_string(observations.rows()) + " rows for " + std::to_string(n) +
                 " sites");
   const auto d = observations.cols();
+  std::vector<Factored> factored;
   for (int l = 0; l < labels_; ++l) {
     if (model.gaussians[l].mean.size() != d)
       throw Error("label " + std::to_string(l) + ": mean has dimension " +
                   std::to_string(model.gaussians[l].mean.size()) + ", observations " + std::to_string(d));
-    const Factored f = factor(model.gaussians[l], l);
-    const bool nll = model.observation == ObservationEnergy::nll;
-    if (d == 1) {  // scalar fast path: the common case, and 1M-site meshes
-      const double mu = model.gaussians[l].mean[0];
-      const double inv_var = 1.0 / model.gaussians[l].covariance(0, 0);
-      const double scale = nll ? 0.5 : 1.0, offset = nll ? f.log_normaliser : 0.0;
-      for (std::size_t s = 0; s < n; ++s) {
-        const double r = observations(static_cast<Eigen::Index>(s), 0) - mu;
-        unary_[s * labels_ + l] += scale * r * r * inv_var + offset;
-      }
-    } else {
-      for (std::size_t s = 0; s < n; ++s) {
-        const Eigen::VectorXd diff =
-            observations.row(static_cast<Eigen::Index>(s)).transpose() - model.gaussians[l].mean;
-        unary_[s * labels_ + l] += energy_of(f, diff, model.observation);
+    factored.push_back(factor(model.gaussians[l], l));
+  }
+  const bool nll = model.observation == ObservationEnergy::nll;
+  // Each entry depends on its site only: chunks of sites on any number of
+  // threads give the same table.
+  constexpr std::size_t chunk = std::size_t{1} << 15;
+  const std::size_t chunks = (n + chunk - 1) / chunk;
+  detail::run_tasks(detail::worker_count(threads, chunks), chunks, [&](std::size_t task, std::size_t) {
+    const std::size_t begin = task * chunk, end = std::min(n, begin + chunk);
+    for (std::size_t s = begin; s < end; ++s)
+      for (int l = 0; l < labels_; ++l) unary_[s * labels_ + l] = model.alpha[l];
+    for (int l = 0; l < labels_; ++l) {
+      const Factored& f = factored[static_cast<std::size_t>(l)];
+      if (d == 1) {  // scalar fast path: the common case, and 1M-site meshes
+        const double mu = model.gaussians[l].mean[0];
+        const double inv_var = 1.0 / model.gaussians[l].covariance(0, 0);
+        const double scale = nll ? 0.5 : 1.0, offset = nll ? f.log_normaliser : 0.0;
+        for (std::size_t s = begin; s < end; ++s) {
+          const double r = observations(static_cast<Eigen::Index>(s), 0) - mu;
+          unary_[s * labels_ + l] += scale * r * r * inv_var + offset;
+        }
+      } else {
+        for (std::size_t s = begin; s < end; ++s) {
+          const Eigen::VectorXd diff =
+              observations.row(static_cast<Eigen::Index>(s)).transpose() - model.gaussians[l].mean;
+          unary_[s * labels_ + l] += energy_of(f, diff, model.observation);
+        }
       }
     }
-  }
+  });
 }
 
 void Energy::check(const Labeling& labels) const {
@@ -121,12 +139,25 @@ double Energy::unary_total(const Labeling& labels) const {
   return sum;
 }
 
-double Energy::total(const Labeling& labels) const {
+double Energy::total(const Labeling& labels, int threads) const {
   check(labels);
-  // Clique sums are integers: accumulate exactly, scale once.
+  if (threads < 0) throw Error("threads must be >= 0");
+  // Clique sums are integers: accumulate exactly (so in any order, on any
+  // number of threads), scale once.
+  const std::vector<Triple>& triples = graph_->triples();
+  constexpr std::size_t chunk = std::size_t{1} << 16;
+  const std::size_t chunks = (triples.size() + chunk - 1) / chunk;
+  std::vector<long long> part(chunks, 0);
+  detail::run_tasks(detail::worker_count(threads, chunks), chunks, [&](std::size_t task, std::size_t) {
+    long long equal = 0;
+    for (std::size_t i = task * chunk, end = std::min(triples.size(), i + chunk); i < end; ++i) {
+      const Triple& t = triples[i];
+      equal += (labels[t[0]] == labels[t[1]]) + (labels[t[1]] == labels[t[2]]) + (labels[t[0]] == labels[t[2]]);
+    }
+    part[task] = equal;
+  });
   long long equal3 = 0, equal2 = 0;
-  for (const Triple& t : graph_->triples())
-    equal3 += (labels[t[0]] == labels[t[1]]) + (labels[t[1]] == labels[t[2]]) + (labels[t[0]] == labels[t[2]]);
+  for (long long p : part) equal3 += p;
   for (const Pair& p : graph_->pairs()) equal2 += labels[p[0]] == labels[p[1]];
   // γ counts ordered pairs: each unordered equal pair contributes −2.
   return unary_total(labels) - 2.0 * beta_ * static_cast<double>(equal3) -

@@ -272,7 +272,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
   std::vector<std::string> prior_warnings = r.prior.warnings;
   r.model.beta = o.beta.value_or(r.prior.beta);
   r.model.beta2 = o.beta2.value_or(r.prior.beta2);
-  auto energy = std::make_unique<Energy>(graph, r.model, y);
+  auto energy = std::make_unique<Energy>(graph, r.model, y, threads);
   r.seconds.estimate = clock.lap();
 
   stage("anneal");
@@ -314,7 +314,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
       next_model.alpha = o.alpha.value_or(prior.alpha);
       next_model.beta = o.beta.value_or(prior.beta);
       next_model.beta2 = o.beta2.value_or(prior.beta2);
-      auto next_energy = std::make_unique<Energy>(graph, next_model, y);
+      auto next_energy = std::make_unique<Energy>(graph, next_model, y, threads);
       OptimizeOptions next_oo = resolved(*next_energy);
       next_oo.schedule.seed = mix64(requested.schedule.seed + static_cast<std::uint64_t>(it));
       OptimizeResult next = optimize(*next_energy, opt.labels, next_oo);
@@ -355,7 +355,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
     r.warnings.push_back("beta < 0: minimum cuts cannot represent the model; annealing with a polish instead");
   r.optimizer = oo.method;
   r.polished = oo.polish && (oo.method == Optimizer::anneal || oo.method == Optimizer::gibbs);
-  r.kmeans_energy = energy->total(r.kmeans_labels);
+  r.kmeans_energy = energy->total(r.kmeans_labels, threads);
   r.seconds.anneal = clock.lap();
 
   if (o.certify) {

@@ -138,3 +138,33 @@ TEST(Energy, RejectsSingularCovarianceAndBadLabels) {
   EXPECT_THROW(e.total({0}), Error);
   EXPECT_THROW(Energy(g, m, Eigen::MatrixXd::Zero(3, 1)), Error);
 }
+
+TEST(Energy, SameTableAndTotalsOnAnyNumberOfThreads) {
+  // More than one chunk of sites (32,768) and of triangles (65,536).
+  const SiteGraph g = test::torus_grid(300, 200);
+  Labeling x(g.size());
+  for (std::size_t s = 0; s < g.size(); ++s) x[s] = static_cast<Label>((s * 7 / 1000) % 3);
+  const Eigen::MatrixXd y = test::planted_observations(x, {0.0, 1.0, 2.5}, 1.0, 5);
+  Model m;
+  m.alpha = {0.2, 0.0, 0.4};
+  m.beta = 0.35;
+  for (int l = 0; l < 3; ++l)
+    m.gaussians.push_back({Eigen::VectorXd::Constant(1, 1.1 * l), Eigen::MatrixXd::Constant(1, 1, 0.5 + l)});
+  const Energy one(g, m, y, 1);
+  for (int threads : {2, 3, 0}) {
+    const Energy many(g, m, y, threads);
+    std::size_t differ = 0;
+    for (SiteIndex s = 0; s < g.size(); ++s)
+      for (Label l = 0; l < 3; ++l) differ += many.unary(s, l) != one.unary(s, l);
+    EXPECT_EQ(differ, 0u) << threads;
+    EXPECT_EQ(one.total(x, threads), one.total(x, 1)) << threads;
+  }
+  // The chunked clique sum against a naive count of equal pairs per triangle.
+  long long equal = 0;
+  for (const Triple& t : g.triples())
+    for (int a = 0; a < 3; ++a)
+      for (int b = a + 1; b < 3; ++b) equal += x[t[a]] == x[t[b]];
+  EXPECT_NEAR(one.total(x, 2), one.unary_total(x) - 2.0 * m.beta * static_cast<double>(equal), 1e-6);
+  EXPECT_THROW(Energy(g, m, y, -1), Error);
+  EXPECT_THROW(one.total(x, -1), Error);
+}

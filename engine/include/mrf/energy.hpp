@@ -27,8 +27,9 @@ class Energy {
   /// \param graph        n sites
   /// \param model        C labels; gaussians empty or C entries of dimension d
   /// \param observations n by d matrix (ignored when model.gaussians is empty)
+  /// \param threads      threads for the table (0 = all cores); the same table for any number
   /// \throws mrf::Error on mismatched sizes or a non positive definite covariance
-  Energy(const SiteGraph& graph, const Model& model, const Eigen::MatrixXd& observations);
+  Energy(const SiteGraph& graph, const Model& model, const Eigen::MatrixXd& observations, int threads = 1);
 
   const SiteGraph& graph() const { return *graph_; }
   int labels() const { return labels_; }
@@ -41,8 +42,10 @@ class Energy {
   const double* unary_row(SiteIndex s) const { return unary_.data() + static_cast<std::size_t>(s) * labels_; }
 
   /// U(x) from scratch, summing explicitly over sites, 2-site and 3-site cliques.
-  /// \param labels n labels
-  double total(const Labeling& labels) const;
+  /// \param labels  n labels
+  /// \param threads threads for the clique sums (0 = all cores); integers, so
+  ///                the same value for any number
+  double total(const Labeling& labels, int threads = 1) const;
   /// The part of U that depends on x_s, were x_s = l (others as in labels).
   double local(const Labeling& labels, SiteIndex s, Label l) const;
   /// U(x with x_s = l) − U(x).
