@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <mrf/detail/huge_pages.hpp>
+#include <mrf/detail/parallel.hpp>
 #include <mrf/error.hpp>
 #include <mrf/random.hpp>
 
@@ -51,8 +52,8 @@ bool lloyd_step_fixed(const double* y, Eigen::Index n, const double* centre, int
   return changed;
 }
 
-bool lloyd_step_1d(const double* y, Eigen::Index n, int C, const double* centre, int* assign, double* sum,
-                   std::size_t* count) {
+bool lloyd_step_chunk(const double* y, Eigen::Index n, int C, const double* centre, int* assign, double* sum,
+                      std::size_t* count) {
   switch (C) {
     case 1: return lloyd_step_fixed<1>(y, n, centre, assign, sum, count);
     case 2: return lloyd_step_fixed<2>(y, n, centre, assign, sum, count);
@@ -79,6 +80,26 @@ bool lloyd_step_1d(const double* y, Eigen::Index n, int C, const double* centre,
     ++count[best];
   }
   return changed;
+}
+
+// One Lloyd step over all n values, in fixed chunks of sites whose sums are
+// added in chunk order: the same centres for any number of threads (the
+// passes run only above 2^17 values, see kmeans).
+bool lloyd_step_1d(const double* y, Eigen::Index n, int C, const double* centre, int* assign, double* sum,
+                   std::size_t* count, int threads) {
+  constexpr Eigen::Index chunk = Eigen::Index{1} << 16;
+  const std::size_t chunks = static_cast<std::size_t>((n + chunk - 1) / chunk);
+  const std::size_t K = static_cast<std::size_t>(C);
+  std::vector<double> sums(chunks * K, 0.0);
+  std::vector<std::size_t> counts(chunks * K, 0);
+  std::vector<char> changed(chunks, 0);
+  detail::run_tasks(detail::worker_count(threads, chunks), chunks, [&](std::size_t task, std::size_t) {
+    const Eigen::Index begin = static_cast<Eigen::Index>(task) * chunk, size = std::min(chunk, n - begin);
+    changed[task] = lloyd_step_chunk(y + begin, size, C, centre, assign + begin, &sums[task * K], &counts[task * K]);
+  });
+  for (std::size_t task = 0; task < chunks; ++task)
+    for (std::size_t c = 0; c < K; ++c) sum[c] += sums[task * K + c], count[c] += counts[task * K + c];
+  return std::find(changed.begin(), changed.end(), 1) != changed.end();
 }
 
 using ValueRow = std::pair<double, std::uint32_t>;
@@ -289,7 +310,7 @@ KMeansResult kmeans(const Eigen::MatrixXd& y, int C, const KMeansOptions& option
     for (int it = 0; changed && it < std::min(switch_at, options.max_iterations); ++it) {
       std::vector<double> sum(static_cast<std::size_t>(C), 0.0);
       std::vector<std::size_t> count(static_cast<std::size_t>(C), 0);
-      changed = lloyd_step_1d(y1, n, C, centre.data(), assign.data(), sum.data(), count.data());
+      changed = lloyd_step_1d(y1, n, C, centre.data(), assign.data(), sum.data(), count.data(), options.threads);
       result.iterations = it + 1;
       for (int c = 0; c < C; ++c) {
         if (count[c] > 0) {

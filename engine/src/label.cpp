@@ -155,7 +155,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
   if (smoothing_passes < 0) throw Error("smoothing passes must be >= 0");
   r.smoothing_passes = smoothing_passes;
   if (smoothing_passes == 0) {
-    r.kmeans_labels = kmeans(y, C, KMeansOptions{o.kmeans_iterations, o.seed}).labels;
+    r.kmeans_labels = kmeans(y, C, KMeansOptions{o.kmeans_iterations, o.seed, threads}).labels;
   } else {
     // k-means on neighbour-averaged observations: on a spatially coherent
     // field the averaging divides the noise, not the contrast between regions.
@@ -182,7 +182,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
       }
       smooth.swap(next);
     }
-    r.kmeans_labels = kmeans(smooth, C, KMeansOptions{o.kmeans_iterations, o.seed}).labels;
+    r.kmeans_labels = kmeans(smooth, C, KMeansOptions{o.kmeans_iterations, o.seed, threads}).labels;
   }
   r.seconds.kmeans = clock.lap();
 

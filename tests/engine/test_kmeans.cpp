@@ -118,3 +118,33 @@ TEST(KMeans, ScalarResultIsLloydFixedPoint) {
     }
   }
 }
+
+TEST(KMeans, SameResultOnAnyNumberOfThreads) {
+  // Above 2^17 values the Lloyd passes run (in chunks of 65,536 values) before
+  // the sorted iterations take over.
+  const Eigen::Index n = 200000;
+  Eigen::MatrixXd y(n, 1);
+  SplitMix64 rng(17);
+  for (Eigen::Index i = 0; i < n; ++i) y(i, 0) = static_cast<double>(i % 4) + 1.3 * (rng.uniform() - 0.5);
+  KMeansOptions o;
+  o.seed = 2;
+  o.threads = 1;
+  const KMeansResult one = kmeans(y, 4, o);
+  EXPECT_GT(one.iterations, 1);
+  for (int threads : {2, 3, 0}) {
+    o.threads = threads;
+    const KMeansResult many = kmeans(y, 4, o);
+    EXPECT_EQ(many.labels, one.labels) << threads;
+    EXPECT_EQ(many.centres, one.centres) << threads;
+    EXPECT_EQ(many.iterations, one.iterations) << threads;
+  }
+  // The centres are the means of their clusters (one more Lloyd step would not move them).
+  for (int c = 0; c < 4; ++c) {
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (one.labels[static_cast<std::size_t>(i)] == c) sum += y(i, 0), ++count;
+    ASSERT_GT(count, 0u);
+    EXPECT_NEAR(one.centres(c, 0), sum / static_cast<double>(count), 1e-9) << c;
+  }
+}

@@ -15,6 +15,9 @@ struct KMeansOptions {
   int max_iterations = 100;
   /// Seed of the k-means++ initialisation; same seed, same result.
   std::uint64_t seed = 0;
+  /// Threads for the Lloyd passes over large scalar fields (0 = all cores);
+  /// the result does not depend on it.
+  int threads = 1;
 };
 
 struct KMeansResult {
