@@ -108,8 +108,12 @@ int main(int argc, char** argv) {
     double best = 1e300, best_anneal = 1e300, best_pre = 1e300, best_cpu = 1e300;
     mrf::LabelResult result;
     for (int r = 0; r < repeats; ++r) {
+      // A graph of its own per run (not timed, as in the paper): the colour
+      // classes the annealing visits are computed once per graph, and every
+      // timed run is to pay for them.
+      const mrf::SiteGraph fresh = mrf::mesh::vertex_site_graph(mesh);
       const double t0 = now(), c0 = cpu_now();
-      result = mrf::label(graph, y, o);
+      result = mrf::label(fresh, y, o);
       best = std::min(best, now() - t0);
       best_cpu = std::min(best_cpu, cpu_now() - c0);
       best_anneal = std::min(best_anneal, result.seconds.anneal);
