@@ -200,12 +200,17 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
       if (edges >= std::numeric_limits<SiteIndex>::max()) throw Error("too many neighbour relations");
       rowstart[s + 1] = static_cast<SiteIndex>(edges);
     }
-    // (Zero-filled by std::vector on one thread: on two, each filling one of
-    // them, it measured slower.)
-    detail::reserve_huge(targets, edges);
-    targets.resize(edges);
-    detail::reserve_huge(props, edges);
-    props.resize(edges);
+    // Zero-filled by std::vector (fresh pages: a third of the build on one
+    // thread), each array on a thread of its own.
+    detail::run_tasks(std::min<std::size_t>(workers, 2), 2, [&](std::size_t task, std::size_t) {
+      if (task == 0) {
+        detail::reserve_huge(targets, edges);
+        targets.resize(edges);
+      } else {
+        detail::reserve_huge(props, edges);
+        props.resize(edges);
+      }
+    });
     detail::run_tasks(workers, chunks, [&](std::size_t task, std::size_t) {
       std::vector<std::uint64_t> row;  // (site << 1) | is_pair
       for (std::size_t s = task * chunk, end = std::min(sites_, s + chunk); s < end; ++s) {

@@ -1,5 +1,6 @@
 #include <mrf/mesh/vertex_sites.hpp>
 
+#include <algorithm>
 #include <limits>
 #include <vector>
 
@@ -53,21 +54,41 @@ SiteGraph vertex_site_graph(const SurfaceMesh& mesh, int threads) {
       for (std::size_t k = 1; k + 1 < ring.size(); ++k) triples.push_back({ring[0], ring[k], ring[k + 1]});
     }
   } else {
-    // Two passes over chunks of faces: count each chunk's triples, then write
-    // them at their final place (the same list in the same order).
-    std::vector<std::size_t> first(chunks + 1, 0);
+    // First as if every face were a triangle (a triple per face, at its
+    // index), the common case, in one pass over chunks of faces; a chunk that
+    // meets a polygon says so.
+    mrf::detail::reserve_huge(triples, F);
+    triples.resize(F);
+    std::vector<char> polygon(chunks, 0);
     detail::run_tasks(workers, chunks, [&](std::size_t c, std::size_t) {
-      std::size_t count = 0;
-      for (std::size_t i = c * chunk, end = std::min(F, i + chunk); i < end; ++i)
-        count += mesh.degree(SurfaceMesh::Face_index(static_cast<SurfaceMesh::size_type>(i))) - 2;
-      first[c + 1] = count;
+      for (std::size_t i = c * chunk, end = std::min(F, i + chunk); i < end; ++i) {
+        const auto h0 = mesh.halfedge(SurfaceMesh::Face_index(static_cast<SurfaceMesh::size_type>(i)));
+        const auto h1 = mesh.next(h0), h2 = mesh.next(h1);
+        if (mesh.next(h2) != h0) {
+          polygon[c] = 1;
+          return;
+        }
+        triples[i] = {SiteIndex(mesh.target(h0).idx()), SiteIndex(mesh.target(h1).idx()),
+                      SiteIndex(mesh.target(h2).idx())};
+      }
     });
-    for (std::size_t c = 0; c < chunks; ++c) first[c + 1] += first[c];
-    mrf::detail::reserve_huge(triples, first[chunks]);
-    triples.resize(first[chunks]);
-    detail::run_tasks(workers, chunks, [&](std::size_t c, std::size_t) {
-      fan(c * chunk, std::min(F, (c + 1) * chunk), triples.data() + first[c]);
-    });
+    if (std::find(polygon.begin(), polygon.end(), 1) != polygon.end()) {
+      // Polygons: count each chunk's triples, then write them at their final
+      // place (the same list in the same order as one thread's).
+      std::vector<std::size_t> first(chunks + 1, 0);
+      detail::run_tasks(workers, chunks, [&](std::size_t c, std::size_t) {
+        std::size_t count = 0;
+        for (std::size_t i = c * chunk, end = std::min(F, i + chunk); i < end; ++i)
+          count += mesh.degree(SurfaceMesh::Face_index(static_cast<SurfaceMesh::size_type>(i))) - 2;
+        first[c + 1] = count;
+      });
+      for (std::size_t c = 0; c < chunks; ++c) first[c + 1] += first[c];
+      mrf::detail::reserve_huge(triples, first[chunks]);
+      triples.resize(first[chunks]);
+      detail::run_tasks(workers, chunks, [&](std::size_t c, std::size_t) {
+        fan(c * chunk, std::min(F, (c + 1) * chunk), triples.data() + first[c]);
+      });
+    }
   }
   return SiteGraph(mesh.number_of_vertices(), {}, std::move(triples), threads);
 }

@@ -139,4 +139,23 @@ TEST(VertexSites, SameGraphOnAnyNumberOfThreads) {
     EXPECT_EQ(many.neighbours().m_forward.m_rowstart, one.neighbours().m_forward.m_rowstart) << threads;
   }
   EXPECT_THROW(vertex_site_graph(m, -1), mrf::Error);
+
+  // Triangles only: the one-pass path (a triple per face at its index).
+  SurfaceMesh t;
+  std::vector<VI> u;
+  for (int j = 0; j <= H; ++j)
+    for (int i = 0; i <= W; ++i) u.push_back(t.add_vertex({double(i), double(j), 0.0}));
+  auto ut = [&](int i, int j) { return u[static_cast<std::size_t>(j * (W + 1) + i)]; };
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      t.add_face(ut(i, j), ut(i + 1, j), ut(i + 1, j + 1));
+      t.add_face(ut(i, j), ut(i + 1, j + 1), ut(i, j + 1));
+    }
+  const mrf::SiteGraph tri_one = vertex_site_graph(t, 1);
+  ASSERT_EQ(tri_one.triples().size(), static_cast<std::size_t>(2 * W * H));
+  for (int threads : {2, 0}) {
+    const mrf::SiteGraph many = vertex_site_graph(t, threads);
+    EXPECT_EQ(many.triples(), tri_one.triples()) << threads;
+    EXPECT_EQ(many.neighbours().m_forward.m_column, tri_one.neighbours().m_forward.m_column) << threads;
+  }
 }
