@@ -112,50 +112,38 @@ TEST(VertexSites, GarbageIsRefused) {
 }  // namespace
 
 TEST(VertexSites, SameGraphOnAnyNumberOfThreads) {
-  // A grid of 300 × 240 faces, every third a quad and the rest split into
-  // two triangles: more than one chunk of faces, polygons included.
-  SurfaceMesh m;
+  // Grids of 300 × 240 squares (more than one chunk of faces): with every
+  // third square a quad (the path that counts each chunk's triples), and with
+  // every square split into two triangles (the one-pass path).
   const int W = 300, H = 240;
-  std::vector<VI> v;
-  for (int j = 0; j <= H; ++j)
-    for (int i = 0; i <= W; ++i) v.push_back(m.add_vertex({double(i), double(j), 0.0}));
-  auto at = [&](int i, int j) { return v[static_cast<std::size_t>(j * (W + 1) + i)]; };
-  for (int j = 0; j < H; ++j)
-    for (int i = 0; i < W; ++i) {
-      if ((i + j) % 3 == 0) {
-        m.add_face(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
-      } else {
-        m.add_face(at(i, j), at(i + 1, j), at(i + 1, j + 1));
-        m.add_face(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+  auto grid = [&](bool quads) {
+    SurfaceMesh m;
+    std::vector<VI> v;
+    for (int j = 0; j <= H; ++j)
+      for (int i = 0; i <= W; ++i) v.push_back(m.add_vertex({double(i), double(j), 0.0}));
+    auto at = [&](int i, int j) { return v[static_cast<std::size_t>(j * (W + 1) + i)]; };
+    for (int j = 0; j < H; ++j)
+      for (int i = 0; i < W; ++i) {
+        if (quads && (i + j) % 3 == 0) {
+          m.add_face(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+        } else {
+          m.add_face(at(i, j), at(i + 1, j), at(i + 1, j + 1));
+          m.add_face(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+        }
       }
+    return m;
+  };
+  for (bool quads : {true, false}) {
+    const SurfaceMesh m = grid(quads);
+    ASSERT_GT(m.number_of_faces(), 65536u);  // more than one chunk of faces
+    const mrf::SiteGraph one = vertex_site_graph(m, 1);
+    EXPECT_EQ(one.triples().size(), static_cast<std::size_t>(2 * W * H));  // a quad: two fan triangles
+    for (int threads : {2, 0}) {
+      const mrf::SiteGraph many = vertex_site_graph(m, threads);
+      EXPECT_EQ(many.triples(), one.triples()) << threads << quads;
+      EXPECT_EQ(many.neighbours().m_forward.m_column, one.neighbours().m_forward.m_column) << threads << quads;
+      EXPECT_EQ(many.neighbours().m_forward.m_rowstart, one.neighbours().m_forward.m_rowstart) << threads << quads;
     }
-  ASSERT_GT(m.number_of_faces(), 65536u);  // more than one chunk of faces
-  const mrf::SiteGraph one = vertex_site_graph(m, 1);
-  EXPECT_EQ(one.triples().size(), static_cast<std::size_t>(2 * W * H));
-  for (int threads : {2, 0}) {
-    const mrf::SiteGraph many = vertex_site_graph(m, threads);
-    EXPECT_EQ(many.triples(), one.triples()) << threads;
-    EXPECT_EQ(many.neighbours().m_forward.m_column, one.neighbours().m_forward.m_column) << threads;
-    EXPECT_EQ(many.neighbours().m_forward.m_rowstart, one.neighbours().m_forward.m_rowstart) << threads;
-  }
-  EXPECT_THROW(vertex_site_graph(m, -1), mrf::Error);
-
-  // Triangles only: the one-pass path (a triple per face at its index).
-  SurfaceMesh t;
-  std::vector<VI> u;
-  for (int j = 0; j <= H; ++j)
-    for (int i = 0; i <= W; ++i) u.push_back(t.add_vertex({double(i), double(j), 0.0}));
-  auto ut = [&](int i, int j) { return u[static_cast<std::size_t>(j * (W + 1) + i)]; };
-  for (int j = 0; j < H; ++j)
-    for (int i = 0; i < W; ++i) {
-      t.add_face(ut(i, j), ut(i + 1, j), ut(i + 1, j + 1));
-      t.add_face(ut(i, j), ut(i + 1, j + 1), ut(i, j + 1));
-    }
-  const mrf::SiteGraph tri_one = vertex_site_graph(t, 1);
-  ASSERT_EQ(tri_one.triples().size(), static_cast<std::size_t>(2 * W * H));
-  for (int threads : {2, 0}) {
-    const mrf::SiteGraph many = vertex_site_graph(t, threads);
-    EXPECT_EQ(many.triples(), tri_one.triples()) << threads;
-    EXPECT_EQ(many.neighbours().m_forward.m_column, tri_one.neighbours().m_forward.m_column) << threads;
+    EXPECT_THROW(vertex_site_graph(m, -1), mrf::Error);
   }
 }
