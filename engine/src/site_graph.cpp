@@ -255,13 +255,23 @@ const ColourClasses& SiteGraph::colour_classes() const {
                : boost::sequential_vertex_coloring(
                      graph_, boost::make_iterator_property_map(colour.begin(), boost::get(boost::vertex_index, graph_)));
     ColourClasses& out = colouring_->classes;
-    out.begin.assign(colours + 1, 0);
-    for (std::size_t s = 0; s < n; ++s) ++out.begin[colour[s] + 1];
-    for (std::size_t c = 0; c < colours; ++c) out.begin[c + 1] += out.begin[c];
+    // Within a class, sites by degree (capped), then index: a sweep's
+    // neighbour loops then run the same trip count many times in a row, so
+    // their exits are predicted (on an irregular mesh a third of the loops
+    // would otherwise end in a mispredicted branch). The order within a class
+    // does not change a sweep's result.
+    constexpr std::size_t degrees = 16;  // degrees ≥ 15 share the last key
+    auto key = [&](std::size_t s) {
+      return colour[s] * degrees + std::min(degree(static_cast<SiteIndex>(s)), degrees - 1);
+    };
+    std::vector<std::size_t> fill(colours * degrees + 1, 0);
+    for (std::size_t s = 0; s < n; ++s) ++fill[key(s) + 1];
+    for (std::size_t k = 0; k + 1 < fill.size(); ++k) fill[k + 1] += fill[k];
+    out.begin.resize(colours + 1);
+    for (std::size_t c = 0; c <= colours; ++c) out.begin[c] = fill[c * degrees];
     detail::reserve_huge(out.sites, n);
     out.sites.resize(n);
-    std::vector<std::size_t> fill(out.begin.begin(), out.begin.end() - 1);
-    for (std::size_t s = 0; s < n; ++s) out.sites[fill[colour[s]]++] = static_cast<SiteIndex>(s);
+    for (std::size_t s = 0; s < n; ++s) out.sites[fill[key(s)]++] = static_cast<SiteIndex>(s);
   });
   return colouring_->classes;
 }

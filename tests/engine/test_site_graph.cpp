@@ -162,7 +162,7 @@ TEST(SiteGraph, ParallelBuildReportsTheFirstBadClique) {
   }
 }
 
-TEST(SiteGraph, ColourClassesAreTheGreedyColouringInSiteOrder) {
+TEST(SiteGraph, ColourClassesAreTheGreedyColouringInSiteOrderByDegree) {
   // A torus grid with extra long-range pairs (colours beyond the grid's own).
   const int w = 60, h = 40;
   std::vector<Pair> pairs;
@@ -173,12 +173,16 @@ TEST(SiteGraph, ColourClassesAreTheGreedyColouringInSiteOrder) {
   ASSERT_GE(k.begin.size(), 2u);
   EXPECT_EQ(k.begin.front(), 0u);
   EXPECT_EQ(k.begin.back(), g.size());
+  auto order_key = [&](SiteIndex s) {
+    return std::pair{std::min<std::size_t>(g.degree(s), 15), s};
+  };
   std::vector<int> colour(g.size(), -1);
   for (std::size_t c = 0; c + 1 < k.begin.size(); ++c)
     for (std::size_t i = k.begin[c]; i < k.begin[c + 1]; ++i) {
       ASSERT_EQ(colour[k.sites[i]], -1) << "site listed twice";
       colour[k.sites[i]] = static_cast<int>(c);
-      if (i > k.begin[c]) EXPECT_LT(k.sites[i - 1], k.sites[i]);  // site order within a class
+      // Within a class: by degree (15 and above alike), then by site.
+      if (i > k.begin[c]) EXPECT_LT(order_key(k.sites[i - 1]), order_key(k.sites[i]));
     }
   // Greedy in site order: no neighbour shares a site's colour, and every
   // smaller colour is taken by a neighbour of smaller index.
