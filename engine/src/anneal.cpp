@@ -81,10 +81,11 @@ class PhaseBarrier {
 };
 
 // Which clique kinds the graph has: the Metropolis loop skips the counts of
-// an absent kind (a mesh has triangles only). unit_pairs: 2-site cliques
-// only, each neighbour in exactly one (face sites), so the loop needs no
-// multiplicities.
-enum class Kinds { triples, pairs, unit_pairs, both };
+// an absent kind (a mesh has triangles only). byte_triples: 3-site cliques
+// only, their counts read from SiteGraph::triple_counts(). unit_pairs: 2-site
+// cliques only, each neighbour in exactly one (face sites), so the loop needs
+// no multiplicities.
+enum class Kinds { triples, byte_triples, pairs, unit_pairs, both };
 
 // Whether every site's clique counts, summed over its neighbours, fit in a
 // 16-bit field: the kernels for C ≤ 3 then add them into one 64-bit word, a
@@ -102,7 +103,8 @@ class Sweeper {
         // then runs on three pointers the compiler keeps in registers.
         rowstart_(g_.m_forward.m_rowstart.data()), column_(g_.m_forward.m_column.data()),
         cliques_(boost::num_edges(g_) ? &g_[NeighbourGraph::edge_descriptor(0, 0)] : nullptr),
-        kinds_(kinds_of(energy.graph(), cliques_)), packed_(C_ <= 3 && packable(energy.graph())) {}
+        triple_counts_(energy.graph().triple_counts().data()), kinds_(kinds_of(energy.graph(), cliques_)),
+        packed_(C_ <= 3 && packable(energy.graph())) {}
 
   // Updates sites[0, count) at temperature 1 / inv_t in sweep `sweep`.
   BlockResult run(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
@@ -110,6 +112,8 @@ class Sweeper {
     switch (kinds_) {
       case Kinds::triples:
         return dispatch<Kinds::triples>(sites, count, sweep, inv_t);
+      case Kinds::byte_triples:
+        return dispatch<Kinds::byte_triples>(sites, count, sweep, inv_t);
       case Kinds::pairs:
         return dispatch<Kinds::pairs>(sites, count, sweep, inv_t);
       case Kinds::unit_pairs:
@@ -130,7 +134,7 @@ class Sweeper {
   }
 
   static Kinds kinds_of(const SiteGraph& graph, const NeighbourCliques* cliques) {
-    if (graph.pairs().empty()) return Kinds::triples;
+    if (graph.pairs().empty()) return graph.triple_counts().empty() ? Kinds::triples : Kinds::byte_triples;
     if (!graph.triples().empty()) return Kinds::both;
     const std::size_t edges = boost::num_edges(graph.neighbours());
     for (std::size_t e = 0; e < edges; ++e)
@@ -149,8 +153,11 @@ class Sweeper {
     const SiteIndex* const rowstart = rowstart_;
     const SiteIndex* const column = column_;
     const NeighbourCliques* const cliques = cliques_;
+    const std::uint8_t* const triple_counts = triple_counts_;
     const double two_beta = two_beta_, two_beta2 = two_beta2_;
     const unsigned C = N != 0 ? N : static_cast<unsigned>(C_);
+    constexpr bool has_triples = K == Kinds::triples || K == Kinds::byte_triples || K == Kinds::both;
+    constexpr bool has_pairs = K == Kinds::pairs || K == Kinds::unit_pairs || K == Kinds::both;
     const std::uint64_t key = stream_key(o_.seed, static_cast<std::uint64_t>(sweep));
     const AcceptTable& table = accept_table();
     const double* const unary = energy_.unary_row(0);
@@ -177,25 +184,27 @@ class Sweeper {
         for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
           const unsigned shift = unsigned{x[column[e]]} << 4;
           if constexpr (K == Kinds::triples || K == Kinds::both) a3 += std::uint64_t{cliques[e].triples} << shift;
+          if constexpr (K == Kinds::byte_triples) a3 += std::uint64_t{triple_counts[e]} << shift;
           if constexpr (K == Kinds::pairs || K == Kinds::both) a2 += std::uint64_t{cliques[e].pairs} << shift;
           if constexpr (K == Kinds::unit_pairs) a2 += std::uint64_t{1} << shift;
         }
         auto field = [](std::uint64_t a, unsigned l) { return static_cast<std::int32_t>((a >> (l << 4)) & 0xffff); };
-        if constexpr (K == Kinds::triples || K == Kinds::both) d3 = field(a3, prop) - field(a3, cur);
-        if constexpr (K != Kinds::triples) d2 = field(a2, prop) - field(a2, cur);
+        if constexpr (has_triples) d3 = field(a3, prop) - field(a3, cur);
+        if constexpr (has_pairs) d2 = field(a2, prop) - field(a2, cur);
       } else {
         for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
           const unsigned t = x[column[e]];
           const std::int32_t sel = std::int32_t{t == prop} - std::int32_t{t == cur};
           if constexpr (K == Kinds::triples || K == Kinds::both) d3 += sel * cliques[e].triples;
+          if constexpr (K == Kinds::byte_triples) d3 += sel * triple_counts[e];
           if constexpr (K == Kinds::pairs || K == Kinds::both) d2 += sel * cliques[e].pairs;
           if constexpr (K == Kinds::unit_pairs) d2 += sel;
         }
       }
       const double* u = unary + static_cast<std::size_t>(s) * C;
       double delta = u[prop] - u[cur];
-      if constexpr (K == Kinds::triples || K == Kinds::both) delta -= two_beta * static_cast<double>(d3);
-      if constexpr (K != Kinds::triples) delta -= two_beta2 * static_cast<double>(d2);
+      if constexpr (has_triples) delta -= two_beta * static_cast<double>(d3);
+      if constexpr (has_pairs) delta -= two_beta2 * static_cast<double>(d2);
       // Downhill always, uphill with probability e^{−Δ/T}: accept when
       // uniform < e^{−z}, z = Δ/T, i.e. when z < −ln(uniform). The high 32
       // bits give the uniform (the low 32 chose the label); its top bits pick
@@ -268,6 +277,7 @@ class Sweeper {
   const SiteIndex* rowstart_;
   const SiteIndex* column_;
   const NeighbourCliques* cliques_;
+  const std::uint8_t* triple_counts_;
   const Kinds kinds_;
   const bool packed_;
 };

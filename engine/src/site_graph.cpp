@@ -276,6 +276,24 @@ const ColourClasses& SiteGraph::colour_classes() const {
   return colouring_->classes;
 }
 
+const std::vector<std::uint8_t>& SiteGraph::triple_counts() const {
+  static const std::vector<std::uint8_t> none;  // moved-from graphs
+  if (!byte_counts_) return none;
+  std::call_once(byte_counts_->built, [this] {
+    if (!pairs_.empty() || triples_.empty()) return;
+    const std::size_t edges = boost::num_edges(graph_);
+    const NeighbourCliques* const cliques = &graph_[NeighbourGraph::edge_descriptor(0, 0)];
+    std::uint16_t largest = 0;
+    for (std::size_t e = 0; e < edges; ++e) largest = std::max(largest, cliques[e].triples);
+    if (largest > std::numeric_limits<std::uint8_t>::max()) return;
+    std::vector<std::uint8_t>& out = byte_counts_->triples;
+    detail::reserve_huge(out, edges);
+    out.resize(edges);
+    for (std::size_t e = 0; e < edges; ++e) out[e] = static_cast<std::uint8_t>(cliques[e].triples);
+  });
+  return byte_counts_->triples;
+}
+
 const SiteGraph::Incidence& SiteGraph::incidence() const {
   static const Incidence none;  // moved-from graphs
   if (!incidence_) return none;

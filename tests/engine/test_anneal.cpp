@@ -88,8 +88,14 @@ TEST(Anneal, EveryKernelKeepsTheEnergyOfItsLabels) {
     }
   twice = grid_pairs;
   twice.insert(twice.end(), grid_pairs.begin(), grid_pairs.begin() + 40);  // some pairs count twice
+  // One triangle 300 times over: its edges' counts no longer fit the byte
+  // counts (SiteGraph::triple_counts() is empty), so the sweeps read the
+  // 16-bit bundles.
+  std::vector<Triple> heavy = test::torus_grid_triangles(w, h);
+  heavy.insert(heavy.end(), 300, Triple{0, 1, static_cast<SiteIndex>(w)});
   const std::vector<std::pair<const char*, SiteGraph>> graphs = {
       {"triples", test::torus_grid(w, h)},
+      {"triples, counts over 255", SiteGraph(n, {}, heavy)},
       {"unit pairs", SiteGraph(n, grid_pairs, {})},
       {"pairs", SiteGraph(n, twice, {})},
       {"both", SiteGraph(n, grid_pairs, test::torus_grid_triangles(w, h))}};
@@ -120,6 +126,7 @@ TEST(Anneal, EveryKernelKeepsTheEnergyOfItsLabels) {
           ++checked;
           return true;
         };
+        ASSERT_EQ(g.triple_counts().empty(), std::string(kind) != "triples") << kind;
         anneal(e, Labeling(n, 0), o);
         EXPECT_EQ(checked, 30);
         // The run must have moved: a kernel that changes nothing keeps its energy trivially.

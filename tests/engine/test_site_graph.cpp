@@ -1,6 +1,7 @@
 #include <mrf/site_graph.hpp>
 
 #include <algorithm>
+#include <set>
 #include <map>
 #include <thread>
 
@@ -202,6 +203,28 @@ TEST(SiteGraph, ColourClassesAreTheGreedyColouringInSiteOrderByDegree) {
   const SiteGraph copy = g;
   EXPECT_EQ(&copy.colour_classes(), &k);
   EXPECT_EQ(SiteGraph().colour_classes().begin, std::vector<std::size_t>{0});
+}
+
+TEST(SiteGraph, TripleCountsAreTheBundlesAsBytesWhereTheyFit) {
+  const SiteGraph g = test::torus_grid(30, 20);
+  const std::vector<std::uint8_t>& counts = g.triple_counts();
+  EXPECT_EQ(&counts, &g.triple_counts());  // computed once
+  const NeighbourGraph& n = g.neighbours();
+  ASSERT_EQ(counts.size(), boost::num_edges(n));
+  std::size_t wrong = 0, e = 0;
+  for (SiteIndex s = 0; s < g.size(); ++s)
+    for (auto edge : boost::make_iterator_range(boost::out_edges(s, n))) wrong += counts[e++] != n[edge].triples;
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_EQ(std::set<std::uint8_t>(counts.begin(), counts.end()), (std::set<std::uint8_t>{2}));  // a closed grid
+  // 255 triangles on one edge fit a byte, 256 do not; 2-site cliques, or none, give no counts.
+  std::vector<Triple> fan;
+  for (SiteIndex k = 2; k < 257; ++k) fan.push_back({0, 1, k});
+  EXPECT_FALSE(SiteGraph(257, {}, fan).triple_counts().empty());
+  fan.push_back({1, 0, 2});
+  EXPECT_TRUE(SiteGraph(257, {}, fan).triple_counts().empty());
+  EXPECT_TRUE(SiteGraph(3, {{0, 1}}, {{0, 1, 2}}).triple_counts().empty());
+  EXPECT_TRUE(SiteGraph(3, {{0, 1}}, {}).triple_counts().empty());
+  EXPECT_TRUE(SiteGraph().triple_counts().empty());
 }
 
 TEST(SiteGraph, ColourClassesFromTwoThreadsAtOnce) {

@@ -104,6 +104,16 @@ class SiteGraph {
   /// pipeline can have it computed beforehand on another thread; copies share it.
   const ColourClasses& colour_classes() const;
 
+  /// Each neighbour relation's count of 3-site cliques as one byte, in edge
+  /// order (the order of the neighbour graph's edge bundles), when the graph
+  /// has 3-site cliques only and every count is below 256, as on every
+  /// triangle mesh; empty otherwise. The sweeps read these rather than the
+  /// 4-byte bundles: on a million sites the counts are then 6 MB a sweep
+  /// instead of 24, where two threads' sweeps are bound by memory bandwidth.
+  /// Computed on first use, once, thread-safely (1 byte per edge); copies
+  /// share it.
+  const std::vector<std::uint8_t>& triple_counts() const;
+
  private:
   struct Index {
     std::vector<std::uint32_t> offsets, entries;  // entries[offsets[s]..offsets[s+1])
@@ -121,12 +131,17 @@ class SiteGraph {
     std::once_flag built;
     ColourClasses classes;
   };
+  struct ByteCounts {
+    std::once_flag built;
+    std::vector<std::uint8_t> triples;
+  };
 
   std::size_t sites_ = 0;
   std::vector<Pair> pairs_;
   std::vector<Triple> triples_;
   std::shared_ptr<Incidence> incidence_ = std::make_shared<Incidence>();
   std::shared_ptr<Colouring> colouring_ = std::make_shared<Colouring>();
+  std::shared_ptr<ByteCounts> byte_counts_ = std::make_shared<ByteCounts>();
   NeighbourGraph graph_;
   NeighbourCliqueSums max_clique_sums_;
 };
