@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   const int repeats = argc > 4 ? std::stoi(argv[4]) : 3;
   double seconds[2] = {INFINITY, INFINITY};
   double peak_after[2] = {0, 0};
+  double first[2] = {0, 0};  // the first run of each count: fresh pages, as in a process of its own
   mrf::Labeling labels[2];
   for (int rep = 0; rep < repeats; ++rep) {
     for (int threads = 1; threads <= 2; ++threads) {
@@ -61,7 +62,7 @@ int main(int argc, char** argv) {
       o.optimizer.schedule.threads = threads;
       const mrf::LabelResult r = mrf::label(graph, y, o);
       const double t2 = now();
-      if (rep == 0) peak_after[threads - 1] = peak_rss_mb();
+      if (rep == 0) peak_after[threads - 1] = peak_rss_mb(), first[threads - 1] = t2 - t0;
       if (t2 - t0 >= seconds[threads - 1]) continue;
       seconds[threads - 1] = t2 - t0;
       labels[threads - 1] = r.labels;
@@ -75,6 +76,8 @@ int main(int argc, char** argv) {
   for (int threads = 1; threads <= 2; ++threads)
     std::printf("after the first %d-thread run: peak RSS %.1f MB: %.0f bytes per vertex beyond the mesh\n", threads,
                 peak_after[threads - 1], (peak_after[threads - 1] - rss_mesh) * 1024 * 1024 / static_cast<double>(n));
+  std::printf("first runs (fresh pages): 1 thread %.3f s, 2 threads %.3f s: %.2fx\n", first[0], first[1],
+              first[0] / first[1]);
   std::printf("best of %d: 1 thread %.3f s, 2 threads %.3f s\n", repeats, seconds[0], seconds[1]);
   std::printf("2-thread speed-up %.2fx, labels identical: %s\n", seconds[0] / seconds[1],
               labels[0] == labels[1] ? "yes" : "NO");
