@@ -87,11 +87,15 @@ class PhaseBarrier {
 // no multiplicities.
 enum class Kinds { triples, byte_triples, pairs, unit_pairs, both };
 
-// Whether every site's clique counts, summed over its neighbours, fit in a
-// 16-bit field: the kernels for C ≤ 3 then add them into one 64-bit word, a
-// field per label.
-bool packable(const SiteGraph& graph) {
-  return graph.max_clique_sums().triples <= 0xffff && graph.max_clique_sums().pairs <= 0xffff;
+// The width of the fields, one per label, in which the Metropolis kernels
+// add a site's clique counts within one 64-bit word: 16 bits for C ≤ 4, 8 for
+// C ≤ 8, when every site's counts summed over its neighbours fit (a mesh
+// vertex of degree d sums 2d); 0 (compare each neighbour's label) otherwise.
+unsigned field_bits(const SiteGraph& graph, int C) {
+  const std::uint64_t largest = std::max(graph.max_clique_sums().triples, graph.max_clique_sums().pairs);
+  if (C <= 4 && largest <= 0xffff) return 16;
+  if (C <= 8 && largest <= 0xff) return 8;
+  return 0;
 }
 
 class Sweeper {
@@ -104,7 +108,7 @@ class Sweeper {
         rowstart_(g_.m_forward.m_rowstart.data()), column_(g_.m_forward.m_column.data()),
         cliques_(boost::num_edges(g_) ? &g_[NeighbourGraph::edge_descriptor(0, 0)] : nullptr),
         triple_counts_(energy.graph().triple_counts().data()), kinds_(kinds_of(energy.graph(), cliques_)),
-        packed_(C_ <= 3 && packable(energy.graph())) {}
+        field_bits_(field_bits(energy.graph(), C_)) {}
 
   // Updates sites[0, count) at temperature 1 / inv_t in sweep `sweep`.
   BlockResult run(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
@@ -126,11 +130,12 @@ class Sweeper {
  private:
   template <Kinds K>
   BlockResult dispatch(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
-    if (packed_)
-      return C_ == 2   ? metropolis<K, 2>(sites, count, sweep, inv_t)
-             : C_ == 3 ? metropolis<K, 3>(sites, count, sweep, inv_t)
-                       : metropolis<K, 0>(sites, count, sweep, inv_t);
-    return metropolis<K, 0>(sites, count, sweep, inv_t);
+    if (field_bits_ == 16)
+      return C_ == 2   ? metropolis<K, 2, 16>(sites, count, sweep, inv_t)
+             : C_ == 3 ? metropolis<K, 3, 16>(sites, count, sweep, inv_t)
+                       : metropolis<K, 0, 16>(sites, count, sweep, inv_t);
+    if (field_bits_ == 8) return metropolis<K, 0, 8>(sites, count, sweep, inv_t);
+    return metropolis<K, 0, 0>(sites, count, sweep, inv_t);
   }
 
   static Kinds kinds_of(const SiteGraph& graph, const NeighbourCliques* cliques) {
@@ -144,8 +149,9 @@ class Sweeper {
 
   // N: the number of labels when fixed at compile time (2: the proposal is
   // always the other label; 3: constants the compiler folds, which frees
-  // registers in the loop), 0 when read at run time.
-  template <Kinds K, unsigned N>
+  // registers in the loop), 0 when read at run time. W: the field width of
+  // the packed counts (see field_bits), 0 for the comparing loop.
+  template <Kinds K, unsigned N, unsigned W>
   BlockResult metropolis(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
     // Everything the loop reads lives in locals: the label stores are char
     // stores, which may alias any member, so the compiler would reload them.
@@ -176,19 +182,22 @@ class Sweeper {
       }
       // Σ_t n_st ([x_t = prop] − [x_t = cur]), for both clique counts n.
       std::int32_t d3 = 0, d2 = 0;
-      if constexpr (N != 0) {
-        // Σ_t n_st·2^(16·x_t): the count of every label in a 16-bit field of
-        // one word (packable), two operations per neighbour fewer than the
+      if constexpr (W != 0) {
+        // Σ_t n_st·2^(W·x_t): the count of every label in a W-bit field of
+        // one word (field_bits), two operations per neighbour fewer than the
         // comparisons below, in the loop that dominates the sweep.
+        constexpr unsigned log2_w = W == 16 ? 4 : 3;
         std::uint64_t a3 = 0, a2 = 0;
         for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
-          const unsigned shift = unsigned{x[column[e]]} << 4;
+          const unsigned shift = unsigned{x[column[e]]} << log2_w;
           if constexpr (K == Kinds::triples || K == Kinds::both) a3 += std::uint64_t{cliques[e].triples} << shift;
           if constexpr (K == Kinds::byte_triples) a3 += std::uint64_t{triple_counts[e]} << shift;
           if constexpr (K == Kinds::pairs || K == Kinds::both) a2 += std::uint64_t{cliques[e].pairs} << shift;
           if constexpr (K == Kinds::unit_pairs) a2 += std::uint64_t{1} << shift;
         }
-        auto field = [](std::uint64_t a, unsigned l) { return static_cast<std::int32_t>((a >> (l << 4)) & 0xffff); };
+        auto field = [](std::uint64_t a, unsigned l) {
+          return static_cast<std::int32_t>((a >> (l << log2_w)) & ((std::uint64_t{1} << W) - 1));
+        };
         if constexpr (has_triples) d3 = field(a3, prop) - field(a3, cur);
         if constexpr (has_pairs) d2 = field(a2, prop) - field(a2, cur);
       } else {
@@ -279,7 +288,7 @@ class Sweeper {
   const NeighbourCliques* cliques_;
   const std::uint8_t* triple_counts_;
   const Kinds kinds_;
-  const bool packed_;
+  const unsigned field_bits_;
 };
 
 }  // namespace

@@ -73,9 +73,12 @@ TEST(Anneal, ReportedEnergiesAreTheRecomputedOnes) {
 }
 
 // Every sweep kernel (Metropolis for C = 2, 3 and the general case, with
-// 3-site cliques, 2-site cliques with and without multiplicities, or both; heat
-// bath) keeps the running energy equal to the energy recomputed from the
-// labels after each sweep: a wrong local difference shows at once.
+// the counts packed in 16-bit fields (C ≤ 4), in 8-bit fields (C ≤ 8; not
+// for the site with 600 in "counts over 255") or compared label by label
+// (C = 9), with 3-site cliques, 2-site cliques with and without
+// multiplicities, or both; heat bath) keeps the running energy equal to the
+// energy recomputed from the labels after each sweep: a wrong local
+// difference shows at once.
 TEST(Anneal, EveryKernelKeepsTheEnergyOfItsLabels) {
   const int w = 12, h = 10;
   const std::size_t n = static_cast<std::size_t>(w) * h;
@@ -100,7 +103,7 @@ TEST(Anneal, EveryKernelKeepsTheEnergyOfItsLabels) {
       {"pairs", SiteGraph(n, twice, {})},
       {"both", SiteGraph(n, grid_pairs, test::torus_grid_triangles(w, h))}};
   for (const auto& [kind, g] : graphs)
-    for (int C : {2, 3, 4, 5})
+    for (int C : {2, 3, 4, 5, 9})
       for (SiteUpdate update : {SiteUpdate::metropolis, SiteUpdate::heat_bath}) {
         Model m;
         m.beta = 0.45;
