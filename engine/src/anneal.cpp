@@ -81,11 +81,12 @@ class PhaseBarrier {
 };
 
 // Which clique kinds the graph has: the Metropolis loop skips the counts of
-// an absent kind (a mesh has triangles only). byte_triples: 3-site cliques
-// only, their counts read from SiteGraph::triple_counts(). unit_pairs: 2-site
+// an absent kind (a mesh has triangles only). ordered_triples: 3-site cliques
+// only, the rows and byte counts read from SiteGraph::sweep_rows(), by
+// position in the colour order. unit_pairs: 2-site
 // cliques only, each neighbour in exactly one (face sites), so the loop needs
 // no multiplicities.
-enum class Kinds { triples, byte_triples, pairs, unit_pairs, both };
+enum class Kinds { triples, ordered_triples, pairs, unit_pairs, both };
 
 // The width of the fields, one per label, in which the Metropolis kernels
 // add a site's clique counts within one 64-bit word: 16 bits for C ≤ 4, 8 for
@@ -107,39 +108,40 @@ class Sweeper {
         // then runs on three pointers the compiler keeps in registers.
         rowstart_(g_.m_forward.m_rowstart.data()), column_(g_.m_forward.m_column.data()),
         cliques_(boost::num_edges(g_) ? &g_[NeighbourGraph::edge_descriptor(0, 0)] : nullptr),
-        triple_counts_(energy.graph().triple_counts().data()), kinds_(kinds_of(energy.graph(), cliques_)),
+        rows_(energy.graph().sweep_rows()), kinds_(kinds_of(energy.graph(), cliques_)),
         field_bits_(field_bits(energy.graph(), C_)) {}
 
-  // Updates sites[0, count) at temperature 1 / inv_t in sweep `sweep`.
-  BlockResult run(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
+  // Updates sites[0, count), positions first.. of the colour order, at
+  // temperature 1 / inv_t in sweep `sweep`.
+  BlockResult run(const SiteIndex* sites, std::size_t first, std::size_t count, int sweep, double inv_t) const {
     if (o_.update == SiteUpdate::heat_bath) return heat_bath(sites, count, sweep, inv_t);
     switch (kinds_) {
       case Kinds::triples:
-        return dispatch<Kinds::triples>(sites, count, sweep, inv_t);
-      case Kinds::byte_triples:
-        return dispatch<Kinds::byte_triples>(sites, count, sweep, inv_t);
+        return dispatch<Kinds::triples>(sites, first, count, sweep, inv_t);
+      case Kinds::ordered_triples:
+        return dispatch<Kinds::ordered_triples>(sites, first, count, sweep, inv_t);
       case Kinds::pairs:
-        return dispatch<Kinds::pairs>(sites, count, sweep, inv_t);
+        return dispatch<Kinds::pairs>(sites, first, count, sweep, inv_t);
       case Kinds::unit_pairs:
-        return dispatch<Kinds::unit_pairs>(sites, count, sweep, inv_t);
+        return dispatch<Kinds::unit_pairs>(sites, first, count, sweep, inv_t);
       default:
-        return dispatch<Kinds::both>(sites, count, sweep, inv_t);
+        return dispatch<Kinds::both>(sites, first, count, sweep, inv_t);
     }
   }
 
  private:
   template <Kinds K>
-  BlockResult dispatch(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
+  BlockResult dispatch(const SiteIndex* sites, std::size_t first, std::size_t count, int sweep, double inv_t) const {
     if (field_bits_ == 16)
-      return C_ == 2   ? metropolis<K, 2, 16>(sites, count, sweep, inv_t)
-             : C_ == 3 ? metropolis<K, 3, 16>(sites, count, sweep, inv_t)
-                       : metropolis<K, 0, 16>(sites, count, sweep, inv_t);
-    if (field_bits_ == 8) return metropolis<K, 0, 8>(sites, count, sweep, inv_t);
-    return metropolis<K, 0, 0>(sites, count, sweep, inv_t);
+      return C_ == 2   ? metropolis<K, 2, 16>(sites, first, count, sweep, inv_t)
+             : C_ == 3 ? metropolis<K, 3, 16>(sites, first, count, sweep, inv_t)
+                       : metropolis<K, 0, 16>(sites, first, count, sweep, inv_t);
+    if (field_bits_ == 8) return metropolis<K, 0, 8>(sites, first, count, sweep, inv_t);
+    return metropolis<K, 0, 0>(sites, first, count, sweep, inv_t);
   }
 
   static Kinds kinds_of(const SiteGraph& graph, const NeighbourCliques* cliques) {
-    if (graph.pairs().empty()) return graph.triple_counts().empty() ? Kinds::triples : Kinds::byte_triples;
+    if (graph.pairs().empty()) return graph.sweep_rows().begin.empty() ? Kinds::triples : Kinds::ordered_triples;
     if (!graph.triples().empty()) return Kinds::both;
     const std::size_t edges = boost::num_edges(graph.neighbours());
     for (std::size_t e = 0; e < edges; ++e)
@@ -152,17 +154,20 @@ class Sweeper {
   // registers in the loop), 0 when read at run time. W: the field width of
   // the packed counts (see field_bits), 0 for the comparing loop.
   template <Kinds K, unsigned N, unsigned W>
-  BlockResult metropolis(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
+  BlockResult metropolis(const SiteIndex* sites, std::size_t first, std::size_t count, int sweep, double inv_t) const {
     // Everything the loop reads lives in locals: the label stores are char
     // stores, which may alias any member, so the compiler would reload them.
     Label* const x = x_.data();
     const SiteIndex* const rowstart = rowstart_;
     const SiteIndex* const column = column_;
     const NeighbourCliques* const cliques = cliques_;
-    const std::uint8_t* const triple_counts = triple_counts_;
+    // ordered_triples: the block's rows are rows first.. of sweep_rows().
+    const SiteIndex* const row_begin = rows_.begin.data() + (K == Kinds::ordered_triples ? first : 0);
+    const SiteIndex* const row_sites = rows_.neighbours.data();
+    const std::uint8_t* const row_triples = rows_.triples.data();
     const double two_beta = two_beta_, two_beta2 = two_beta2_;
     const unsigned C = N != 0 ? N : static_cast<unsigned>(C_);
-    constexpr bool has_triples = K == Kinds::triples || K == Kinds::byte_triples || K == Kinds::both;
+    constexpr bool has_triples = K == Kinds::triples || K == Kinds::ordered_triples || K == Kinds::both;
     constexpr bool has_pairs = K == Kinds::pairs || K == Kinds::unit_pairs || K == Kinds::both;
     const std::uint64_t key = stream_key(o_.seed, static_cast<std::uint64_t>(sweep));
     const AcceptTable& table = accept_table();
@@ -188,12 +193,16 @@ class Sweeper {
         // comparisons below, in the loop that dominates the sweep.
         constexpr unsigned log2_w = W == 16 ? 4 : 3;
         std::uint64_t a3 = 0, a2 = 0;
-        for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
-          const unsigned shift = unsigned{x[column[e]]} << log2_w;
-          if constexpr (K == Kinds::triples || K == Kinds::both) a3 += std::uint64_t{cliques[e].triples} << shift;
-          if constexpr (K == Kinds::byte_triples) a3 += std::uint64_t{triple_counts[e]} << shift;
-          if constexpr (K == Kinds::pairs || K == Kinds::both) a2 += std::uint64_t{cliques[e].pairs} << shift;
-          if constexpr (K == Kinds::unit_pairs) a2 += std::uint64_t{1} << shift;
+        if constexpr (K == Kinds::ordered_triples) {
+          for (SiteIndex e = row_begin[i], end = row_begin[i + 1]; e < end; ++e)
+            a3 += std::uint64_t{row_triples[e]} << (unsigned{x[row_sites[e]]} << log2_w);
+        } else {
+          for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
+            const unsigned shift = unsigned{x[column[e]]} << log2_w;
+            if constexpr (K == Kinds::triples || K == Kinds::both) a3 += std::uint64_t{cliques[e].triples} << shift;
+            if constexpr (K == Kinds::pairs || K == Kinds::both) a2 += std::uint64_t{cliques[e].pairs} << shift;
+            if constexpr (K == Kinds::unit_pairs) a2 += std::uint64_t{1} << shift;
+          }
         }
         auto field = [](std::uint64_t a, unsigned l) {
           return static_cast<std::int32_t>((a >> (l << log2_w)) & ((std::uint64_t{1} << W) - 1));
@@ -201,13 +210,19 @@ class Sweeper {
         if constexpr (has_triples) d3 = field(a3, prop) - field(a3, cur);
         if constexpr (has_pairs) d2 = field(a2, prop) - field(a2, cur);
       } else {
-        for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
-          const unsigned t = x[column[e]];
-          const std::int32_t sel = std::int32_t{t == prop} - std::int32_t{t == cur};
-          if constexpr (K == Kinds::triples || K == Kinds::both) d3 += sel * cliques[e].triples;
-          if constexpr (K == Kinds::byte_triples) d3 += sel * triple_counts[e];
-          if constexpr (K == Kinds::pairs || K == Kinds::both) d2 += sel * cliques[e].pairs;
-          if constexpr (K == Kinds::unit_pairs) d2 += sel;
+        if constexpr (K == Kinds::ordered_triples) {
+          for (SiteIndex e = row_begin[i], end = row_begin[i + 1]; e < end; ++e) {
+            const unsigned t = x[row_sites[e]];
+            d3 += (std::int32_t{t == prop} - std::int32_t{t == cur}) * row_triples[e];
+          }
+        } else {
+          for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
+            const unsigned t = x[column[e]];
+            const std::int32_t sel = std::int32_t{t == prop} - std::int32_t{t == cur};
+            if constexpr (K == Kinds::triples || K == Kinds::both) d3 += sel * cliques[e].triples;
+            if constexpr (K == Kinds::pairs || K == Kinds::both) d2 += sel * cliques[e].pairs;
+            if constexpr (K == Kinds::unit_pairs) d2 += sel;
+          }
         }
       }
       const double* u = unary + static_cast<std::size_t>(s) * C;
@@ -286,7 +301,7 @@ class Sweeper {
   const SiteIndex* rowstart_;
   const SiteIndex* column_;
   const NeighbourCliques* cliques_;
-  const std::uint8_t* triple_counts_;
+  const SweepRows& rows_;
   const Kinds kinds_;
   const unsigned field_bits_;
 };
@@ -339,7 +354,8 @@ OptimizeResult anneal(const Energy& energy, Labeling x, const AnnealOptions& o) 
       const std::size_t b = class_blocks[c] + cursor[c].fetch_add(1, std::memory_order_relaxed);
       if (b >= class_blocks[c + 1]) return;
       block_results[b] =
-          sweeper.run(order.sites.data() + blocks[b].first, blocks[b].second - blocks[b].first, sweep, inv_t);
+          sweeper.run(order.sites.data() + blocks[b].first, blocks[b].first, blocks[b].second - blocks[b].first, sweep,
+                      inv_t);
     }
   };
   auto work = [&](PhaseBarrier& sync) {

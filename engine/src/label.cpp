@@ -141,7 +141,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
   r.estimation = strategy;
   // With more than one thread on a large graph, work that does not wait for
   // the stage before runs beside it (same results): the annealing's colour
-  // classes and byte counts, which depend on the graph only, are computed on another thread
+  // classes and rows, which depend on the graph only, are computed on another thread
   // while k-means, the filter and the estimation run on this one.
   const int threads = o.optimizer.schedule.threads;
   const bool concurrent =
@@ -150,7 +150,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
   if (concurrent && (o.optimizer.method == Optimizer::anneal || o.optimizer.method == Optimizer::gibbs))
     colouring = std::async(std::launch::async, [&graph, &o] {
       graph.colour_classes();
-      if (o.optimizer.method == Optimizer::anneal) graph.triple_counts();  // read by Metropolis sweeps only
+      if (o.optimizer.method == Optimizer::anneal) graph.sweep_rows();  // read by Metropolis sweeps only
     });
   Stopwatch clock;
   stage("kmeans");

@@ -276,22 +276,35 @@ const ColourClasses& SiteGraph::colour_classes() const {
   return colouring_->classes;
 }
 
-const std::vector<std::uint8_t>& SiteGraph::triple_counts() const {
-  static const std::vector<std::uint8_t> none;  // moved-from graphs
-  if (!byte_counts_) return none;
-  std::call_once(byte_counts_->built, [this] {
+const SweepRows& SiteGraph::sweep_rows() const {
+  static const SweepRows none;  // moved-from graphs
+  if (!sweep_rows_) return none;
+  std::call_once(sweep_rows_->built, [this] {
     if (!pairs_.empty() || triples_.empty()) return;
     const std::size_t edges = boost::num_edges(graph_);
     const NeighbourCliques* const cliques = &graph_[NeighbourGraph::edge_descriptor(0, 0)];
-    std::uint16_t largest = 0;
-    for (std::size_t e = 0; e < edges; ++e) largest = std::max(largest, cliques[e].triples);
-    if (largest > std::numeric_limits<std::uint8_t>::max()) return;
-    std::vector<std::uint8_t>& out = byte_counts_->triples;
-    detail::reserve_huge(out, edges);
-    out.resize(edges);
-    for (std::size_t e = 0; e < edges; ++e) out[e] = static_cast<std::uint8_t>(cliques[e].triples);
+    for (std::size_t e = 0; e < edges; ++e)
+      if (cliques[e].triples > std::numeric_limits<std::uint8_t>::max()) return;
+    const std::vector<SiteIndex>& sites = colour_classes().sites;
+    const SiteIndex* const rowstart = graph_.m_forward.m_rowstart.data();
+    const SiteIndex* const column = graph_.m_forward.m_column.data();
+    SweepRows& out = sweep_rows_->rows;
+    detail::reserve_huge(out.begin, sites_ + 1);
+    out.begin.resize(sites_ + 1);
+    out.begin[0] = 0;
+    for (std::size_t p = 0; p < sites_; ++p)
+      out.begin[p + 1] = out.begin[p] + (rowstart[sites[p] + 1] - rowstart[sites[p]]);
+    // Appended, not assigned: a resize would first write every fresh page
+    // with zeros.
+    detail::reserve_huge(out.neighbours, edges);
+    detail::reserve_huge(out.triples, edges);
+    for (const SiteIndex s : sites) {
+      out.neighbours.insert(out.neighbours.end(), column + rowstart[s], column + rowstart[s + 1]);
+      for (SiteIndex e = rowstart[s]; e < rowstart[s + 1]; ++e)
+        out.triples.push_back(static_cast<std::uint8_t>(cliques[e].triples));
+    }
   });
-  return byte_counts_->triples;
+  return sweep_rows_->rows;
 }
 
 const SiteGraph::Incidence& SiteGraph::incidence() const {

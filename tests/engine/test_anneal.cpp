@@ -92,8 +92,8 @@ TEST(Anneal, EveryKernelKeepsTheEnergyOfItsLabels) {
   twice = grid_pairs;
   twice.insert(twice.end(), grid_pairs.begin(), grid_pairs.begin() + 40);  // some pairs count twice
   // One triangle 300 times over: its edges' counts no longer fit the byte
-  // counts (SiteGraph::triple_counts() is empty), so the sweeps read the
-  // 16-bit bundles.
+  // counts (SiteGraph::sweep_rows() is empty), so the sweeps read the
+  // neighbour graph's rows and 16-bit bundles.
   std::vector<Triple> heavy = test::torus_grid_triangles(w, h);
   heavy.insert(heavy.end(), 300, Triple{0, 1, static_cast<SiteIndex>(w)});
   const std::vector<std::pair<const char*, SiteGraph>> graphs = {
@@ -129,7 +129,7 @@ TEST(Anneal, EveryKernelKeepsTheEnergyOfItsLabels) {
           ++checked;
           return true;
         };
-        ASSERT_EQ(g.triple_counts().empty(), std::string(kind) != "triples") << kind;
+        ASSERT_EQ(g.sweep_rows().begin.empty(), std::string(kind) != "triples") << kind;
         anneal(e, Labeling(n, 0), o);
         EXPECT_EQ(checked, 30);
         // The run must have moved: a kernel that changes nothing keeps its energy trivially.

@@ -205,26 +205,39 @@ TEST(SiteGraph, ColourClassesAreTheGreedyColouringInSiteOrderByDegree) {
   EXPECT_EQ(SiteGraph().colour_classes().begin, std::vector<std::size_t>{0});
 }
 
-TEST(SiteGraph, TripleCountsAreTheBundlesAsBytesWhereTheyFit) {
-  const SiteGraph g = test::torus_grid(30, 20);
-  const std::vector<std::uint8_t>& counts = g.triple_counts();
-  EXPECT_EQ(&counts, &g.triple_counts());  // computed once
+TEST(SiteGraph, SweepRowsAreTheRowsInColourOrderWithByteCounts) {
+  // A torus grid with a boundary: counts 1 and 2.
+  std::vector<Triple> tri = test::torus_grid_triangles(30, 20);
+  tri.resize(tri.size() - 40);
+  const SiteGraph g(600, {}, tri);
+  const SweepRows& rows = g.sweep_rows();
+  EXPECT_EQ(&rows, &g.sweep_rows());  // computed once
+  const std::vector<SiteIndex>& order = g.colour_classes().sites;
   const NeighbourGraph& n = g.neighbours();
-  ASSERT_EQ(counts.size(), boost::num_edges(n));
-  std::size_t wrong = 0, e = 0;
-  for (SiteIndex s = 0; s < g.size(); ++s)
-    for (auto edge : boost::make_iterator_range(boost::out_edges(s, n))) wrong += counts[e++] != n[edge].triples;
+  ASSERT_EQ(rows.begin.size(), g.size() + 1);
+  ASSERT_EQ(rows.neighbours.size(), boost::num_edges(n));
+  ASSERT_EQ(rows.triples.size(), boost::num_edges(n));
+  std::size_t wrong = 0;
+  std::set<int> counts;
+  for (std::size_t p = 0; p < order.size(); ++p) {
+    std::size_t e = rows.begin[p];
+    for (auto edge : boost::make_iterator_range(boost::out_edges(order[p], n))) {
+      wrong += e >= rows.begin[p + 1] || rows.neighbours[e] != boost::target(edge, n) || rows.triples[e] != n[edge].triples;
+      counts.insert(rows.triples[e++]);
+    }
+    wrong += e != rows.begin[p + 1];
+  }
   EXPECT_EQ(wrong, 0u);
-  EXPECT_EQ(std::set<std::uint8_t>(counts.begin(), counts.end()), (std::set<std::uint8_t>{2}));  // a closed grid
-  // 255 triangles on one edge fit a byte, 256 do not; 2-site cliques, or none, give no counts.
+  EXPECT_EQ(counts, (std::set<int>{1, 2}));
+  // 255 triangles on one edge fit a byte, 256 do not; 2-site cliques, or none, give no rows.
   std::vector<Triple> fan;
   for (SiteIndex k = 2; k < 257; ++k) fan.push_back({0, 1, k});
-  EXPECT_FALSE(SiteGraph(257, {}, fan).triple_counts().empty());
+  EXPECT_FALSE(SiteGraph(257, {}, fan).sweep_rows().begin.empty());
   fan.push_back({1, 0, 2});
-  EXPECT_TRUE(SiteGraph(257, {}, fan).triple_counts().empty());
-  EXPECT_TRUE(SiteGraph(3, {{0, 1}}, {{0, 1, 2}}).triple_counts().empty());
-  EXPECT_TRUE(SiteGraph(3, {{0, 1}}, {}).triple_counts().empty());
-  EXPECT_TRUE(SiteGraph().triple_counts().empty());
+  EXPECT_TRUE(SiteGraph(257, {}, fan).sweep_rows().begin.empty());
+  EXPECT_TRUE(SiteGraph(3, {{0, 1}}, {{0, 1, 2}}).sweep_rows().begin.empty());
+  EXPECT_TRUE(SiteGraph(3, {{0, 1}}, {}).sweep_rows().begin.empty());
+  EXPECT_TRUE(SiteGraph().sweep_rows().begin.empty());
 }
 
 TEST(SiteGraph, ColourClassesFromTwoThreadsAtOnce) {

@@ -46,6 +46,16 @@ struct ColourClasses {
   std::vector<std::size_t> begin;   ///< #classes + 1 offsets into sites
 };
 
+/// Rows of the neighbour graph in colour-class order (SiteGraph::sweep_rows):
+/// row p, that of site colour_classes().sites[p], is
+/// neighbours[begin[p], begin[p + 1]), in the order of the site's own row,
+/// and triples[e] is the count of 3-site cliques neighbours[e] shares with it.
+struct SweepRows {
+  std::vector<SiteIndex> begin;       ///< #sites + 1 offsets into neighbours and triples
+  std::vector<SiteIndex> neighbours;  ///< #edges neighbour sites
+  std::vector<std::uint8_t> triples;  ///< #edges 3-site clique counts
+};
+
 /// Boost.Graph CSR graph of the neighbourhood: both directions of every
 /// neighbour relation are stored, so out_edges(s) lists every neighbour of s once.
 using NeighbourGraph =
@@ -104,15 +114,16 @@ class SiteGraph {
   /// pipeline can have it computed beforehand on another thread; copies share it.
   const ColourClasses& colour_classes() const;
 
-  /// Each neighbour relation's count of 3-site cliques as one byte, in edge
-  /// order (the order of the neighbour graph's edge bundles), when the graph
-  /// has 3-site cliques only and every count is below 256, as on every
-  /// triangle mesh; empty otherwise. The sweeps read these rather than the
-  /// 4-byte bundles: on a million sites the counts are then 6 MB a sweep
-  /// instead of 24, where two threads' sweeps are bound by memory bandwidth.
-  /// Computed on first use, once, thread-safely (1 byte per edge); copies
-  /// share it.
-  const std::vector<std::uint8_t>& triple_counts() const;
+  /// The neighbour rows once more, in the order of colour_classes().sites,
+  /// with each 3-site clique count as a byte, when the graph has 3-site
+  /// cliques only and every count is below 256 (every triangle mesh); empty
+  /// otherwise. The Metropolis sweeps read these: a class's rows are then one
+  /// contiguous stretch instead of every few sites' rows among the other
+  /// classes', and the counts take a byte instead of a 4-byte bundle. On a
+  /// million sites a sweep moved about half the memory (annealing about 20 %
+  /// faster on one thread and on two). Computed on first use, once,
+  /// thread-safely (4 bytes per site and 5 per edge); copies share it.
+  const SweepRows& sweep_rows() const;
 
  private:
   struct Index {
@@ -131,9 +142,9 @@ class SiteGraph {
     std::once_flag built;
     ColourClasses classes;
   };
-  struct ByteCounts {
+  struct Rows {
     std::once_flag built;
-    std::vector<std::uint8_t> triples;
+    SweepRows rows;
   };
 
   std::size_t sites_ = 0;
@@ -141,7 +152,7 @@ class SiteGraph {
   std::vector<Triple> triples_;
   std::shared_ptr<Incidence> incidence_ = std::make_shared<Incidence>();
   std::shared_ptr<Colouring> colouring_ = std::make_shared<Colouring>();
-  std::shared_ptr<ByteCounts> byte_counts_ = std::make_shared<ByteCounts>();
+  std::shared_ptr<Rows> sweep_rows_ = std::make_shared<Rows>();
   NeighbourGraph graph_;
   NeighbourCliqueSums max_clique_sums_;
 };
