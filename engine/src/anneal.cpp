@@ -108,7 +108,7 @@ class Sweeper {
         // then runs on three pointers the compiler keeps in registers.
         rowstart_(g_.m_forward.m_rowstart.data()), column_(g_.m_forward.m_column.data()),
         cliques_(boost::num_edges(g_) ? &g_[NeighbourGraph::edge_descriptor(0, 0)] : nullptr),
-        rows_(energy.graph().sweep_rows()), kinds_(kinds_of(energy.graph(), cliques_)),
+        rows_(energy.graph().sweep_rows(o.threads)), kinds_(kinds_of(energy.graph(), cliques_)),
         field_bits_(field_bits(energy.graph(), C_)) {}
 
   // Updates sites[0, count), positions first.. of the colour order, at

@@ -141,17 +141,14 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
   r.estimation = strategy;
   // With more than one thread on a large graph, work that does not wait for
   // the stage before runs beside it (same results): the annealing's colour
-  // classes and rows, which depend on the graph only, are computed on another thread
+  // classes, which depend on the graph only, are computed on another thread
   // while k-means, the filter and the estimation run on this one.
   const int threads = o.optimizer.schedule.threads;
   const bool concurrent =
       n >= 65536 && (threads > 1 || (threads == 0 && std::thread::hardware_concurrency() > 1));
   std::future<void> colouring;  // waited for by its destructor on every path
   if (concurrent && (o.optimizer.method == Optimizer::anneal || o.optimizer.method == Optimizer::gibbs))
-    colouring = std::async(std::launch::async, [&graph, &o] {
-      graph.colour_classes();
-      if (o.optimizer.method == Optimizer::anneal) graph.sweep_rows();  // read by Metropolis sweeps only
-    });
+    colouring = std::async(std::launch::async, [&graph] { graph.colour_classes(); });
   Stopwatch clock;
   stage("kmeans");
   const int smoothing_passes = o.smoothing_passes.value_or(strategy == Estimation::spatial ? 2 : 0);

@@ -276,10 +276,11 @@ const ColourClasses& SiteGraph::colour_classes() const {
   return colouring_->classes;
 }
 
-const SweepRows& SiteGraph::sweep_rows() const {
+const SweepRows& SiteGraph::sweep_rows(int threads) const {
   static const SweepRows none;  // moved-from graphs
   if (!sweep_rows_) return none;
-  std::call_once(sweep_rows_->built, [this] {
+  if (threads < 0) throw Error("threads must be >= 0");
+  std::call_once(sweep_rows_->built, [this, threads] {
     if (!pairs_.empty() || triples_.empty()) return;
     const std::size_t edges = boost::num_edges(graph_);
     const NeighbourCliques* const cliques = &graph_[NeighbourGraph::edge_descriptor(0, 0)];
@@ -294,15 +295,19 @@ const SweepRows& SiteGraph::sweep_rows() const {
     out.begin[0] = 0;
     for (std::size_t p = 0; p < sites_; ++p)
       out.begin[p + 1] = out.begin[p] + (rowstart[sites[p] + 1] - rowstart[sites[p]]);
-    // Appended, not assigned: a resize would first write every fresh page
-    // with zeros.
     detail::reserve_huge(out.neighbours, edges);
     detail::reserve_huge(out.triples, edges);
-    for (const SiteIndex s : sites) {
-      out.neighbours.insert(out.neighbours.end(), column + rowstart[s], column + rowstart[s + 1]);
-      for (SiteIndex e = rowstart[s]; e < rowstart[s + 1]; ++e)
-        out.triples.push_back(static_cast<std::uint8_t>(cliques[e].triples));
-    }
+    out.neighbours.resize(edges);
+    out.triples.resize(edges);
+    constexpr std::size_t chunk = std::size_t{1} << 15;
+    const std::size_t chunks = (sites_ + chunk - 1) / chunk;
+    detail::run_tasks(detail::worker_count(threads, chunks), chunks, [&](std::size_t task, std::size_t) {
+      for (std::size_t p = task * chunk, end = std::min(sites_, p + chunk); p < end; ++p)
+        for (SiteIndex e = rowstart[sites[p]], k = out.begin[p]; e < rowstart[sites[p] + 1]; ++e, ++k) {
+          out.neighbours[k] = column[e];
+          out.triples[k] = static_cast<std::uint8_t>(cliques[e].triples);
+        }
+    });
   });
   return sweep_rows_->rows;
 }

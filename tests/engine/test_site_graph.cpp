@@ -238,6 +238,16 @@ TEST(SiteGraph, SweepRowsAreTheRowsInColourOrderWithByteCounts) {
   EXPECT_TRUE(SiteGraph(3, {{0, 1}}, {{0, 1, 2}}).sweep_rows().begin.empty());
   EXPECT_TRUE(SiteGraph(3, {{0, 1}}, {}).sweep_rows().begin.empty());
   EXPECT_TRUE(SiteGraph().sweep_rows().begin.empty());
+  EXPECT_THROW(SiteGraph(257, {}, fan).sweep_rows(-1), Error);
+}
+
+TEST(SiteGraph, SweepRowsOnAnyNumberOfThreads) {
+  const SiteGraph a = test::torus_grid(300, 300), b = test::torus_grid(300, 300);  // 3 chunks of rows
+  const SweepRows& one = a.sweep_rows(1);
+  const SweepRows& two = b.sweep_rows(2);
+  EXPECT_EQ(one.begin, two.begin);
+  EXPECT_EQ(one.neighbours, two.neighbours);
+  EXPECT_EQ(one.triples, two.triples);
 }
 
 TEST(SiteGraph, ColourClassesFromTwoThreadsAtOnce) {

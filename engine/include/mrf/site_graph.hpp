@@ -122,8 +122,9 @@ class SiteGraph {
   /// classes', and the counts take a byte instead of a 4-byte bundle. On a
   /// million sites a sweep moved about half the memory (annealing about 20 %
   /// faster on one thread and on two). Computed on first use, once,
-  /// thread-safely (4 bytes per site and 5 per edge); copies share it.
-  const SweepRows& sweep_rows() const;
+  /// thread-safely (4 bytes per site and 5 per edge), on `threads` threads
+  /// (0: all cores; the first call's count counts); copies share it.
+  const SweepRows& sweep_rows(int threads = 1) const;
 
  private:
   struct Index {
