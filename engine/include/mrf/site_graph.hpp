@@ -119,11 +119,11 @@ class SiteGraph {
   /// cliques only and every count is below 256 (every triangle mesh); empty
   /// otherwise. The Metropolis sweeps read these: a class's rows are then one
   /// contiguous stretch instead of every few sites' rows among the other
-  /// classes', and the counts take a byte instead of a 4-byte bundle. On a
-  /// million sites a sweep moved about half the memory (annealing about 20 %
-  /// faster on one thread and on two). Computed on first use, once,
-  /// thread-safely (4 bytes per site and 5 per edge), on `threads` threads
-  /// (0: all cores; the first call's count counts); copies share it.
+  /// classes', and the counts take a byte instead of a 4-byte bundle (on a
+  /// million sites, annealing 0.56 → 0.45 s on one thread, 0.32 → 0.25 s on
+  /// two). Computed on first use, once, thread-safely (4 bytes per site and 5
+  /// per edge), on `threads` threads (0: all cores; the first call's count is
+  /// used); copies share it. Throws mrf::Error if threads < 0.
   const SweepRows& sweep_rows(int threads = 1) const;
 
  private:
