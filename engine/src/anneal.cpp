@@ -108,7 +108,9 @@ class Sweeper {
         // then runs on three pointers the compiler keeps in registers.
         rowstart_(g_.m_forward.m_rowstart.data()), column_(g_.m_forward.m_column.data()),
         cliques_(boost::num_edges(g_) ? &g_[NeighbourGraph::edge_descriptor(0, 0)] : nullptr),
-        rows_(energy.graph().sweep_rows(o.threads)), kinds_(kinds_of(energy.graph(), cliques_)),
+        // The heat bath reads the graph's own rows: no sweep rows built for it.
+        rows_(o.update == SiteUpdate::metropolis ? energy.graph().sweep_rows(o.threads) : no_rows()),
+        kinds_(kinds_of(energy.graph(), cliques_, rows_)),
         field_bits_(field_bits(energy.graph(), C_)) {}
 
   // Updates sites[0, count), positions first.. of the colour order, at
@@ -140,8 +142,13 @@ class Sweeper {
     return metropolis<K, 0, 0>(sites, first, count, sweep, inv_t);
   }
 
-  static Kinds kinds_of(const SiteGraph& graph, const NeighbourCliques* cliques) {
-    if (graph.pairs().empty()) return graph.sweep_rows().begin.empty() ? Kinds::triples : Kinds::ordered_triples;
+  static const SweepRows& no_rows() {
+    static const SweepRows none;
+    return none;
+  }
+
+  static Kinds kinds_of(const SiteGraph& graph, const NeighbourCliques* cliques, const SweepRows& rows) {
+    if (graph.pairs().empty()) return rows.begin.empty() ? Kinds::triples : Kinds::ordered_triples;
     if (!graph.triples().empty()) return Kinds::both;
     const std::size_t edges = boost::num_edges(graph.neighbours());
     for (std::size_t e = 0; e < edges; ++e)
