@@ -284,29 +284,44 @@ const SweepRows& SiteGraph::sweep_rows(int threads) const {
     if (!pairs_.empty() || triples_.empty()) return;
     const std::size_t edges = boost::num_edges(graph_);
     const NeighbourCliques* const cliques = &graph_[NeighbourGraph::edge_descriptor(0, 0)];
-    for (std::size_t e = 0; e < edges; ++e)
-      if (cliques[e].triples > std::numeric_limits<std::uint8_t>::max()) return;
+    // A count is at most its site's sum: a mesh (sums 2·degree) needs no scan.
+    if (max_clique_sums_.triples > std::numeric_limits<std::uint8_t>::max())
+      for (std::size_t e = 0; e < edges; ++e)
+        if (cliques[e].triples > std::numeric_limits<std::uint8_t>::max()) return;
     const std::vector<SiteIndex>& sites = colour_classes().sites;
     const SiteIndex* const rowstart = graph_.m_forward.m_rowstart.data();
     const SiteIndex* const column = graph_.m_forward.m_column.data();
     SweepRows& out = sweep_rows_->rows;
     detail::reserve_huge(out.begin, sites_ + 1);
     out.begin.resize(sites_ + 1);
-    out.begin[0] = 0;
-    for (std::size_t p = 0; p < sites_; ++p)
-      out.begin[p + 1] = out.begin[p] + (rowstart[sites[p] + 1] - rowstart[sites[p]]);
     detail::reserve_huge(out.neighbours, edges);
     detail::reserve_huge(out.triples, edges);
     out.neighbours.resize(edges);
     out.triples.resize(edges);
+    // Two passes over fixed chunks: each chunk's row offsets from its own
+    // start, then, once the chunks' offsets are known, the rows.
     constexpr std::size_t chunk = std::size_t{1} << 15;
     const std::size_t chunks = (sites_ + chunk - 1) / chunk;
-    detail::run_tasks(detail::worker_count(threads, chunks), chunks, [&](std::size_t task, std::size_t) {
+    const std::size_t workers = detail::worker_count(threads, chunks);
+    SiteIndex* const begin = out.begin.data();
+    std::vector<SiteIndex> chunk_begin(chunks + 1, 0);
+    detail::run_tasks(workers, chunks, [&](std::size_t task, std::size_t) {
+      SiteIndex sum = 0;
       for (std::size_t p = task * chunk, end = std::min(sites_, p + chunk); p < end; ++p)
-        for (SiteIndex e = rowstart[sites[p]], k = out.begin[p]; e < rowstart[sites[p] + 1]; ++e, ++k) {
+        begin[p + 1] = sum += static_cast<SiteIndex>(degree(sites[p]));
+      chunk_begin[task + 1] = sum;
+    });
+    for (std::size_t c = 0; c < chunks; ++c) chunk_begin[c + 1] += chunk_begin[c];
+    begin[0] = 0;
+    detail::run_tasks(workers, chunks, [&](std::size_t task, std::size_t) {
+      SiteIndex k = chunk_begin[task];  // (begin[p] of the chunk's first p is another chunk's)
+      for (std::size_t p = task * chunk, end = std::min(sites_, p + chunk); p < end; ++p) {
+        for (SiteIndex e = rowstart[sites[p]]; e < rowstart[sites[p] + 1]; ++e, ++k) {
           out.neighbours[k] = column[e];
           out.triples[k] = static_cast<std::uint8_t>(cliques[e].triples);
         }
+        begin[p + 1] = k;
+      }
     });
   });
   return sweep_rows_->rows;
