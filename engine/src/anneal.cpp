@@ -6,6 +6,8 @@
 #include <string>
 #include <thread>
 
+#include <mrf/detail/huge_pages.hpp>
+#include <mrf/detail/parallel.hpp>
 #include <mrf/error.hpp>
 #include <mrf/random.hpp>
 
@@ -83,10 +85,11 @@ class PhaseBarrier {
 // Which clique kinds the graph has: the Metropolis loop skips the counts of
 // an absent kind (a mesh has triangles only). ordered_triples: 3-site cliques
 // only, the rows and byte counts read from SiteGraph::sweep_rows(), by
-// position in the colour order. unit_pairs: 2-site
+// position in the colour order; ordered_each: the same rows, every count
+// equal (a closed mesh), so no counts are read. unit_pairs: 2-site
 // cliques only, each neighbour in exactly one (face sites), so the loop needs
 // no multiplicities.
-enum class Kinds { triples, ordered_triples, pairs, unit_pairs, both };
+enum class Kinds { triples, ordered_triples, ordered_each, pairs, unit_pairs, both };
 
 // The width of the fields, one per label, in which the Metropolis kernels
 // add a site's clique counts within one 64-bit word: 16 bits for C ≤ 4, 8 for
@@ -111,7 +114,8 @@ class Sweeper {
         // The heat bath reads the graph's own rows: no sweep rows built for it.
         rows_(o.update == SiteUpdate::metropolis ? energy.graph().sweep_rows(o.threads) : no_rows()),
         kinds_(kinds_of(energy.graph(), cliques_, rows_)),
-        field_bits_(field_bits(energy.graph(), C_)) {}
+        field_bits_(field_bits(energy.graph(), C_)),
+        unary_(o.update == SiteUpdate::metropolis ? ordered_unary(energy, o.threads) : detail::HugeVector<double>()) {}
 
   // Updates sites[0, count), positions first.. of the colour order, at
   // temperature 1 / inv_t in sweep `sweep`.
@@ -122,6 +126,8 @@ class Sweeper {
         return dispatch<Kinds::triples>(sites, first, count, sweep, inv_t);
       case Kinds::ordered_triples:
         return dispatch<Kinds::ordered_triples>(sites, first, count, sweep, inv_t);
+      case Kinds::ordered_each:
+        return dispatch<Kinds::ordered_each>(sites, first, count, sweep, inv_t);
       case Kinds::pairs:
         return dispatch<Kinds::pairs>(sites, first, count, sweep, inv_t);
       case Kinds::unit_pairs:
@@ -142,13 +148,31 @@ class Sweeper {
     return metropolis<K, 0, 0>(sites, first, count, sweep, inv_t);
   }
 
+  // Energy's unary table in colour order (n·C doubles more): a sweep then
+  // reads it front to back instead of fetching each cache line once per
+  // colour class with sites in it. At a million sites, C = 3, annealing
+  // 0.55 → 0.47 s on one thread, 0.31 → 0.27 s on two.
+  static detail::HugeVector<double> ordered_unary(const Energy& energy, int threads) {
+    const std::vector<SiteIndex>& sites = energy.graph().colour_classes().sites;
+    const std::size_t C = static_cast<std::size_t>(energy.labels());
+    detail::HugeVector<double> out(sites.size() * C);
+    constexpr std::size_t chunk = std::size_t{1} << 15;
+    const std::size_t chunks = (sites.size() + chunk - 1) / chunk;
+    detail::run_tasks(detail::worker_count(threads, chunks), chunks, [&](std::size_t task, std::size_t) {
+      for (std::size_t p = task * chunk, end = std::min(sites.size(), p + chunk); p < end; ++p)
+        std::copy_n(energy.unary_row(sites[p]), C, out.data() + p * C);
+    });
+    return out;
+  }
+
   static const SweepRows& no_rows() {
     static const SweepRows none;
     return none;
   }
 
   static Kinds kinds_of(const SiteGraph& graph, const NeighbourCliques* cliques, const SweepRows& rows) {
-    if (graph.pairs().empty()) return rows.begin.empty() ? Kinds::triples : Kinds::ordered_triples;
+    if (graph.pairs().empty())
+      return rows.begin.empty() ? Kinds::triples : rows.triples_each ? Kinds::ordered_each : Kinds::ordered_triples;
     if (!graph.triples().empty()) return Kinds::both;
     const std::size_t edges = boost::num_edges(graph.neighbours());
     for (std::size_t e = 0; e < edges; ++e)
@@ -168,17 +192,19 @@ class Sweeper {
     const SiteIndex* const rowstart = rowstart_;
     const SiteIndex* const column = column_;
     const NeighbourCliques* const cliques = cliques_;
-    // ordered_triples: the block's rows are rows first.. of sweep_rows().
-    const SiteIndex* const row_begin = rows_.begin.data() + (K == Kinds::ordered_triples ? first : 0);
+    // ordered kinds: the block's rows are rows first.. of sweep_rows().
+    constexpr bool ordered = K == Kinds::ordered_triples || K == Kinds::ordered_each;
+    const SiteIndex* const row_begin = rows_.begin.data() + (ordered ? first : 0);
     const SiteIndex* const row_sites = rows_.neighbours.data();
     const std::uint8_t* const row_triples = rows_.triples.data();
     const double two_beta = two_beta_, two_beta2 = two_beta2_;
     const unsigned C = N != 0 ? N : static_cast<unsigned>(C_);
-    constexpr bool has_triples = K == Kinds::triples || K == Kinds::ordered_triples || K == Kinds::both;
+    const std::int32_t each = rows_.triples_each;
+    constexpr bool has_triples = K == Kinds::triples || ordered || K == Kinds::both;
     constexpr bool has_pairs = K == Kinds::pairs || K == Kinds::unit_pairs || K == Kinds::both;
     const std::uint64_t key = stream_key(o_.seed, static_cast<std::uint64_t>(sweep));
     const AcceptTable& table = accept_table();
-    const double* const unary = energy_.unary_row(0);
+    const double* const unary = unary_.data() + first * C;  // the block's rows of the ordered table
     double delta_sum = 0.0;
     std::size_t changes = 0;
     for (std::size_t i = 0; i < count; ++i) {
@@ -203,6 +229,9 @@ class Sweeper {
         if constexpr (K == Kinds::ordered_triples) {
           for (SiteIndex e = row_begin[i], end = row_begin[i + 1]; e < end; ++e)
             a3 += std::uint64_t{row_triples[e]} << (unsigned{x[row_sites[e]]} << log2_w);
+        } else if constexpr (K == Kinds::ordered_each) {
+          for (SiteIndex e = row_begin[i], end = row_begin[i + 1]; e < end; ++e)
+            a3 += std::uint64_t{1} << (unsigned{x[row_sites[e]]} << log2_w);
         } else {
           for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
             const unsigned shift = unsigned{x[column[e]]} << log2_w;
@@ -215,6 +244,7 @@ class Sweeper {
           return static_cast<std::int32_t>((a >> (l << log2_w)) & ((std::uint64_t{1} << W) - 1));
         };
         if constexpr (has_triples) d3 = field(a3, prop) - field(a3, cur);
+        if constexpr (K == Kinds::ordered_each) d3 *= each;
         if constexpr (has_pairs) d2 = field(a2, prop) - field(a2, cur);
       } else {
         if constexpr (K == Kinds::ordered_triples) {
@@ -222,6 +252,12 @@ class Sweeper {
             const unsigned t = x[row_sites[e]];
             d3 += (std::int32_t{t == prop} - std::int32_t{t == cur}) * row_triples[e];
           }
+        } else if constexpr (K == Kinds::ordered_each) {
+          for (SiteIndex e = row_begin[i], end = row_begin[i + 1]; e < end; ++e) {
+            const unsigned t = x[row_sites[e]];
+            d3 += std::int32_t{t == prop} - std::int32_t{t == cur};
+          }
+          d3 *= each;
         } else {
           for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
             const unsigned t = x[column[e]];
@@ -232,7 +268,7 @@ class Sweeper {
           }
         }
       }
-      const double* u = unary + static_cast<std::size_t>(s) * C;
+      const double* u = unary + i * C;
       double delta = u[prop] - u[cur];
       if constexpr (has_triples) delta -= two_beta * static_cast<double>(d3);
       if constexpr (has_pairs) delta -= two_beta2 * static_cast<double>(d2);
@@ -311,6 +347,7 @@ class Sweeper {
   const SweepRows& rows_;
   const Kinds kinds_;
   const unsigned field_bits_;
+  const detail::HugeVector<double> unary_;  // colour order, Metropolis only
 };
 
 }  // namespace

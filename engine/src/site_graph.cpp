@@ -284,25 +284,36 @@ const SweepRows& SiteGraph::sweep_rows(int threads) const {
     if (!pairs_.empty() || triples_.empty()) return;
     const std::size_t edges = boost::num_edges(graph_);
     const NeighbourCliques* const cliques = &graph_[NeighbourGraph::edge_descriptor(0, 0)];
-    // A count is at most its site's sum: a mesh (sums 2·degree) needs no scan.
-    if (max_clique_sums_.triples > std::numeric_limits<std::uint8_t>::max())
-      for (std::size_t e = 0; e < edges; ++e)
-        if (cliques[e].triples > std::numeric_limits<std::uint8_t>::max()) return;
+    constexpr std::size_t chunk = std::size_t{1} << 15;
+    const std::size_t chunks = (sites_ + chunk - 1) / chunk;
+    const std::size_t workers = detail::worker_count(threads, chunks);
+    // The smallest and largest count, over fixed chunks of edges.
+    const std::size_t edge_chunks = (edges + 8 * chunk - 1) / (8 * chunk);
+    std::vector<std::pair<std::uint16_t, std::uint16_t>> range(edge_chunks, {0xffff, 0});
+    detail::run_tasks(detail::worker_count(threads, edge_chunks), edge_chunks, [&](std::size_t task, std::size_t) {
+      auto& [lo, hi] = range[task];
+      for (std::size_t e = task * 8 * chunk, end = std::min(edges, e + 8 * chunk); e < end; ++e)
+        lo = std::min(lo, cliques[e].triples), hi = std::max(hi, cliques[e].triples);
+    });
+    std::uint16_t lo = 0xffff, hi = 0;
+    for (const auto& [a, b] : range) lo = std::min(lo, a), hi = std::max(hi, b);
+    if (hi > std::numeric_limits<std::uint8_t>::max()) return;
     const std::vector<SiteIndex>& sites = colour_classes().sites;
     const SiteIndex* const rowstart = graph_.m_forward.m_rowstart.data();
     const SiteIndex* const column = graph_.m_forward.m_column.data();
     SweepRows& out = sweep_rows_->rows;
+    const bool each = lo == hi;
+    out.triples_each = each ? static_cast<std::uint8_t>(lo) : 0;
     detail::reserve_huge(out.begin, sites_ + 1);
     out.begin.resize(sites_ + 1);
     detail::reserve_huge(out.neighbours, edges);
-    detail::reserve_huge(out.triples, edges);
     out.neighbours.resize(edges);
-    out.triples.resize(edges);
-    // Two passes over fixed chunks: each chunk's row offsets from its own
-    // start, then, once the chunks' offsets are known, the rows.
-    constexpr std::size_t chunk = std::size_t{1} << 15;
-    const std::size_t chunks = (sites_ + chunk - 1) / chunk;
-    const std::size_t workers = detail::worker_count(threads, chunks);
+    if (!each) {
+      detail::reserve_huge(out.triples, edges);
+      out.triples.resize(edges);
+    }
+    // Two passes over fixed chunks of sites: each chunk's row offsets from
+    // its own start, then, once the chunks' offsets are known, the rows.
     SiteIndex* const begin = out.begin.data();
     std::vector<SiteIndex> chunk_begin(chunks + 1, 0);
     detail::run_tasks(workers, chunks, [&](std::size_t task, std::size_t) {
@@ -318,7 +329,7 @@ const SweepRows& SiteGraph::sweep_rows(int threads) const {
       for (std::size_t p = task * chunk, end = std::min(sites_, p + chunk); p < end; ++p) {
         for (SiteIndex e = rowstart[sites[p]]; e < rowstart[sites[p] + 1]; ++e, ++k) {
           out.neighbours[k] = column[e];
-          out.triples[k] = static_cast<std::uint8_t>(cliques[e].triples);
+          if (!each) out.triples[k] = static_cast<std::uint8_t>(cliques[e].triples);
         }
         begin[p + 1] = k;
       }

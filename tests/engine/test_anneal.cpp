@@ -96,8 +96,13 @@ TEST(Anneal, EveryKernelKeepsTheEnergyOfItsLabels) {
   // neighbour graph's rows and 16-bit bundles.
   std::vector<Triple> heavy = test::torus_grid_triangles(w, h);
   heavy.insert(heavy.end(), 300, Triple{0, 1, static_cast<SiteIndex>(w)});
+  // With a boundary (40 triangles fewer): counts 1 and 2, read as bytes; the
+  // closed torus has every count 2, and its sweeps read none.
+  std::vector<Triple> open = test::torus_grid_triangles(w, h);
+  open.resize(open.size() - 40);
   const std::vector<std::pair<const char*, SiteGraph>> graphs = {
       {"triples", test::torus_grid(w, h)},
+      {"triples, counts 1 and 2", SiteGraph(n, {}, open)},
       {"triples, counts over 255", SiteGraph(n, {}, heavy)},
       {"unit pairs", SiteGraph(n, grid_pairs, {})},
       {"pairs", SiteGraph(n, twice, {})},
@@ -129,7 +134,9 @@ TEST(Anneal, EveryKernelKeepsTheEnergyOfItsLabels) {
           ++checked;
           return true;
         };
-        ASSERT_EQ(g.sweep_rows().begin.empty(), std::string(kind) != "triples") << kind;
+        const std::string k = kind;
+        ASSERT_EQ(g.sweep_rows().begin.empty(), k != "triples" && k != "triples, counts 1 and 2") << kind;
+        ASSERT_EQ(g.sweep_rows().triples_each, k == "triples" ? 2 : 0) << kind;
         anneal(e, Labeling(n, 0), o);
         EXPECT_EQ(checked, 30);
         // The run must have moved: a kernel that changes nothing keeps its energy trivially.

@@ -229,6 +229,22 @@ TEST(SiteGraph, SweepRowsAreTheRowsInColourOrderWithByteCounts) {
   }
   EXPECT_EQ(wrong, 0u);
   EXPECT_EQ(counts, (std::set<int>{1, 2}));
+  EXPECT_EQ(rows.triples_each, 0);
+  // Closed: every count 2, so one byte stands for all of them.
+  const SiteGraph closed = test::torus_grid(30, 20);
+  const SweepRows& closed_rows = closed.sweep_rows();
+  EXPECT_EQ(closed_rows.triples_each, 2);
+  EXPECT_TRUE(closed_rows.triples.empty());
+  ASSERT_EQ(closed_rows.begin.size(), closed.size() + 1);
+  for (std::size_t p = 0; p < closed.size(); ++p) {
+    const SiteIndex s = closed.colour_classes().sites[p];
+    std::vector<SiteIndex> row(closed_rows.neighbours.begin() + closed_rows.begin[p],
+                               closed_rows.neighbours.begin() + closed_rows.begin[p + 1]), expected;
+    for (auto edge : boost::make_iterator_range(boost::out_edges(s, closed.neighbours())))
+      expected.push_back(boost::target(edge, closed.neighbours()));
+    wrong += row != expected;
+  }
+  EXPECT_EQ(wrong, 0u);
   // 255 triangles on one edge fit a byte, 256 do not; 2-site cliques, or none, give no rows.
   std::vector<Triple> fan;
   for (SiteIndex k = 2; k < 257; ++k) fan.push_back({0, 1, k});

@@ -50,10 +50,13 @@ struct ColourClasses {
 /// row p, that of site colour_classes().sites[p], is
 /// neighbours[begin[p], begin[p + 1]), in the order of the site's own row,
 /// and triples[e] is the count of 3-site cliques neighbours[e] shares with it.
+/// When every count is the same k (a closed triangle mesh: 2), triples is
+/// empty and triples_each = k, so that a sweep reads no counts at all.
 struct SweepRows {
   std::vector<SiteIndex> begin;       ///< #sites + 1 offsets into neighbours and triples
   std::vector<SiteIndex> neighbours;  ///< #edges neighbour sites
-  std::vector<std::uint8_t> triples;  ///< #edges 3-site clique counts
+  std::vector<std::uint8_t> triples;  ///< #edges 3-site clique counts, or none when triples_each > 0
+  std::uint8_t triples_each = 0;      ///< the count of every edge when they are all equal, else 0
 };
 
 /// Boost.Graph CSR graph of the neighbourhood: both directions of every
@@ -115,9 +118,9 @@ class SiteGraph {
   const ColourClasses& colour_classes() const;
 
   /// The neighbour rows once more, in the order of colour_classes().sites,
-  /// with each 3-site clique count as a byte, when the graph has 3-site
-  /// cliques only and every count is below 256 (every triangle mesh); empty
-  /// otherwise. The Metropolis sweeps read these: a class's rows are then one
+  /// with each 3-site clique count as a byte (or, all counts equal, one byte
+  /// for all), when the graph has 3-site cliques only and every count is
+  /// below 256 (every triangle mesh); empty otherwise. The Metropolis sweeps read these: a class's rows are then one
   /// contiguous stretch instead of every few sites' rows among the other
   /// classes', and the counts take a byte instead of a 4-byte bundle (on a
   /// million sites, annealing 0.56 → 0.45 s on one thread, 0.32 → 0.25 s on
