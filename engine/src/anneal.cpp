@@ -384,37 +384,51 @@ OptimizeResult anneal(const Energy& energy, Labeling x, const AnnealOptions& o) 
   std::vector<BlockResult> block_results(blocks.size());
   const bool update = energy.labels() > 1;
 
-  // Every thread (the caller included) claims the blocks of a class one at a
-  // time from a shared cursor, then waits at the barrier before the next
-  // class. Claiming, rather than a fixed share, keeps both cores busy when
-  // one is slowed (by other processes, or by its blocks' memory); which
-  // thread runs a block does not matter to the result.
+  // Each class's blocks are cut into as many ranges as threads; thread t
+  // (the caller is 0) claims blocks one at a time from range t, then from the
+  // others' ranges, and waits at the barrier before the next class. Its own
+  // range being the same part of every class (the classes are ordered by
+  // stretches of site indices, ColourClasses), a thread mostly writes the
+  // labels of the same sites, which stay in its cache: with one shared
+  // cursor, every label's cache line was written by both cores in turn. At a
+  // million sites, two threads: annealing 0.29 → 0.25 s. Claiming, rather than
+  // a fixed share, keeps both cores busy when one is slowed (by other
+  // processes, or by its blocks' memory); which thread runs a block does not
+  // matter to the result.
   int sweep = 0;
   double inv_t = 0.0;
   bool stop = false;
-  std::vector<std::atomic<std::size_t>> cursor(classes);
-  auto run_class = [&](std::size_t c) {
-    for (;;) {
-      const std::size_t b = class_blocks[c] + cursor[c].fetch_add(1, std::memory_order_relaxed);
-      if (b >= class_blocks[c + 1]) return;
-      block_results[b] =
-          sweeper.run(order.sites.data() + blocks[b].first, blocks[b].first, blocks[b].second - blocks[b].first, sweep,
-                      inv_t);
+  struct alignas(64) Cursor {  // a cache line each: every thread updates its own
+    std::atomic<std::size_t> next{0};
+  };
+  std::vector<Cursor> cursor(classes * threads);
+  auto range_begin = [&](std::size_t c, std::size_t r) {
+    return class_blocks[c] + (class_blocks[c + 1] - class_blocks[c]) * r / threads;
+  };
+  auto run_class = [&](std::size_t c, std::size_t t) {
+    for (std::size_t k = 0; k < threads; ++k) {
+      const std::size_t r = (t + k) % threads, first = range_begin(c, r), end = range_begin(c, r + 1);
+      for (;;) {
+        const std::size_t b = first + cursor[c * threads + r].next.fetch_add(1, std::memory_order_relaxed);
+        if (b >= end) break;
+        block_results[b] = sweeper.run(order.sites.data() + blocks[b].first, blocks[b].first,
+                                       blocks[b].second - blocks[b].first, sweep, inv_t);
+      }
     }
   };
-  auto work = [&](PhaseBarrier& sync) {
+  auto work = [&](PhaseBarrier& sync, std::size_t t) {
     for (;;) {
       sync.arrive_and_wait();  // sweep start (parameters set by thread 0)
       if (stop) return;
       for (std::size_t c = 0; c < classes; ++c) {
-        run_class(c);
+        run_class(c, t);
         sync.arrive_and_wait();
       }
     }
   };
   PhaseBarrier sync(threads);
   std::vector<std::jthread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back([&] { work(sync); });
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back([&, t] { work(sync, t); });
 
   double temperature = o.t1;
   for (int i = 1; i <= o.iterations; ++i, temperature *= o.cooling) {
@@ -422,10 +436,10 @@ OptimizeResult anneal(const Energy& energy, Labeling x, const AnnealOptions& o) 
     inv_t = 1.0 / temperature;
     std::size_t changes = 0;
     if (update) {
-      for (auto& k : cursor) k.store(0, std::memory_order_relaxed);  // published by the barrier
+      for (Cursor& k : cursor) k.next.store(0, std::memory_order_relaxed);  // published by the barrier
       sync.arrive_and_wait();
       for (std::size_t c = 0; c < classes; ++c) {
-        run_class(c);
+        run_class(c, 0);
         sync.arrive_and_wait();
       }
       for (const BlockResult& br : block_results) running += br.delta, changes += br.changes;

@@ -17,6 +17,9 @@
 namespace mrf {
 namespace {
 
+// Colour classes are ordered by stretches of 2^stretch_bits site indices.
+constexpr unsigned stretch_bits = 16;
+
 // Counting-sort style incidence index: offsets[s]..offsets[s+1] into incidence.
 template <std::size_t K>
 void build_incidence(std::size_t n, const std::vector<std::array<SiteIndex, K>>& cliques,
@@ -255,20 +258,25 @@ const ColourClasses& SiteGraph::colour_classes() const {
                : boost::sequential_vertex_coloring(
                      graph_, boost::make_iterator_property_map(colour.begin(), boost::get(boost::vertex_index, graph_)));
     ColourClasses& out = colouring_->classes;
-    // Within a class, sites by degree (capped), then index: a sweep's
-    // neighbour loops then run the same trip count many times in a row, so
-    // their exits are predicted (on an irregular mesh a third of the loops
-    // would otherwise end in a mispredicted branch). The order within a class
-    // does not change a sweep's result.
+    // Within a class, sites by stretch of 2^16 indices, then by degree
+    // (capped), then by index. Stretches: the annealing's threads each start
+    // on their own part of every class, so each keeps writing the labels of
+    // the same sites, which then stay in its cache instead of moving between
+    // cores. Degrees: a sweep's neighbour loops run the same trip count many
+    // times in a row, so their exits are predicted (on an irregular mesh a
+    // third of the loops would otherwise end in a mispredicted branch). The
+    // order within a class does not change a sweep's result.
     constexpr std::size_t degrees = 16;  // degrees ≥ 15 share the last key
+    const std::size_t stretches = (n >> stretch_bits) + 1;
     auto key = [&](std::size_t s) {
-      return colour[s] * degrees + std::min(degree(static_cast<SiteIndex>(s)), degrees - 1);
+      return (colour[s] * stretches + (s >> stretch_bits)) * degrees +
+             std::min(degree(static_cast<SiteIndex>(s)), degrees - 1);
     };
-    std::vector<std::size_t> fill(colours * degrees + 1, 0);
+    std::vector<std::size_t> fill(colours * stretches * degrees + 1, 0);
     for (std::size_t s = 0; s < n; ++s) ++fill[key(s) + 1];
     for (std::size_t k = 0; k + 1 < fill.size(); ++k) fill[k + 1] += fill[k];
     out.begin.resize(colours + 1);
-    for (std::size_t c = 0; c <= colours; ++c) out.begin[c] = fill[c * degrees];
+    for (std::size_t c = 0; c <= colours; ++c) out.begin[c] = fill[c * stretches * degrees];
     detail::reserve_huge(out.sites, n);
     out.sites.resize(n);
     for (std::size_t s = 0; s < n; ++s) out.sites[fill[key(s)]++] = static_cast<SiteIndex>(s);

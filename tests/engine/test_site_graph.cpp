@@ -4,6 +4,7 @@
 #include <set>
 #include <map>
 #include <thread>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -164,8 +165,9 @@ TEST(SiteGraph, ParallelBuildReportsTheFirstBadClique) {
 }
 
 TEST(SiteGraph, ColourClassesAreTheGreedyColouringInSiteOrderByDegree) {
-  // A torus grid with extra long-range pairs (colours beyond the grid's own).
-  const int w = 60, h = 40;
+  // A torus grid with extra long-range pairs (colours beyond the grid's own),
+  // of more than 65,536 sites (two stretches of indices).
+  const int w = 300, h = 240;
   std::vector<Pair> pairs;
   for (SiteIndex s = 0; s + 97 < static_cast<SiteIndex>(w * h); s += 13) pairs.push_back({s, s + 97});
   const SiteGraph g(static_cast<std::size_t>(w) * h, pairs, test::torus_grid_triangles(w, h));
@@ -175,14 +177,14 @@ TEST(SiteGraph, ColourClassesAreTheGreedyColouringInSiteOrderByDegree) {
   EXPECT_EQ(k.begin.front(), 0u);
   EXPECT_EQ(k.begin.back(), g.size());
   auto order_key = [&](SiteIndex s) {
-    return std::pair{std::min<std::size_t>(g.degree(s), 15), s};
+    return std::tuple{s >> 16, std::min<std::size_t>(g.degree(s), 15), s};
   };
   std::vector<int> colour(g.size(), -1);
   for (std::size_t c = 0; c + 1 < k.begin.size(); ++c)
     for (std::size_t i = k.begin[c]; i < k.begin[c + 1]; ++i) {
       ASSERT_EQ(colour[k.sites[i]], -1) << "site listed twice";
       colour[k.sites[i]] = static_cast<int>(c);
-      // Within a class: by degree (15 and above alike), then by site.
+      // Within a class: by stretch of 65,536 sites, by degree (15 and above alike), then by site.
       if (i > k.begin[c]) EXPECT_LT(order_key(k.sites[i - 1]), order_key(k.sites[i]));
     }
   // Greedy in site order: no neighbour shares a site's colour, and every

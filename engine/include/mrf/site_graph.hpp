@@ -38,9 +38,12 @@ struct NeighbourCliqueSums {
 
 /// The sites in colour classes: no two sites of a class are neighbours, so a
 /// class can be updated in parallel. Class c is sites[begin[c], begin[c + 1]),
-/// ordered by degree (degrees of 15 and more alike), then by site: a sweep
-/// then meets neighbour loops of equal length in long runs, whose ends the
-/// processor predicts (the order within a class does not change a sweep).
+/// ordered by stretch of 65,536 site indices (s >> 16), then by degree
+/// (degrees of 15 and more alike), then by site: threads that each take a
+/// part of every class then write the labels of the same sites class after
+/// class, and a sweep meets neighbour loops of equal length in long runs,
+/// whose ends the processor predicts (the order within a class does not
+/// change a sweep).
 struct ColourClasses {
   std::vector<SiteIndex> sites;     ///< n sites, class by class
   std::vector<std::size_t> begin;   ///< #classes + 1 offsets into sites
