@@ -72,11 +72,13 @@ struct OptimizeResult {
 ///
 /// Each sweep visits the colour classes of a greedy colouring of the neighbour
 /// graph (Boost.Graph sequential_vertex_coloring: sites sharing a clique get
-/// different colours) one after the other, and the sites of a class in index
-/// order. Sites of one class do not interact, so a class is updated in
-/// parallel; with the counter-based random numbers (seed, sweep, site) and
-/// per-block energy sums added in block order, labels and trace are identical
-/// for any thread count.
+/// different colours) one after the other (SiteGraph::colour_classes()).
+/// Sites of one class do not interact, so a class is updated in parallel, and
+/// the order within a class does not change the result; with the
+/// counter-based random numbers (seed, sweep, site) and per-block energy sums
+/// added in block order, labels and trace are identical for any thread count.
+/// Metropolis runs hold a copy of the unary table in colour order (n·C
+/// doubles) for the call, and use SiteGraph::sweep_rows() where it exists.
 /// \param energy the bound model (n sites, C labels)
 /// \param labels n initial labels, each < C
 /// \throws mrf::Error on bad options or labels

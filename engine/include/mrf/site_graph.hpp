@@ -123,12 +123,13 @@ class SiteGraph {
   /// The neighbour rows once more, in the order of colour_classes().sites,
   /// with each 3-site clique count as a byte (or, all counts equal, one byte
   /// for all), when the graph has 3-site cliques only and every count is
-  /// below 256 (every triangle mesh); empty otherwise. The Metropolis sweeps read these: a class's rows are then one
-  /// contiguous stretch instead of every few sites' rows among the other
-  /// classes', and the counts take a byte instead of a 4-byte bundle (on a
-  /// million sites, annealing 0.56 → 0.45 s on one thread, 0.32 → 0.25 s on
-  /// two). Computed on first use, once, thread-safely (4 bytes per site and 5
-  /// per edge), on `threads` threads (0: all cores; the first call's count is
+  /// below 256 (every triangle mesh); empty otherwise. The Metropolis sweeps
+  /// read these: a class's rows are then one contiguous stretch instead of
+  /// every few sites' rows among the other classes', and the counts take a
+  /// byte instead of a 4-byte bundle (on a million sites, annealing 0.56 →
+  /// 0.45 s on one thread, 0.32 → 0.25 s on two). Computed on first use, once,
+  /// thread-safely (4 bytes per site and 5 per edge, 4 when the counts are all
+  /// equal), on `threads` threads (0: all cores; the first call's count is
   /// used); copies share it. Throws mrf::Error if threads < 0.
   const SweepRows& sweep_rows(int threads = 1) const;
 
