@@ -200,6 +200,12 @@ class Sweeper {
     const double two_beta = two_beta_, two_beta2 = two_beta2_;
     const unsigned C = N != 0 ? N : static_cast<unsigned>(C_);
     const std::int32_t each = rows_.triples_each;
+    // A row entry's clique count: its byte, or 1 when every count is `each`
+    // (the sum is multiplied by `each` after the loop).
+    auto row_count = [row_triples](SiteIndex e) -> std::uint32_t {
+      if constexpr (K == Kinds::ordered_triples) return row_triples[e];
+      return 1;
+    };
     constexpr bool has_triples = K == Kinds::triples || ordered || K == Kinds::both;
     constexpr bool has_pairs = K == Kinds::pairs || K == Kinds::unit_pairs || K == Kinds::both;
     const std::uint64_t key = stream_key(o_.seed, static_cast<std::uint64_t>(sweep));
@@ -226,12 +232,9 @@ class Sweeper {
         // comparisons below, in the loop that dominates the sweep.
         constexpr unsigned log2_w = W == 16 ? 4 : 3;
         std::uint64_t a3 = 0, a2 = 0;
-        if constexpr (K == Kinds::ordered_triples) {
+        if constexpr (ordered) {
           for (SiteIndex e = row_begin[i], end = row_begin[i + 1]; e < end; ++e)
-            a3 += std::uint64_t{row_triples[e]} << (unsigned{x[row_sites[e]]} << log2_w);
-        } else if constexpr (K == Kinds::ordered_each) {
-          for (SiteIndex e = row_begin[i], end = row_begin[i + 1]; e < end; ++e)
-            a3 += std::uint64_t{1} << (unsigned{x[row_sites[e]]} << log2_w);
+            a3 += std::uint64_t{row_count(e)} << (unsigned{x[row_sites[e]]} << log2_w);
         } else {
           for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
             const unsigned shift = unsigned{x[column[e]]} << log2_w;
@@ -247,17 +250,12 @@ class Sweeper {
         if constexpr (K == Kinds::ordered_each) d3 *= each;
         if constexpr (has_pairs) d2 = field(a2, prop) - field(a2, cur);
       } else {
-        if constexpr (K == Kinds::ordered_triples) {
+        if constexpr (ordered) {
           for (SiteIndex e = row_begin[i], end = row_begin[i + 1]; e < end; ++e) {
             const unsigned t = x[row_sites[e]];
-            d3 += (std::int32_t{t == prop} - std::int32_t{t == cur}) * row_triples[e];
+            d3 += (std::int32_t{t == prop} - std::int32_t{t == cur}) * static_cast<std::int32_t>(row_count(e));
           }
-        } else if constexpr (K == Kinds::ordered_each) {
-          for (SiteIndex e = row_begin[i], end = row_begin[i + 1]; e < end; ++e) {
-            const unsigned t = x[row_sites[e]];
-            d3 += std::int32_t{t == prop} - std::int32_t{t == cur};
-          }
-          d3 *= each;
+          if constexpr (K == Kinds::ordered_each) d3 *= each;
         } else {
           for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
             const unsigned t = x[column[e]];
