@@ -156,12 +156,11 @@ class Sweeper {
     const std::vector<SiteIndex>& sites = energy.graph().colour_classes().sites;
     const std::size_t C = static_cast<std::size_t>(energy.labels());
     detail::HugeVector<double> out(sites.size() * C);
-    constexpr std::size_t chunk = std::size_t{1} << 15;
-    const std::size_t chunks = (sites.size() + chunk - 1) / chunk;
-    detail::run_tasks(detail::worker_count(threads, chunks), chunks, [&](std::size_t task, std::size_t) {
-      for (std::size_t p = task * chunk, end = std::min(sites.size(), p + chunk); p < end; ++p)
-        std::copy_n(energy.unary_row(sites[p]), C, out.data() + p * C);
-    });
+    detail::for_chunks(sites.size(), std::size_t{1} << 15, detail::worker_count(threads, sites.size()),
+                       [&](std::size_t begin, std::size_t end, std::size_t, std::size_t) {
+                         for (std::size_t p = begin; p < end; ++p)
+                           std::copy_n(energy.unary_row(sites[p]), C, out.data() + p * C);
+                       });
     return out;
   }
 

@@ -96,10 +96,8 @@ Energy::Energy(const SiteGraph& graph, const Model& model, const Eigen::MatrixXd
   const bool nll = model.observation == ObservationEnergy::nll;
   // Each entry depends on its site only: chunks of sites on any number of
   // threads give the same table.
-  constexpr std::size_t chunk = std::size_t{1} << 15;
-  const std::size_t chunks = (n + chunk - 1) / chunk;
-  detail::run_tasks(detail::worker_count(threads, chunks), chunks, [&](std::size_t task, std::size_t) {
-    const std::size_t begin = task * chunk, end = std::min(n, begin + chunk);
+  detail::for_chunks(n, std::size_t{1} << 15, detail::worker_count(threads, n), [&](std::size_t begin, std::size_t end,
+                                                                                  std::size_t, std::size_t) {
     for (std::size_t s = begin; s < end; ++s)
       for (int l = 0; l < labels_; ++l) unary_[s * labels_ + l] = model.alpha[l];
     for (int l = 0; l < labels_; ++l) {
@@ -146,11 +144,11 @@ double Energy::total(const Labeling& labels, int threads) const {
   // number of threads), scale once.
   const std::vector<Triple>& triples = graph_->triples();
   constexpr std::size_t chunk = std::size_t{1} << 16;
-  const std::size_t chunks = (triples.size() + chunk - 1) / chunk;
-  std::vector<long long> part(chunks, 0);
-  detail::run_tasks(detail::worker_count(threads, chunks), chunks, [&](std::size_t task, std::size_t) {
+  std::vector<long long> part(detail::chunk_count(triples.size(), chunk), 0);
+  detail::for_chunks(triples.size(), chunk, detail::worker_count(threads, triples.size()),
+                     [&](std::size_t begin, std::size_t end, std::size_t task, std::size_t) {
     long long equal = 0;
-    for (std::size_t i = task * chunk, end = std::min(triples.size(), i + chunk); i < end; ++i) {
+    for (std::size_t i = begin; i < end; ++i) {
       const Triple& t = triples[i];
       equal += (labels[t[0]] == labels[t[1]]) + (labels[t[1]] == labels[t[2]]) + (labels[t[0]] == labels[t[2]]);
     }

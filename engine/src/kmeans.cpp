@@ -87,16 +87,17 @@ bool lloyd_step_chunk(const double* y, Eigen::Index n, int C, const double* cent
 // passes run only above 2^17 values, see kmeans).
 bool lloyd_step_1d(const double* y, Eigen::Index n, int C, const double* centre, int* assign, double* sum,
                    std::size_t* count, int threads) {
-  constexpr Eigen::Index chunk = Eigen::Index{1} << 16;
-  const std::size_t chunks = static_cast<std::size_t>((n + chunk - 1) / chunk);
+  constexpr std::size_t chunk = std::size_t{1} << 16;
+  const std::size_t values = static_cast<std::size_t>(n), chunks = detail::chunk_count(values, chunk);
   const std::size_t K = static_cast<std::size_t>(C);
   std::vector<double> sums(chunks * K, 0.0);
   std::vector<std::size_t> counts(chunks * K, 0);
   std::vector<char> changed(chunks, 0);
-  detail::run_tasks(detail::worker_count(threads, chunks), chunks, [&](std::size_t task, std::size_t) {
-    const Eigen::Index begin = static_cast<Eigen::Index>(task) * chunk, size = std::min(chunk, n - begin);
-    changed[task] = lloyd_step_chunk(y + begin, size, C, centre, assign + begin, &sums[task * K], &counts[task * K]);
-  });
+  detail::for_chunks(values, chunk, detail::worker_count(threads, values),
+                     [&](std::size_t begin, std::size_t end, std::size_t task, std::size_t) {
+                       changed[task] = lloyd_step_chunk(y + begin, static_cast<Eigen::Index>(end - begin), C, centre,
+                                                        assign + begin, &sums[task * K], &counts[task * K]);
+                     });
   for (std::size_t task = 0; task < chunks; ++task)
     for (std::size_t c = 0; c < K; ++c) sum[c] += sums[task * K + c], count[c] += counts[task * K + c];
   return std::find(changed.begin(), changed.end(), 1) != changed.end();

@@ -28,15 +28,13 @@ Labeling filter_labels(const SiteGraph& graph, Labeling labels, int C, FilterRul
   const bool packed = C <= 4 && max_degree < 0xffff;
   // Each site's new label depends on the previous pass only: chunks of sites
   // on any number of threads give the same labels.
-  constexpr std::size_t chunk = std::size_t{1} << 15;
-  const std::size_t n = graph.size(), chunks = (n + chunk - 1) / chunk;
-  const std::size_t workers = detail::worker_count(threads, chunks);
+  const std::size_t n = graph.size();
+  const std::size_t workers = detail::worker_count(threads, n);
   Labeling next(labels.size());
   for (int pass = 0; pass < passes; ++pass) {
-    detail::run_tasks(workers, chunks, [&](std::size_t task, std::size_t) {
+    detail::for_chunks(n, std::size_t{1} << 15, workers, [&](std::size_t begin, std::size_t end, std::size_t, std::size_t) {
       std::vector<std::uint32_t> hist(static_cast<std::size_t>(C));
-      for (SiteIndex s = static_cast<SiteIndex>(task * chunk), end = static_cast<SiteIndex>(std::min(n, (task + 1) * chunk));
-           s < end; ++s) {
+      for (SiteIndex s = static_cast<SiteIndex>(begin); s < end; ++s) {
         if (packed) {
           std::uint64_t word = std::uint64_t{1} << (unsigned{labels[s]} << 4);
           for (SiteIndex e = rowstart[s]; e < rowstart[s + 1]; ++e)

@@ -100,11 +100,11 @@ void check_cliques(std::size_t n, const std::vector<std::array<SiteIndex, K>>& c
                    std::size_t workers) {
   if (cliques.size() > std::numeric_limits<std::uint32_t>::max())
     throw Error(std::string("too many ") + kind + " cliques");
-  // In chunks: run_tasks rethrows the lowest chunk's error, the first bad
+  // In chunks: for_chunks rethrows the lowest chunk's error, the first bad
   // clique, as a serial scan would.
-  constexpr std::size_t chunk = std::size_t{1} << 16;
-  detail::run_tasks(workers, (cliques.size() + chunk - 1) / chunk, [&](std::size_t task, std::size_t) {
-    for (std::size_t i = task * chunk, end = std::min(cliques.size(), i + chunk); i < end; ++i) {
+  detail::for_chunks(cliques.size(), std::size_t{1} << 16, workers, [&](std::size_t begin, std::size_t end, std::size_t,
+                                                                          std::size_t) {
+    for (std::size_t i = begin; i < end; ++i) {
       const auto& c = cliques[i];
       for (std::size_t a = 0; a < K; ++a) {
         if (c[a] >= n)
@@ -150,8 +150,7 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
   // Rows are built in chunks of sites, the unit of work of every pass: the
   // graph is the same for any number of threads.
   constexpr std::size_t chunk = std::size_t{1} << 15;
-  const std::size_t chunks = (sites_ + chunk - 1) / chunk;
-  const std::size_t workers = detail::worker_count(threads, chunks);
+  const std::size_t workers = detail::worker_count(threads, detail::chunk_count(sites_, chunk));
   check_cliques(sites_, pairs_, "2-site", workers);
   check_cliques(sites_, triples_, "3-site", workers);
 
@@ -180,10 +179,10 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
       // Distinct neighbours, marked in an array per thread (site → the last
       // row that saw it).
       std::vector<detail::HugeVector<SiteIndex>> seen(workers);
-      detail::run_tasks(workers, chunks, [&](std::size_t task, std::size_t w) {
+      detail::for_chunks(sites_, chunk, workers, [&](std::size_t begin, std::size_t end, std::size_t, std::size_t w) {
         if (seen[w].empty()) seen[w].assign(sites_, std::numeric_limits<SiteIndex>::max());
         SiteIndex* mark = seen[w].data();
-        for (std::size_t s = task * chunk, end = std::min(sites_, s + chunk); s < end; ++s) {
+        for (std::size_t s = begin; s < end; ++s) {
           SiteIndex degree = 0;
           const auto [t, p] = others(s);
           auto see = [&](SiteIndex u) {
@@ -214,9 +213,9 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
         props.resize(edges);
       }
     });
-    detail::run_tasks(workers, chunks, [&](std::size_t task, std::size_t) {
+    detail::for_chunks(sites_, chunk, workers, [&](std::size_t begin, std::size_t end, std::size_t, std::size_t) {
       std::vector<std::uint64_t> row;  // (site << 1) | is_pair
-      for (std::size_t s = task * chunk, end = std::min(sites_, s + chunk); s < end; ++s) {
+      for (std::size_t s = begin; s < end; ++s) {
         row.clear();
         const auto [t, p] = others(s);
         for (SiteIndex u : t) row.push_back(std::uint64_t{u} << 1);
@@ -293,15 +292,13 @@ const SweepRows& SiteGraph::sweep_rows(int threads) const {
     const std::size_t edges = boost::num_edges(graph_);
     const NeighbourCliques* const cliques = &graph_[NeighbourGraph::edge_descriptor(0, 0)];
     constexpr std::size_t chunk = std::size_t{1} << 15;
-    const std::size_t chunks = (sites_ + chunk - 1) / chunk;
+    const std::size_t chunks = detail::chunk_count(sites_, chunk);
     const std::size_t workers = detail::worker_count(threads, chunks);
     // The smallest and largest count, over fixed chunks of edges.
-    const std::size_t edge_chunks = (edges + 8 * chunk - 1) / (8 * chunk);
-    std::vector<std::pair<std::uint16_t, std::uint16_t>> range(edge_chunks, {0xffff, 0});
-    detail::run_tasks(detail::worker_count(threads, edge_chunks), edge_chunks, [&](std::size_t task, std::size_t) {
+    std::vector<std::pair<std::uint16_t, std::uint16_t>> range(detail::chunk_count(edges, 8 * chunk), {0xffff, 0});
+    detail::for_chunks(edges, 8 * chunk, workers, [&](std::size_t e, std::size_t end, std::size_t task, std::size_t) {
       auto& [lo, hi] = range[task];
-      for (std::size_t e = task * 8 * chunk, end = std::min(edges, e + 8 * chunk); e < end; ++e)
-        lo = std::min(lo, cliques[e].triples), hi = std::max(hi, cliques[e].triples);
+      for (; e < end; ++e) lo = std::min(lo, cliques[e].triples), hi = std::max(hi, cliques[e].triples);
     });
     std::uint16_t lo = 0xffff, hi = 0;
     for (const auto& [a, b] : range) lo = std::min(lo, a), hi = std::max(hi, b);
@@ -324,17 +321,17 @@ const SweepRows& SiteGraph::sweep_rows(int threads) const {
     // its own start, then, once the chunks' offsets are known, the rows.
     SiteIndex* const begin = out.begin.data();
     std::vector<SiteIndex> chunk_begin(chunks + 1, 0);
-    detail::run_tasks(workers, chunks, [&](std::size_t task, std::size_t) {
+    detail::for_chunks(sites_, chunk, workers, [&](std::size_t p, std::size_t end, std::size_t task, std::size_t) {
       SiteIndex sum = 0;
-      for (std::size_t p = task * chunk, end = std::min(sites_, p + chunk); p < end; ++p)
+      for (; p < end; ++p)
         begin[p + 1] = sum += static_cast<SiteIndex>(degree(sites[p]));
       chunk_begin[task + 1] = sum;
     });
     for (std::size_t c = 0; c < chunks; ++c) chunk_begin[c + 1] += chunk_begin[c];
     begin[0] = 0;
-    detail::run_tasks(workers, chunks, [&](std::size_t task, std::size_t) {
+    detail::for_chunks(sites_, chunk, workers, [&](std::size_t p, std::size_t end, std::size_t task, std::size_t) {
       SiteIndex k = chunk_begin[task];  // (begin[p] of the chunk's first p is another chunk's)
-      for (std::size_t p = task * chunk, end = std::min(sites_, p + chunk); p < end; ++p) {
+      for (; p < end; ++p) {
         for (SiteIndex e = rowstart[sites[p]]; e < rowstart[sites[p] + 1]; ++e, ++k) {
           out.neighbours[k] = column[e];
           if (!each) out.triples[k] = static_cast<std::uint8_t>(cliques[e].triples);

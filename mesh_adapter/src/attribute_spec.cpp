@@ -11,7 +11,7 @@
 #include "mrf/mesh/mesh_scale.hpp"
 #include "mrf/mesh/normal_cycle_curvature.hpp"
 #include "mrf/mesh/roughness.hpp"
-#include "parallel_for.hpp"
+#include "threads.hpp"
 
 namespace mrf::mesh {
 namespace {

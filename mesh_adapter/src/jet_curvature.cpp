@@ -12,7 +12,7 @@
 
 #include "mesh_arrays.hpp"
 #include "mrf/error.hpp"
-#include "parallel_for.hpp"
+#include "threads.hpp"
 
 namespace mrf::mesh {
 namespace {
@@ -92,7 +92,7 @@ CurvatureResult jet_curvature(const SurfaceMesh& mesh, const JetCurvatureOptions
   std::vector<Scratch> scratch(nt);
   std::atomic<std::size_t> failed{0};
 
-  detail::parallel_for(n, nt, [&](std::size_t begin, std::size_t end, unsigned worker) {
+  mrf::detail::for_chunks(n, detail::vertex_chunk, nt, [&](std::size_t begin, std::size_t end, std::size_t, std::size_t worker) {
     Scratch& s = scratch[worker];
     if (s.stamp.empty()) s.stamp.assign(n, 0);
     std::size_t local_failed = 0;

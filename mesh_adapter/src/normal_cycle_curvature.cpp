@@ -11,7 +11,7 @@
 #include "mesh_arrays.hpp"
 #include "mrf/error.hpp"
 #include "mrf/mesh/ball_clip.hpp"
-#include "parallel_for.hpp"
+#include "threads.hpp"
 
 namespace mrf::mesh {
 namespace detail {
@@ -136,7 +136,7 @@ CurvatureResult normal_cycle_on(const MeshArrays& m, double abs_radius, unsigned
   std::vector<Scratch> scratch(nt);
   std::atomic<std::size_t> empty{0};
 
-  parallel_for(n, nt, [&](std::size_t begin, std::size_t end, unsigned worker) {
+  mrf::detail::for_chunks(n, vertex_chunk, nt, [&](std::size_t begin, std::size_t end, std::size_t, std::size_t worker) {
     Scratch& s = scratch[worker];
     if (s.edge_stamp.empty()) {
       s.edge_stamp.assign(m.ne, 0);

@@ -9,7 +9,7 @@
 #include "estimators.hpp"
 #include "mesh_arrays.hpp"
 #include "mrf/error.hpp"
-#include "parallel_for.hpp"
+#include "threads.hpp"
 
 namespace mrf::mesh {
 namespace {
@@ -116,7 +116,7 @@ RoughnessResult roughness(const SurfaceMesh& mesh, const RoughnessOptions& o) {
   const double r2 = r * r;
   const unsigned nt = detail::resolve_threads(o.threads, n);
   std::vector<Scratch> scratch(nt);
-  detail::parallel_for(n, nt, [&](std::size_t begin, std::size_t end, unsigned worker) {
+  mrf::detail::for_chunks(n, detail::vertex_chunk, nt, [&](std::size_t begin, std::size_t end, std::size_t, std::size_t worker) {
     Scratch& s = scratch[worker];
     if (s.stamp.empty()) s.stamp.assign(n, 0);
     for (std::size_t i = begin; i < end; ++i) {
