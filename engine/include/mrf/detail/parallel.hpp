@@ -24,8 +24,9 @@ inline std::size_t worker_count(int threads, std::size_t tasks) {
 /// being one of them; w < workers names the thread running it (for buffers
 /// of its own). Tasks are claimed in increasing order from a shared counter,
 /// so a task may wait for a lower one without deadlock. If tasks
-/// throw, the exception of the lowest such task is rethrown after all tasks
-/// have run; the result of the others is then to be discarded. A task's
+/// throw, the exception of the lowest such task is rethrown: on one worker at
+/// once, on more after all tasks have run; the result of the others is then
+/// to be discarded. A task's
 /// outcome must not depend on which thread runs it.
 template <class Task>
 void run_tasks(std::size_t workers, std::size_t tasks, Task&& task) {
