@@ -2,14 +2,24 @@
 // pipeline without the attribute (site graph, k-means, filter, estimation,
 // 50 annealing sweeps) on 1 and 2 threads, and the memory it adds.
 //
+// Beside each pair of runs, the machine's own two-thread speed-up at that
+// moment: a fixed compute loop (no memory traffic) on one thread, then the
+// same loop on each of two threads. On a shared virtual machine the second
+// core is sometimes slowed by other guests; the probe shows when a low
+// pipeline speed-up is the machine's, not the code's.
+//
 //   bench_scale [MESH] [LEVELS] [C] [REPEATS]  (default: dino.off, 4 levels = 1.0M vertices, 3, best of 3)
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <mrf/label.hpp>
 #include <mrf/mesh/generate.hpp>
@@ -23,6 +33,31 @@ double peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // KiB on Linux
+}
+
+// A dependent chain of multiplies and adds (about 40 ms on one core): compute
+// only, so its two-thread speed-up is the machine's ceiling for any code.
+double spin() {
+  std::uint64_t x = 1;
+  for (std::uint64_t i = 0; i < 40'000'000; ++i) x = x * 6364136223846793005ULL + i;
+  return static_cast<double>(x & 1);
+}
+double sink = 0;  // keeps the loops from being optimised away
+
+// Seconds for spin() on one thread divided by seconds for spin() on each of
+// two threads at once.
+double machine_speedup() {
+  const double t0 = now();
+  sink += spin();
+  const double t1 = now();
+  double out[2] = {0, 0};
+  {
+    std::jthread other([&] { out[1] = spin(); });
+    out[0] = spin();
+  }
+  const double t2 = now();
+  sink += out[0] + out[1];
+  return 2.0 * (t1 - t0) / (t2 - t1);
 }
 }  // namespace
 
@@ -51,7 +86,9 @@ int main(int argc, char** argv) {
   double peak_after[2] = {0, 0};
   double first[2] = {0, 0};  // the first run of each count: fresh pages, as in a process of its own
   mrf::Labeling labels[2];
+  std::vector<double> ceiling;
   for (int rep = 0; rep < repeats; ++rep) {
+    ceiling.push_back(machine_speedup());
     for (int threads = 1; threads <= 2; ++threads) {
       const double t0 = now();
       const mrf::SiteGraph graph = mrf::mesh::vertex_site_graph(mesh, threads);
@@ -81,5 +118,8 @@ int main(int argc, char** argv) {
   std::printf("best of %d: 1 thread %.3f s, 2 threads %.3f s\n", repeats, seconds[0], seconds[1]);
   std::printf("2-thread speed-up %.2fx, labels identical: %s\n", seconds[0] / seconds[1],
               labels[0] == labels[1] ? "yes" : "NO");
+  std::sort(ceiling.begin(), ceiling.end());
+  std::printf("machine's own 2-thread speed-up (compute loop, once per repeat): best %.2fx, median %.2fx, worst %.2fx%s\n",
+              ceiling.back(), ceiling[ceiling.size() / 2], ceiling.front(), sink > 1e300 ? "" : "");
   return labels[0] == labels[1] ? 0 : 1;
 }
