@@ -35,7 +35,7 @@ SiteGraph vertex_site_graph(const SurfaceMesh& mesh, int threads) {
   };
   const std::size_t F = mesh.number_of_faces();
   constexpr std::size_t chunk = std::size_t{1} << 16;
-  const std::size_t chunks = (F + chunk - 1) / chunk;
+  const std::size_t chunks = detail::chunk_count(F, chunk);
   const std::size_t workers = detail::worker_count(threads, chunks);
   std::vector<Triple> triples;
   if (workers == 1) {
@@ -60,8 +60,8 @@ SiteGraph vertex_site_graph(const SurfaceMesh& mesh, int threads) {
     mrf::detail::reserve_huge(triples, F);
     triples.resize(F);
     std::vector<char> polygon(chunks, 0);
-    detail::run_tasks(workers, chunks, [&](std::size_t c, std::size_t) {
-      for (std::size_t i = c * chunk, end = std::min(F, i + chunk); i < end; ++i) {
+    detail::for_chunks(F, chunk, workers, [&](std::size_t i, std::size_t end, std::size_t c, std::size_t) {
+      for (; i < end; ++i) {
         const auto h0 = mesh.halfedge(SurfaceMesh::Face_index(static_cast<SurfaceMesh::size_type>(i)));
         const auto h1 = mesh.next(h0), h2 = mesh.next(h1);
         if (mesh.next(h2) != h0) {
@@ -76,17 +76,17 @@ SiteGraph vertex_site_graph(const SurfaceMesh& mesh, int threads) {
       // Polygons: count each chunk's triples, then write them at their final
       // place (the same list in the same order as one thread's).
       std::vector<std::size_t> first(chunks + 1, 0);
-      detail::run_tasks(workers, chunks, [&](std::size_t c, std::size_t) {
+      detail::for_chunks(F, chunk, workers, [&](std::size_t i, std::size_t end, std::size_t c, std::size_t) {
         std::size_t count = 0;
-        for (std::size_t i = c * chunk, end = std::min(F, i + chunk); i < end; ++i)
+        for (; i < end; ++i)
           count += mesh.degree(SurfaceMesh::Face_index(static_cast<SurfaceMesh::size_type>(i))) - 2;
         first[c + 1] = count;
       });
       for (std::size_t c = 0; c < chunks; ++c) first[c + 1] += first[c];
       mrf::detail::reserve_huge(triples, first[chunks]);
       triples.resize(first[chunks]);
-      detail::run_tasks(workers, chunks, [&](std::size_t c, std::size_t) {
-        fan(c * chunk, std::min(F, (c + 1) * chunk), triples.data() + first[c]);
+      detail::for_chunks(F, chunk, workers, [&](std::size_t begin, std::size_t end, std::size_t c, std::size_t) {
+        fan(begin, end, triples.data() + first[c]);
       });
     }
   }

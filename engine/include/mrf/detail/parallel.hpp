@@ -54,6 +54,9 @@ void run_tasks(std::size_t workers, std::size_t tasks, Task&& task) {
     if (e) std::rethrow_exception(e);
 }
 
+/// Chunks of `chunk` elements in [0, n): ⌈n / chunk⌉.
+constexpr std::size_t chunk_count(std::size_t n, std::size_t chunk) { return (n + chunk - 1) / chunk; }
+
 /// Runs body(begin, end, task, worker) for each fixed chunk [begin, end) =
 /// [task·chunk, min(n, (task + 1)·chunk)) of [0, n), on at most `workers`
 /// threads (at least one, at most one per chunk), with run_tasks' order and
@@ -62,15 +65,12 @@ void run_tasks(std::size_t workers, std::size_t tasks, Task&& task) {
 /// Returns the number of chunks, ⌈n / chunk⌉ (for per-chunk partial results).
 template <class Body>
 std::size_t for_chunks(std::size_t n, std::size_t chunk, std::size_t workers, Body&& body) {
-  const std::size_t chunks = (n + chunk - 1) / chunk;
+  const std::size_t chunks = chunk_count(n, chunk);
   run_tasks(std::max<std::size_t>(1, std::min(workers, chunks)), chunks, [&](std::size_t task, std::size_t w) {
     const std::size_t begin = task * chunk;
     body(begin, std::min(n, begin + chunk), task, w);
   });
   return chunks;
 }
-
-/// Chunks of `chunk` elements in [0, n): ⌈n / chunk⌉.
-constexpr std::size_t chunk_count(std::size_t n, std::size_t chunk) { return (n + chunk - 1) / chunk; }
 
 }  // namespace mrf::detail
