@@ -115,7 +115,7 @@ class Sweeper {
         rows_(o.update == SiteUpdate::metropolis ? energy.graph().sweep_rows(o.threads) : no_rows()),
         kinds_(kinds_of(energy.graph(), cliques_, rows_)),
         field_bits_(field_bits(energy.graph(), C_)),
-        unary_(o.update == SiteUpdate::metropolis ? ordered_unary(energy, o.threads) : detail::HugeVector<double>()) {}
+        unary_(o.update == SiteUpdate::metropolis ? ordered_unary(energy, o.threads) : detail::HugeBuffer<double>()) {}
 
   // Updates sites[0, count), positions first.. of the colour order, at
   // temperature 1 / inv_t in sweep `sweep`.
@@ -152,10 +152,10 @@ class Sweeper {
   // reads it front to back instead of fetching each cache line once per
   // colour class with sites in it. At a million sites, C = 3, annealing
   // 0.55 → 0.47 s on one thread, 0.31 → 0.27 s on two.
-  static detail::HugeVector<double> ordered_unary(const Energy& energy, int threads) {
+  static detail::HugeBuffer<double> ordered_unary(const Energy& energy, int threads) {
     const std::vector<SiteIndex>& sites = energy.graph().colour_classes().sites;
     const std::size_t C = static_cast<std::size_t>(energy.labels());
-    detail::HugeVector<double> out(sites.size() * C);
+    detail::HugeBuffer<double> out(sites.size() * C);
     detail::for_chunks(sites.size(), std::size_t{1} << 15, detail::worker_count(threads, sites.size()),
                        [&](std::size_t begin, std::size_t end, std::size_t, std::size_t) {
                          for (std::size_t p = begin; p < end; ++p)
@@ -344,7 +344,7 @@ class Sweeper {
   const SweepRows& rows_;
   const Kinds kinds_;
   const unsigned field_bits_;
-  const detail::HugeVector<double> unary_;  // colour order, Metropolis only
+  const detail::HugeBuffer<double> unary_;  // colour order, Metropolis only
 };
 
 }  // namespace

@@ -251,7 +251,7 @@ const ColourClasses& SiteGraph::colour_classes() const {
     const std::size_t n = sites_;
     // Huge pages: on a million sites, 4 KiB pages cost more in faults than the
     // colouring itself.
-    detail::HugeVector<SiteIndex> colour(n);
+    detail::HugeBuffer<SiteIndex> colour(n);  // every entry set by the colouring
     const std::size_t colours =
         n == 0 ? 0
                : boost::sequential_vertex_coloring(
@@ -309,14 +309,11 @@ const SweepRows& SiteGraph::sweep_rows(int threads) const {
     SweepRows& out = sweep_rows_->rows;
     const bool each = lo == hi;
     out.triples_each = each ? static_cast<std::uint8_t>(lo) : 0;
-    detail::reserve_huge(out.begin, sites_ + 1);
+    // Unwritten until the passes below, which fill every entry (and so take
+    // the fresh pages' faults on all threads).
     out.begin.resize(sites_ + 1);
-    detail::reserve_huge(out.neighbours, edges);
     out.neighbours.resize(edges);
-    if (!each) {
-      detail::reserve_huge(out.triples, edges);
-      out.triples.resize(edges);
-    }
+    if (!each) out.triples.resize(edges);
     // Two passes over fixed chunks of sites: each chunk's row offsets from
     // its own start, then, once the chunks' offsets are known, the rows.
     SiteIndex* const begin = out.begin.data();

@@ -62,7 +62,7 @@ class Energy {
   const SiteGraph* graph_;
   int labels_;
   double beta_, beta2_;
-  detail::HugeVector<double> unary_;  // n by C, row-major
+  detail::HugeBuffer<double> unary_;  // n by C, row-major
 };
 
 /// E_obs(y | l) for one d-vector y and one Gaussian (no α).

@@ -13,6 +13,8 @@
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/range/iterator_range.hpp>
 
+#include <mrf/detail/huge_pages.hpp>
+
 namespace mrf {
 
 /// Index of a site (vertex, edge or face of a mesh; node of a graph).
@@ -55,11 +57,13 @@ struct ColourClasses {
 /// and triples[e] is the count of 3-site cliques neighbours[e] shares with it.
 /// When every count is the same k (a closed triangle mesh: 2), triples is
 /// empty and triples_each = k, so that a sweep reads no counts at all.
+/// The arrays are detail::HugeBuffer: the build's parallel passes write every
+/// entry into fresh pages, without a serial zero-fill first.
 struct SweepRows {
-  std::vector<SiteIndex> begin;       ///< #sites + 1 offsets into neighbours and triples
-  std::vector<SiteIndex> neighbours;  ///< #edges neighbour sites
-  std::vector<std::uint8_t> triples;  ///< #edges 3-site clique counts, or none when triples_each > 0
-  std::uint8_t triples_each = 0;      ///< the count of every edge when they are all equal, else 0
+  detail::HugeBuffer<SiteIndex> begin;       ///< #sites + 1 offsets into neighbours and triples
+  detail::HugeBuffer<SiteIndex> neighbours;  ///< #edges neighbour sites
+  detail::HugeBuffer<std::uint8_t> triples;  ///< #edges 3-site clique counts, or none when triples_each > 0
+  std::uint8_t triples_each = 0;             ///< the count of every edge when they are all equal, else 0
 };
 
 /// Boost.Graph CSR graph of the neighbourhood: both directions of every

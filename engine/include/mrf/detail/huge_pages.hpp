@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <memory>
 #include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #if defined(__linux__)
@@ -99,5 +101,34 @@ struct HugePageAllocator {
 /// A vector of large fresh buffers (HugePageAllocator).
 template <class T>
 using HugeVector = std::vector<T, HugePageAllocator<T>>;
+
+/// HugePageAllocator whose construction without arguments default-initialises:
+/// resize(n) and HugeBuffer(n) leave trivial elements unwritten. For buffers
+/// whose every element a (parallel) pass writes before anything reads it: the
+/// zero-fill std::vector would do first is a serial pass over fresh memory,
+/// taking all its page faults on the calling thread.
+template <class T>
+struct UninitialisedHugePageAllocator : HugePageAllocator<T> {
+  UninitialisedHugePageAllocator() = default;
+  template <class U>
+  UninitialisedHugePageAllocator(const UninitialisedHugePageAllocator<U>&) {}
+  template <class U>
+  struct rebind {
+    using other = UninitialisedHugePageAllocator<U>;
+  };
+  template <class U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
+/// A vector of large fresh buffers whose elements start unwritten
+/// (UninitialisedHugePageAllocator): every element is to be written before it is read.
+template <class T>
+using HugeBuffer = std::vector<T, UninitialisedHugePageAllocator<T>>;
 
 }  // namespace mrf::detail
