@@ -310,10 +310,17 @@ const SweepRows& SiteGraph::sweep_rows(int threads) const {
     const bool each = lo == hi;
     out.triples_each = each ? static_cast<std::uint8_t>(lo) : 0;
     // Unwritten until the passes below, which fill every entry (and so take
-    // the fresh pages' faults on all threads).
+    // the fresh pages' faults on all threads). From malloc, not mappings of
+    // their own: memory the earlier stages freed is reused, where fresh
+    // mappings added 9 bytes per vertex to a million-site run's peak.
+    detail::reserve_huge(out.begin, sites_ + 1);
     out.begin.resize(sites_ + 1);
+    detail::reserve_huge(out.neighbours, edges);
     out.neighbours.resize(edges);
-    if (!each) out.triples.resize(edges);
+    if (!each) {
+      detail::reserve_huge(out.triples, edges);
+      out.triples.resize(edges);
+    }
     // Two passes over fixed chunks of sites: each chunk's row offsets from
     // its own start, then, once the chunks' offsets are known, the rows.
     SiteIndex* const begin = out.begin.data();

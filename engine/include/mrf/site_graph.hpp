@@ -57,12 +57,12 @@ struct ColourClasses {
 /// and triples[e] is the count of 3-site cliques neighbours[e] shares with it.
 /// When every count is the same k (a closed triangle mesh: 2), triples is
 /// empty and triples_each = k, so that a sweep reads no counts at all.
-/// The arrays are detail::HugeBuffer: the build's parallel passes write every
-/// entry into fresh pages, without a serial zero-fill first.
+/// The arrays are detail::Buffer: the build's parallel passes write every
+/// entry, without a serial zero-fill first.
 struct SweepRows {
-  detail::HugeBuffer<SiteIndex> begin;       ///< #sites + 1 offsets into neighbours and triples
-  detail::HugeBuffer<SiteIndex> neighbours;  ///< #edges neighbour sites
-  detail::HugeBuffer<std::uint8_t> triples;  ///< #edges 3-site clique counts, or none when triples_each > 0
+  detail::Buffer<SiteIndex> begin;           ///< #sites + 1 offsets into neighbours and triples
+  detail::Buffer<SiteIndex> neighbours;      ///< #edges neighbour sites
+  detail::Buffer<std::uint8_t> triples;      ///< #edges 3-site clique counts, or none when triples_each > 0
   std::uint8_t triples_each = 0;             ///< the count of every edge when they are all equal, else 0
 };
 

@@ -36,8 +36,8 @@ inline void advise_huge_pages(const void* data, std::size_t bytes) {
 }
 
 /// reserve(n) then the advice, for a vector about to be filled.
-template <class T>
-void reserve_huge(std::vector<T>& v, std::size_t n) {
+template <class T, class A>
+void reserve_huge(std::vector<T, A>& v, std::size_t n) {
   v.reserve(n);
   advise_huge_pages(v.data(), v.capacity() * sizeof(T));
 }
@@ -102,20 +102,20 @@ struct HugePageAllocator {
 template <class T>
 using HugeVector = std::vector<T, HugePageAllocator<T>>;
 
-/// HugePageAllocator whose construction without arguments default-initialises:
-/// resize(n) and HugeBuffer(n) leave trivial elements unwritten. For buffers
-/// whose every element a (parallel) pass writes before anything reads it: the
-/// zero-fill std::vector would do first is a serial pass over fresh memory,
-/// taking all its page faults on the calling thread.
-template <class T>
-struct UninitialisedHugePageAllocator : HugePageAllocator<T> {
-  UninitialisedHugePageAllocator() = default;
-  template <class U>
-  UninitialisedHugePageAllocator(const UninitialisedHugePageAllocator<U>&) {}
+/// Allocator `Base` whose construction without arguments default-initialises:
+/// resize(n) and vector(n) leave trivial elements unwritten. For buffers whose
+/// every element a (parallel) pass writes before anything reads it: the
+/// zero-fill std::vector does first is a serial pass over fresh memory, taking
+/// all its page faults on the calling thread.
+template <class T, class Base = std::allocator<T>>
+struct DefaultInitAllocator : Base {
   template <class U>
   struct rebind {
-    using other = UninitialisedHugePageAllocator<U>;
+    using other = DefaultInitAllocator<U, typename std::allocator_traits<Base>::template rebind_alloc<U>>;
   };
+  DefaultInitAllocator() = default;
+  template <class U, class B>
+  DefaultInitAllocator(const DefaultInitAllocator<U, B>& other) : Base(static_cast<const B&>(other)) {}
   template <class U>
   void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
     ::new (static_cast<void*>(p)) U;
@@ -126,9 +126,13 @@ struct UninitialisedHugePageAllocator : HugePageAllocator<T> {
   }
 };
 
-/// A vector of large fresh buffers whose elements start unwritten
-/// (UninitialisedHugePageAllocator): every element is to be written before it is read.
+/// A vector whose elements start unwritten (DefaultInitAllocator over
+/// std::allocator): every element is to be written before it is read.
 template <class T>
-using HugeBuffer = std::vector<T, UninitialisedHugePageAllocator<T>>;
+using Buffer = std::vector<T, DefaultInitAllocator<T>>;
+
+/// The same with HugePageAllocator's blocks (a mapping of their own).
+template <class T>
+using HugeBuffer = std::vector<T, DefaultInitAllocator<T, HugePageAllocator<T>>>;
 
 }  // namespace mrf::detail
