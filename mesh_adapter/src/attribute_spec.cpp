@@ -107,7 +107,7 @@ Eigen::VectorXd compute_attribute(const SurfaceMesh& mesh, const AttributeSpec& 
   out.bbox_max_side = bounding_box_max_side(mesh);
   out.mean_edge_length = mean_edge_length(mesh);
   out.radius = spec.radius * out.bbox_max_side;
-  out.threads = detail::resolve_threads(spec.threads, mesh.number_of_vertices());
+  out.threads = static_cast<unsigned>(mrf::detail::worker_count(spec.threads, mesh.number_of_vertices()));
   const bool ball = spec.radius > 0.0;
 
   switch (spec.kind) {

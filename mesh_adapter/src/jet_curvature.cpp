@@ -88,7 +88,7 @@ CurvatureResult jet_curvature(const SurfaceMesh& mesh, const JetCurvatureOptions
   res.dir_max = Eigen::MatrixXd::Zero(n, 3);
   res.dir_min = Eigen::MatrixXd::Zero(n, 3);
   res.normal = Eigen::MatrixXd::Zero(n, 3);
-  const unsigned nt = detail::resolve_threads(options.threads, n);
+  const unsigned nt = static_cast<unsigned>(mrf::detail::worker_count(options.threads, n));
   std::vector<Scratch> scratch(nt);
   std::atomic<std::size_t> failed{0};
 

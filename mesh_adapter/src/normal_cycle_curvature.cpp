@@ -132,7 +132,7 @@ CurvatureResult normal_cycle_on(const MeshArrays& m, double abs_radius, unsigned
   res.dir_max = Eigen::MatrixXd::Zero(n, 3);
   res.dir_min = Eigen::MatrixXd::Zero(n, 3);
   res.normal = Eigen::MatrixXd::Zero(n, 3);
-  const unsigned nt = resolve_threads(threads, n);
+  const unsigned nt = static_cast<unsigned>(mrf::detail::worker_count(threads, n));
   std::vector<Scratch> scratch(nt);
   std::atomic<std::size_t> empty{0};
 

@@ -114,7 +114,7 @@ RoughnessResult roughness(const SurfaceMesh& mesh, const RoughnessOptions& o) {
   const double r = o.window * m.bbox_max_side;
   res.window_radius = r;
   const double r2 = r * r;
-  const unsigned nt = detail::resolve_threads(o.threads, n);
+  const unsigned nt = static_cast<unsigned>(mrf::detail::worker_count(o.threads, n));
   std::vector<Scratch> scratch(nt);
   mrf::detail::for_chunks(n, detail::vertex_chunk, nt, [&](std::size_t begin, std::size_t end, std::size_t, std::size_t worker) {
     Scratch& s = scratch[worker];

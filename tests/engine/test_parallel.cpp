@@ -55,6 +55,10 @@ TEST(Parallel, WorkerCountIsBetweenOneAndTheTasks) {
   EXPECT_EQ(detail::worker_count(3, 2), 2u);
   EXPECT_EQ(detail::worker_count(5, 0), 1u);
   EXPECT_GE(detail::worker_count(0, 1000), 1u);  // all cores
+  // The mesh adapter's options are unsigned: the same rule, no wrap-around.
+  EXPECT_EQ(detail::worker_count(3u, 10), 3u);
+  EXPECT_EQ(detail::worker_count(4000000000u, 7), 7u);
+  EXPECT_EQ(detail::worker_count(0u, 1000), detail::worker_count(0, 1000));
   EXPECT_EQ(detail::chunk_count(0, 8), 0u);
   EXPECT_EQ(detail::chunk_count(17, 8), 3u);
 }

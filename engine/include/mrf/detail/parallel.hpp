@@ -13,8 +13,9 @@
 namespace mrf::detail {
 
 /// Worker threads for a `threads` option (0 = all cores) and `tasks` tasks:
-/// at least 1, at most tasks.
-inline std::size_t worker_count(int threads, std::size_t tasks) {
+/// at least 1, at most tasks. `long long` takes the engine's `int` options
+/// and the mesh adapter's `unsigned` ones alike.
+inline std::size_t worker_count(long long threads, std::size_t tasks) {
   const std::size_t want = threads > 0 ? static_cast<std::size_t>(threads)
                                        : std::max(1u, std::thread::hardware_concurrency());
   return std::max<std::size_t>(1, std::min(want, tasks));
