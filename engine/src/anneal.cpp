@@ -49,6 +49,39 @@ const AcceptTable& accept_table() {
   return table;
 }
 
+// Downhill always, uphill with probability e^{−Δ/T}: accept when
+// uniform < e^{−z}, z = Δ/T, i.e. when z < −ln(uniform). The high 32 bits of
+// r give the uniform (the low 32 chose the label); its top bits pick a bucket
+// of uniforms whose −ln lies in [lo, hi), so only a z inside that interval
+// (about one proposal in a thousand) needs std::exp. The decisions are
+// exactly those of `uniform < std::exp(−z)`, without a data-dependent branch
+// in the common case. (A downhill move, z ≤ 0 < lo, is accepted by the first
+// test, except in the top bucket, where std::exp(−z) ≥ 1 > uniform decides it.)
+[[gnu::always_inline]] inline bool accepts(const AcceptTable& table, std::uint64_t r, double z) {
+  const std::uint64_t bits = r >> 32;
+  const std::size_t bucket = static_cast<std::size_t>(bits >> (32 - AcceptTable::bucket_bits));
+  const double lo = table.lo[bucket], hi = table.hi[bucket];
+  bool accept = z < lo;
+  if ((z >= lo) & (z < hi)) [[unlikely]]
+    accept = static_cast<double>(bits) * 0x1.0p-32 < std::exp(-z);
+  return accept;
+}
+
+// The proposed label: uniform among the C − 1 others, from the low 32 bits of
+// r. N = 2 (C fixed at 2): the other label, as below(r, 1) = 0 gives.
+template <unsigned N>
+[[gnu::always_inline]] inline unsigned proposal(std::uint64_t r, unsigned cur, unsigned C) {
+  if constexpr (N == 2) return cur ^ 1u;
+  const unsigned prop = cur + 1 + below(r, C - 1);  // < 2C: a subtraction, not a division
+  return prop >= C ? prop - C : prop;
+}
+
+// Field l of a word of W-bit fields.
+template <unsigned W, class Word>
+[[gnu::always_inline]] inline std::int32_t field(Word a, unsigned l) {
+  return static_cast<std::int32_t>((a >> (l * W)) & ((Word{1} << W) - 1));
+}
+
 // A barrier for the colour-class phases, which last only tens of
 // microseconds on meshes of some ten thousand sites: waiting threads spin
 // briefly (a futex sleep and wake-up costs about as much as a phase) and then
@@ -83,13 +116,13 @@ class PhaseBarrier {
 };
 
 // Which clique kinds the graph has: the Metropolis loop skips the counts of
-// an absent kind (a mesh has triangles only). ordered_triples: 3-site cliques
-// only, the rows and byte counts read from SiteGraph::sweep_rows(), by
-// position in the colour order; ordered_each: the same rows, every count
-// equal (a closed mesh), so no counts are read. unit_pairs: 2-site
-// cliques only, each neighbour in exactly one (face sites), so the loop needs
-// no multiplicities.
-enum class Kinds { triples, ordered_triples, ordered_each, pairs, unit_pairs, both };
+// an absent kind (a mesh has triangles only). counted: 3-site cliques only,
+// with SiteGraph::sweep_rows() and a packed count word per site that fits
+// (counted_bits), kept up to date as labels change, so that a sweep reads no
+// neighbour at all (see Sweeper::counted). unit_pairs: 2-site cliques only,
+// each neighbour in exactly one (face sites), so the loop needs no
+// multiplicities.
+enum class Kinds { triples, counted, pairs, unit_pairs, both };
 
 // The width of the fields, one per label, in which the Metropolis kernels
 // add a site's clique counts within one 64-bit word: 16 bits for C ≤ 4, 8 for
@@ -102,9 +135,23 @@ unsigned field_bits(const SiteGraph& graph, int C) {
   return 0;
 }
 
+// The field width of the count words of the counted kernel: the narrowest of
+// 8 and 16 bits in which every site's row counts sum (with every count equal
+// to k, the rows count 1 each and the sum is divided by k), C fields within
+// 64 bits; 0 when none fits (C > 8) or the graph has no sweep rows.
+unsigned counted_bits(const SiteGraph& graph, const SweepRows& rows, int C) {
+  if (rows.begin.empty()) return 0;
+  const std::uint64_t largest = graph.max_clique_sums().triples / std::max<std::uint64_t>(1, rows.triples_each);
+  if (C <= 8 && largest <= 0xff) return 8;
+  if (C <= 4 && largest <= 0xffff) return 16;
+  return 0;
+}
+
 class Sweeper {
  public:
-  Sweeper(const Energy& energy, Labeling& x, const AnnealOptions& o)
+  // threads: the threads that will run blocks at once (the counted kernel's
+  // updates of other sites' words are then atomic).
+  Sweeper(const Energy& energy, Labeling& x, const AnnealOptions& o, std::size_t threads)
       : energy_(energy), g_(energy.graph().neighbours()), x_(x), o_(o), C_(energy.labels()),
         two_beta_(2.0 * energy.beta()), two_beta2_(2.0 * energy.beta2()),
         // Raw CSR arrays (public members of Boost's CSR graph): the inner loop
@@ -113,9 +160,17 @@ class Sweeper {
         cliques_(boost::num_edges(g_) ? &g_[NeighbourGraph::edge_descriptor(0, 0)] : nullptr),
         // The heat bath reads the graph's own rows: no sweep rows built for it.
         rows_(o.update == SiteUpdate::metropolis ? energy.graph().sweep_rows(o.threads) : no_rows()),
-        kinds_(kinds_of(energy.graph(), cliques_, rows_)),
+        counted_bits_(counted_bits(energy.graph(), rows_, C_)),
+        kinds_(kinds_of(energy.graph(), cliques_, counted_bits_)),
         field_bits_(field_bits(energy.graph(), C_)),
-        unary_(o.update == SiteUpdate::metropolis ? ordered_unary(energy, o.threads) : detail::HugeBuffer<double>()) {}
+        shared_(threads > 1),
+        unary_(o.update == SiteUpdate::metropolis ? ordered_unary(energy, o.threads) : detail::HugeBuffer<double>()) {
+    if (kinds_ != Kinds::counted) return;
+    if (C_ * counted_bits_ <= 32)
+      init_counts(words32_);
+    else
+      init_counts(words64_);
+  }
 
   // Updates sites[0, count), positions first.. of the colour order, at
   // temperature 1 / inv_t in sweep `sweep`.
@@ -124,10 +179,14 @@ class Sweeper {
     switch (kinds_) {
       case Kinds::triples:
         return dispatch<Kinds::triples>(sites, first, count, sweep, inv_t);
-      case Kinds::ordered_triples:
-        return dispatch<Kinds::ordered_triples>(sites, first, count, sweep, inv_t);
-      case Kinds::ordered_each:
-        return dispatch<Kinds::ordered_each>(sites, first, count, sweep, inv_t);
+      case Kinds::counted:
+        if (!words64_.empty())
+          return counted_bits_ == 16 ? counted<0, 16>(words64_.data(), sites, first, count, sweep, inv_t)
+                                     : counted<0, 8>(words64_.data(), sites, first, count, sweep, inv_t);
+        if (counted_bits_ == 16) return counted<2, 16>(words32_.data(), sites, first, count, sweep, inv_t);
+        return C_ == 2   ? counted<2, 8>(words32_.data(), sites, first, count, sweep, inv_t)
+               : C_ == 3 ? counted<3, 8>(words32_.data(), sites, first, count, sweep, inv_t)
+                         : counted<0, 8>(words32_.data(), sites, first, count, sweep, inv_t);
       case Kinds::pairs:
         return dispatch<Kinds::pairs>(sites, first, count, sweep, inv_t);
       case Kinds::unit_pairs:
@@ -169,9 +228,8 @@ class Sweeper {
     return none;
   }
 
-  static Kinds kinds_of(const SiteGraph& graph, const NeighbourCliques* cliques, const SweepRows& rows) {
-    if (graph.pairs().empty())
-      return rows.begin.empty() ? Kinds::triples : rows.triples_each ? Kinds::ordered_each : Kinds::ordered_triples;
+  static Kinds kinds_of(const SiteGraph& graph, const NeighbourCliques* cliques, unsigned counted_bits) {
+    if (graph.pairs().empty()) return counted_bits != 0 ? Kinds::counted : Kinds::triples;
     if (!graph.triples().empty()) return Kinds::both;
     const std::size_t edges = boost::num_edges(graph.neighbours());
     for (std::size_t e = 0; e < edges; ++e)
@@ -191,21 +249,9 @@ class Sweeper {
     const SiteIndex* const rowstart = rowstart_;
     const SiteIndex* const column = column_;
     const NeighbourCliques* const cliques = cliques_;
-    // ordered kinds: the block's rows are rows first.. of sweep_rows().
-    constexpr bool ordered = K == Kinds::ordered_triples || K == Kinds::ordered_each;
-    const SiteIndex* const row_begin = rows_.begin.data() + (ordered ? first : 0);
-    const SiteIndex* const row_sites = rows_.neighbours.data();
-    const std::uint8_t* const row_triples = rows_.triples.data();
     const double two_beta = two_beta_, two_beta2 = two_beta2_;
     const unsigned C = N != 0 ? N : static_cast<unsigned>(C_);
-    const std::int32_t each = rows_.triples_each;
-    // A row entry's clique count: its byte, or 1 when every count is `each`
-    // (the sum is multiplied by `each` after the loop).
-    auto row_count = [row_triples](SiteIndex e) -> std::uint32_t {
-      if constexpr (K == Kinds::ordered_triples) return row_triples[e];
-      return 1;
-    };
-    constexpr bool has_triples = K == Kinds::triples || ordered || K == Kinds::both;
+    constexpr bool has_triples = K == Kinds::triples || K == Kinds::both;
     constexpr bool has_pairs = K == Kinds::pairs || K == Kinds::unit_pairs || K == Kinds::both;
     const std::uint64_t key = stream_key(o_.seed, static_cast<std::uint64_t>(sweep));
     const AcceptTable& table = accept_table();
@@ -216,13 +262,7 @@ class Sweeper {
       const SiteIndex s = sites[i];
       const std::uint64_t r = stream_bits(key, s);
       const unsigned cur = x[s];
-      unsigned prop;
-      if constexpr (N == 2) {
-        prop = cur ^ 1u;  // the same label as below(r, 1) = 0 gives
-      } else {
-        prop = cur + 1 + below(r, C - 1);  // < 2C: a subtraction, not a division
-        prop -= prop >= C ? C : 0;
-      }
+      const unsigned prop = proposal<N>(r, cur, C);
       // Σ_t n_st ([x_t = prop] − [x_t = cur]), for both clique counts n.
       std::int32_t d3 = 0, d2 = 0;
       if constexpr (W != 0) {
@@ -231,65 +271,139 @@ class Sweeper {
         // comparisons below, in the loop that dominates the sweep.
         constexpr unsigned log2_w = W == 16 ? 4 : 3;
         std::uint64_t a3 = 0, a2 = 0;
-        if constexpr (ordered) {
-          for (SiteIndex e = row_begin[i], end = row_begin[i + 1]; e < end; ++e)
-            a3 += std::uint64_t{row_count(e)} << (unsigned{x[row_sites[e]]} << log2_w);
-        } else {
-          for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
-            const unsigned shift = unsigned{x[column[e]]} << log2_w;
-            if constexpr (K == Kinds::triples || K == Kinds::both) a3 += std::uint64_t{cliques[e].triples} << shift;
-            if constexpr (K == Kinds::pairs || K == Kinds::both) a2 += std::uint64_t{cliques[e].pairs} << shift;
-            if constexpr (K == Kinds::unit_pairs) a2 += std::uint64_t{1} << shift;
-          }
+        for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
+          const unsigned shift = unsigned{x[column[e]]} << log2_w;
+          if constexpr (K == Kinds::triples || K == Kinds::both) a3 += std::uint64_t{cliques[e].triples} << shift;
+          if constexpr (K == Kinds::pairs || K == Kinds::both) a2 += std::uint64_t{cliques[e].pairs} << shift;
+          if constexpr (K == Kinds::unit_pairs) a2 += std::uint64_t{1} << shift;
         }
-        auto field = [](std::uint64_t a, unsigned l) {
-          return static_cast<std::int32_t>((a >> (l << log2_w)) & ((std::uint64_t{1} << W) - 1));
-        };
-        if constexpr (has_triples) d3 = field(a3, prop) - field(a3, cur);
-        if constexpr (K == Kinds::ordered_each) d3 *= each;
-        if constexpr (has_pairs) d2 = field(a2, prop) - field(a2, cur);
+        if constexpr (has_triples) d3 = field<W>(a3, prop) - field<W>(a3, cur);
+        if constexpr (has_pairs) d2 = field<W>(a2, prop) - field<W>(a2, cur);
       } else {
-        if constexpr (ordered) {
-          for (SiteIndex e = row_begin[i], end = row_begin[i + 1]; e < end; ++e) {
-            const unsigned t = x[row_sites[e]];
-            d3 += (std::int32_t{t == prop} - std::int32_t{t == cur}) * static_cast<std::int32_t>(row_count(e));
-          }
-          if constexpr (K == Kinds::ordered_each) d3 *= each;
-        } else {
-          for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
-            const unsigned t = x[column[e]];
-            const std::int32_t sel = std::int32_t{t == prop} - std::int32_t{t == cur};
-            if constexpr (K == Kinds::triples || K == Kinds::both) d3 += sel * cliques[e].triples;
-            if constexpr (K == Kinds::pairs || K == Kinds::both) d2 += sel * cliques[e].pairs;
-            if constexpr (K == Kinds::unit_pairs) d2 += sel;
-          }
+        for (SiteIndex e = rowstart[s], end = rowstart[s + 1]; e < end; ++e) {
+          const unsigned t = x[column[e]];
+          const std::int32_t sel = std::int32_t{t == prop} - std::int32_t{t == cur};
+          if constexpr (K == Kinds::triples || K == Kinds::both) d3 += sel * cliques[e].triples;
+          if constexpr (K == Kinds::pairs || K == Kinds::both) d2 += sel * cliques[e].pairs;
+          if constexpr (K == Kinds::unit_pairs) d2 += sel;
         }
       }
       const double* u = unary + i * C;
       double delta = u[prop] - u[cur];
       if constexpr (has_triples) delta -= two_beta * static_cast<double>(d3);
       if constexpr (has_pairs) delta -= two_beta2 * static_cast<double>(d2);
-      // Downhill always, uphill with probability e^{−Δ/T}: accept when
-      // uniform < e^{−z}, z = Δ/T, i.e. when z < −ln(uniform). The high 32
-      // bits give the uniform (the low 32 chose the label); its top bits pick
-      // a bucket of uniforms whose −ln lies in [lo, hi), so only a z inside
-      // that interval (about one proposal in a thousand) needs std::exp. The
-      // decisions are exactly those of `uniform < std::exp(−z)`, without a
-      // data-dependent branch in the common case.
-      const std::uint64_t bits = r >> 32;
-      const double z = delta * inv_t;
-      const std::size_t bucket = static_cast<std::size_t>(bits >> (32 - AcceptTable::bucket_bits));
-      // (A downhill move, z ≤ 0 < lo, is accepted by the first test, except
-      // in the top bucket, where std::exp(−z) ≥ 1 > uniform decides it.)
-      const double lo = table.lo[bucket], hi = table.hi[bucket];
-      bool accept = z < lo;
-      if ((z >= lo) & (z < hi)) [[unlikely]]
-        accept = static_cast<double>(bits) * 0x1.0p-32 < std::exp(-z);
+      const bool accept = accepts(table, r, delta * inv_t);
       x[s] = static_cast<Label>(accept ? prop : cur);
       delta_sum += accept ? delta : 0.0;
       changes += accept;
     }
     return BlockResult{delta_sum, changes};
+  }
+
+  // The kernel of the counted kind. Every position p of the colour order has
+  // a word of C fields of W bits, field l holding Σ_t n_pt [x_t = l] over its
+  // row (n: the row's clique count, 1 when all are equal, the sum then times
+  // triples_each). A site's local difference is read from its own word, so
+  // the sweep reads no neighbour; an accepted change adds
+  // n·(2^(W·prop) − 2^(W·cur)) to each neighbour's word (modulo 2^bits, which
+  // leaves every field exact: the true sums fit). Few proposals are accepted
+  // (about 0.3 % at a million sites, 14 % on Lion Head), so this does much
+  // less work than gathering every neighbour's label: at a million sites,
+  // C = 3, the annealing stage 0.44 → 0.26 s on one thread, 0.22 → 0.15 s on
+  // two (calm runs); Table 1's Lion Head 3.9 → 2.9 ms. It costs 5 bytes
+  // per site (the word and the label by position). The words hold exact
+  // integers, so they, and the decisions, are those of the comparing loop,
+  // for any order of the updates. A neighbour is never in the site's colour
+  // class, so no word is read while another thread may add to it; two sites
+  // of a class may share a neighbour, so the adds are atomic on two threads
+  // or more.
+  template <unsigned N, unsigned W, class Word>
+  BlockResult counted(Word* const words, const SiteIndex* sites, std::size_t first, std::size_t count, int sweep,
+                      double inv_t) const {
+    Label* const x = x_.data();
+    Label* const xp = ordered_labels_.data();  // labels by position
+    const SiteIndex* const row_begin = rows_.begin.data();
+    const SiteIndex* const row_positions = rows_.neighbours.data();
+    const std::uint8_t* const row_triples = rows_.triples.data();
+    const bool each = rows_.triples_each != 0;
+    const std::int32_t multiple = each ? rows_.triples_each : 1;
+    const bool shared = shared_;
+    const double two_beta = two_beta_;
+    const unsigned C = N != 0 ? N : static_cast<unsigned>(C_);
+    const std::uint64_t key = stream_key(o_.seed, static_cast<std::uint64_t>(sweep));
+    const AcceptTable& table = accept_table();
+    const double* const unary = unary_.data() + first * C;
+    double delta_sum = 0.0;
+    std::size_t changes = 0;
+    // Accepted changes wait in a batch: their rows are read only then, and
+    // seldom in the cache, so a batch's loads overlap instead of stalling
+    // the loop one change at a time.
+    constexpr std::size_t batch = 32;
+    SiteIndex moved[batch], row_first[batch], row_end[batch];
+    Word moves[batch];
+    std::size_t pending = 0;
+    auto flush = [&] {
+      for (std::size_t j = 0; j < pending; ++j) row_first[j] = row_begin[moved[j]], row_end[j] = row_begin[moved[j] + 1];
+      for (std::size_t j = 0; j < pending; ++j)
+        for (SiteIndex e = row_first[j]; e < row_end[j]; ++e) __builtin_prefetch(words + row_positions[e], 1);
+      for (std::size_t j = 0; j < pending; ++j)
+        for (SiteIndex e = row_first[j]; e < row_end[j]; ++e) {
+          const Word add = each ? moves[j] : moves[j] * row_triples[e];
+          Word& w = words[row_positions[e]];
+          if (shared)
+            std::atomic_ref<Word>(w).fetch_add(add, std::memory_order_relaxed);
+          else
+            w += add;
+        }
+      pending = 0;
+    };
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t p = first + i;
+      const SiteIndex s = sites[i];
+      const std::uint64_t r = stream_bits(key, s);
+      const unsigned cur = xp[p];
+      const unsigned prop = proposal<N>(r, cur, C);
+      const Word a = words[p];
+      const std::int32_t d3 = (field<W>(a, prop) - field<W>(a, cur)) * multiple;
+      const double* u = unary + i * C;
+      const double delta = u[prop] - u[cur] - two_beta * static_cast<double>(d3);
+      if (!accepts(table, r, delta * inv_t)) continue;
+      xp[p] = static_cast<Label>(prop);
+      x[s] = static_cast<Label>(prop);
+      delta_sum += delta;
+      ++changes;
+      moved[pending] = static_cast<SiteIndex>(p);
+      moves[pending] = (Word{1} << (prop * W)) - (Word{1} << (cur * W));
+      if (++pending == batch) flush();
+    }
+    flush();
+    return BlockResult{delta_sum, changes};
+  }
+
+  // The labels by position and every position's count word, from the
+  // starting labels.
+  template <class Word>
+  void init_counts(detail::HugeBuffer<Word>& words) {
+    const std::vector<SiteIndex>& sites = energy_.graph().colour_classes().sites;
+    const std::size_t n = sites.size();
+    const std::size_t workers = detail::worker_count(o_.threads, n);
+    constexpr std::size_t chunk = std::size_t{1} << 15;
+    ordered_labels_ = detail::HugeBuffer<Label>(n);
+    words = detail::HugeBuffer<Word>(n);
+    Label* const xp = ordered_labels_.data();
+    detail::for_chunks(n, chunk, workers, [&](std::size_t p, std::size_t end, std::size_t, std::size_t) {
+      for (; p < end; ++p) xp[p] = x_[sites[p]];
+    });
+    const unsigned shift = counted_bits_;
+    const bool each = rows_.triples_each != 0;
+    detail::for_chunks(n, chunk, workers, [&](std::size_t p, std::size_t end, std::size_t, std::size_t) {
+      for (; p < end; ++p) {
+        Word a = 0;
+        for (SiteIndex e = rows_.begin[p]; e < rows_.begin[p + 1]; ++e)
+          a += Word{each ? std::uint8_t{1} : rows_.triples[e]} << (shift * xp[rows_.neighbours[e]]);
+        words[p] = a;
+      }
+    });
   }
 
   BlockResult heat_bath(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
@@ -342,9 +456,17 @@ class Sweeper {
   const SiteIndex* column_;
   const NeighbourCliques* cliques_;
   const SweepRows& rows_;
+  const unsigned counted_bits_;
   const Kinds kinds_;
   const unsigned field_bits_;
+  const bool shared_;
   const detail::HugeBuffer<double> unary_;  // colour order, Metropolis only
+  // The counted kind's state, which its sweeps update (hence mutable, as the
+  // labels behind x_ are): labels in colour order, and the count words (32-bit
+  // when C·W ≤ 32, else 64-bit).
+  mutable detail::HugeBuffer<Label> ordered_labels_;
+  mutable detail::HugeBuffer<std::uint32_t> words32_;
+  mutable detail::HugeBuffer<std::uint64_t> words64_;
 };
 
 }  // namespace
@@ -377,7 +499,7 @@ OptimizeResult anneal(const Energy& energy, Labeling x, const AnnealOptions& o) 
   result.trace.reserve(static_cast<std::size_t>(o.iterations));
   // long double: the running sum absorbs up to 50·n small increments.
   long double running = energy.total(x, static_cast<int>(threads));
-  const Sweeper sweeper(energy, x, o);
+  const Sweeper sweeper(energy, x, o, threads);
   std::vector<BlockResult> block_results(blocks.size());
   const bool update = energy.labels() > 1;
 

@@ -333,11 +333,17 @@ const SweepRows& SiteGraph::sweep_rows(int threads) const {
     });
     for (std::size_t c = 0; c < chunks; ++c) chunk_begin[c + 1] += chunk_begin[c];
     begin[0] = 0;
+    // Each site's position in the colour order, for the rows' entries (freed
+    // before the annealing allocates its own tables).
+    detail::Buffer<SiteIndex> position(sites_);
+    detail::for_chunks(sites_, chunk, workers, [&](std::size_t p, std::size_t end, std::size_t, std::size_t) {
+      for (; p < end; ++p) position[sites[p]] = static_cast<SiteIndex>(p);
+    });
     detail::for_chunks(sites_, chunk, workers, [&](std::size_t p, std::size_t end, std::size_t task, std::size_t) {
       SiteIndex k = chunk_begin[task];  // (begin[p] of the chunk's first p is another chunk's)
       for (; p < end; ++p) {
         for (SiteIndex e = rowstart[sites[p]]; e < rowstart[sites[p] + 1]; ++e, ++k) {
-          out.neighbours[k] = column[e];
+          out.neighbours[k] = position[column[e]];
           if (!each) out.triples[k] = static_cast<std::uint8_t>(cliques[e].triples);
         }
         begin[p + 1] = k;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <mrf/error.hpp>
 
 #include "test_support.hpp"
@@ -215,6 +217,59 @@ TEST(Anneal, SameResultForAnyThreadCount) {
       const OptimizeResult many = anneal(e, Labeling(g.size(), 0), o);
       EXPECT_EQ(many.labels, one.labels) << threads;
       EXPECT_EQ(many.trace, one.trace) << threads;
+    }
+  }
+}
+
+// The counted kernel (3-site cliques only: a count word per site, updated as
+// labels change) must make the decisions of the loop that gathers every
+// neighbour's label. The twin graph has one 2-site clique more, on an edge
+// its triangles already have, with beta2 = 0: the same energy and the same
+// colouring, but the comparing loop. A 300-triangle fan beside the torus
+// makes its hub's counts sum past 255, so that C <= 4 takes 16-bit fields
+// there; C = 5..8 take 64-bit words of 8-bit fields, C = 9 none.
+TEST(Anneal, CountedKernelMakesTheDecisionsOfTheComparingLoop) {
+  const int w = 300, h = 200;
+  std::vector<Triple> base = test::torus_grid_triangles(w, h);
+  std::vector<Triple> open = base;
+  open.resize(open.size() - 40);  // counts 1 and 2
+  const SiteIndex hub = static_cast<SiteIndex>(w * h), rim = hub + 1;
+  std::vector<Triple> fan = base;
+  for (SiteIndex k = 0; k < 300; ++k) fan.push_back({hub, rim + k, rim + (k + 1) % 300});
+  for (const auto& [name, tri, n] : {std::tuple{"closed", base, std::size_t(w * h)},
+                                      std::tuple{"open", open, std::size_t(w * h)},
+                                      std::tuple{"fan", fan, std::size_t(w * h + 301)}}) {
+    const SiteGraph counted(n, {}, tri), comparing(n, {{tri[0][0], tri[0][1]}}, tri);
+    ASSERT_FALSE(counted.sweep_rows().begin.empty()) << name;
+    ASSERT_TRUE(comparing.sweep_rows().begin.empty()) << name;
+    for (int C : {2, 3, 4, 5, 8, 9}) {
+      Model m;
+      m.beta = 0.4;
+      m.beta2 = 0.0;
+      std::vector<double> means;
+      for (int l = 0; l < C; ++l) {
+        m.alpha.push_back(1.0 + 0.1 * l);
+        m.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Constant(1, 1, 0.8)});
+        means.push_back(l);
+      }
+      Labeling truth(n);
+      for (std::size_t s = 0; s < n; ++s) truth[s] = static_cast<Label>((s % static_cast<std::size_t>(w)) * C / w);
+      const Eigen::MatrixXd y = test::planted_observations(truth, means, 1.0, 5);
+      const Energy a(counted, m, y), b(comparing, m, y);
+      for (int threads : {1, 2}) {
+        AnnealOptions o;
+        o.iterations = 20;
+        o.seed = 9;
+        o.threads = threads;
+        std::size_t changes = 0;
+        o.on_sweep = [&](const SweepInfo& info) { return changes += info.changes, true; };
+        const OptimizeResult x = anneal(a, Labeling(n, 0), o);
+        const OptimizeResult z = anneal(b, Labeling(n, 0), o);
+        EXPECT_EQ(x.labels, z.labels) << name << ", C = " << C << ", threads " << threads;
+        EXPECT_EQ(x.trace, z.trace) << name << ", C = " << C << ", threads " << threads;
+        EXPECT_NEAR(x.energy, a.total(x.labels), 1e-9 * std::abs(x.energy)) << name << ", C = " << C;
+        EXPECT_GT(changes, n / 4) << name << ", C = " << C;  // both runs moved
+      }
     }
   }
 }

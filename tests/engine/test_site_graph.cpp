@@ -224,7 +224,7 @@ TEST(SiteGraph, SweepRowsAreTheRowsInColourOrderWithByteCounts) {
   for (std::size_t p = 0; p < order.size(); ++p) {
     std::size_t e = rows.begin[p];
     for (auto edge : boost::make_iterator_range(boost::out_edges(order[p], n))) {
-      wrong += e >= rows.begin[p + 1] || rows.neighbours[e] != boost::target(edge, n) || rows.triples[e] != n[edge].triples;
+      wrong += e >= rows.begin[p + 1] || order[rows.neighbours[e]] != boost::target(edge, n) || rows.triples[e] != n[edge].triples;
       counts.insert(rows.triples[e++]);
     }
     wrong += e != rows.begin[p + 1];
@@ -240,8 +240,9 @@ TEST(SiteGraph, SweepRowsAreTheRowsInColourOrderWithByteCounts) {
   ASSERT_EQ(closed_rows.begin.size(), closed.size() + 1);
   for (std::size_t p = 0; p < closed.size(); ++p) {
     const SiteIndex s = closed.colour_classes().sites[p];
-    std::vector<SiteIndex> row(closed_rows.neighbours.begin() + closed_rows.begin[p],
-                               closed_rows.neighbours.begin() + closed_rows.begin[p + 1]), expected;
+    std::vector<SiteIndex> row, expected;  // the neighbours' sites, from their positions
+    for (SiteIndex e = closed_rows.begin[p]; e < closed_rows.begin[p + 1]; ++e)
+      row.push_back(closed.colour_classes().sites[closed_rows.neighbours[e]]);
     for (auto edge : boost::make_iterator_range(boost::out_edges(s, closed.neighbours())))
       expected.push_back(boost::target(edge, closed.neighbours()));
     wrong += row != expected;

@@ -54,14 +54,16 @@ struct ColourClasses {
 /// Rows of the neighbour graph in colour-class order (SiteGraph::sweep_rows):
 /// row p, that of site colour_classes().sites[p], is
 /// neighbours[begin[p], begin[p + 1]), in the order of the site's own row,
-/// and triples[e] is the count of 3-site cliques neighbours[e] shares with it.
+/// each neighbour given by its position q in the colour order (the site
+/// colour_classes().sites[q]), and triples[e] is the count of 3-site cliques
+/// that neighbour shares with it.
 /// When every count is the same k (a closed triangle mesh: 2), triples is
 /// empty and triples_each = k, so that a sweep reads no counts at all.
 /// The arrays are detail::Buffer: the build's parallel passes write every
 /// entry, without a serial zero-fill first.
 struct SweepRows {
   detail::Buffer<SiteIndex> begin;           ///< #sites + 1 offsets into neighbours and triples
-  detail::Buffer<SiteIndex> neighbours;      ///< #edges neighbour sites
+  detail::Buffer<SiteIndex> neighbours;      ///< #edges neighbours' positions in the colour order
   detail::Buffer<std::uint8_t> triples;      ///< #edges 3-site clique counts, or none when triples_each > 0
   std::uint8_t triples_each = 0;             ///< the count of every edge when they are all equal, else 0
 };
@@ -128,10 +130,11 @@ class SiteGraph {
   /// with each 3-site clique count as a byte (or, all counts equal, one byte
   /// for all), when the graph has 3-site cliques only and every count is
   /// below 256 (every triangle mesh); empty otherwise. The Metropolis sweeps
-  /// read these: a class's rows are then one contiguous stretch instead of
-  /// every few sites' rows among the other classes', and the counts take a
-  /// byte instead of a 4-byte bundle (on a million sites, annealing 0.56 →
-  /// 0.45 s on one thread, 0.32 → 0.25 s on two). Computed on first use, once,
+  /// use these: a class's rows are then one contiguous stretch instead of
+  /// every few sites' rows among the other classes', the counts take a
+  /// byte instead of a 4-byte bundle, and the neighbours' positions index the
+  /// annealing's tables in colour order (its count words, anneal.cpp).
+  /// Computed on first use, once,
   /// thread-safely (4 bytes per site and 5 per edge, 4 when the counts are all
   /// equal), on `threads` threads (0: all cores; the first call's count is
   /// used); copies share it. Throws mrf::Error if threads < 0.
