@@ -117,9 +117,9 @@ class PhaseBarrier {
 
 // Which clique kinds the graph has: the Metropolis loop skips the counts of
 // an absent kind (a mesh has triangles only). counted: 3-site cliques only,
-// with SiteGraph::sweep_rows() and a packed count word per site that fits
-// (counted_bits), kept up to date as labels change, so that a sweep reads no
-// neighbour at all (see Sweeper::counted). unit_pairs: 2-site cliques only,
+// with a packed count word per site that fits (counted_bits), kept up to
+// date as labels change, so that a sweep reads no neighbour at all (see
+// Sweeper::counted). unit_pairs: 2-site cliques only,
 // each neighbour in exactly one (face sites), so the loop needs no
 // multiplicities.
 enum class Kinds { triples, counted, pairs, unit_pairs, both };
@@ -136,12 +136,10 @@ unsigned field_bits(const SiteGraph& graph, int C) {
 }
 
 // The field width of the count words of the counted kernel: the narrowest of
-// 8 and 16 bits in which every site's row counts sum (with every count equal
-// to k, the rows count 1 each and the sum is divided by k), C fields within
-// 64 bits; 0 when none fits (C > 8) or the graph has no sweep rows.
-unsigned counted_bits(const SiteGraph& graph, const SweepRows& rows, int C) {
-  if (rows.begin.empty()) return 0;
-  const std::uint64_t largest = graph.max_clique_sums().triples / std::max<std::uint64_t>(1, rows.triples_each);
+// 8 and 16 bits in which every site's 3-site clique counts sum, C fields
+// within 64 bits; 0 when none fits (C > 8, or a hub of over 32767 triangles).
+unsigned counted_bits(const SiteGraph& graph, int C) {
+  const std::uint64_t largest = graph.max_clique_sums().triples;
   if (C <= 8 && largest <= 0xff) return 8;
   if (C <= 4 && largest <= 0xffff) return 16;
   return 0;
@@ -158,9 +156,7 @@ class Sweeper {
         // then runs on three pointers the compiler keeps in registers.
         rowstart_(g_.m_forward.m_rowstart.data()), column_(g_.m_forward.m_column.data()),
         cliques_(boost::num_edges(g_) ? &g_[NeighbourGraph::edge_descriptor(0, 0)] : nullptr),
-        // The heat bath reads the graph's own rows: no sweep rows built for it.
-        rows_(o.update == SiteUpdate::metropolis ? energy.graph().sweep_rows(o.threads) : no_rows()),
-        counted_bits_(counted_bits(energy.graph(), rows_, C_)),
+        counted_bits_(o.update == SiteUpdate::metropolis ? counted_bits(energy.graph(), C_) : 0),
         kinds_(kinds_of(energy.graph(), cliques_, counted_bits_)),
         field_bits_(field_bits(energy.graph(), C_)),
         shared_(threads > 1),
@@ -221,11 +217,6 @@ class Sweeper {
                            std::copy_n(energy.unary_row(sites[p]), C, out.data() + p * C);
                        });
     return out;
-  }
-
-  static const SweepRows& no_rows() {
-    static const SweepRows none;
-    return none;
   }
 
   static Kinds kinds_of(const SiteGraph& graph, const NeighbourCliques* cliques, unsigned counted_bits) {
@@ -301,17 +292,18 @@ class Sweeper {
   }
 
   // The kernel of the counted kind. Every position p of the colour order has
-  // a word of C fields of W bits, field l holding Σ_t n_pt [x_t = l] over its
-  // row (n: the row's clique count, 1 when all are equal, the sum then times
-  // triples_each). A site's local difference is read from its own word, so
-  // the sweep reads no neighbour; an accepted change adds
+  // a word of C fields of W bits, field l holding Σ_t n_st [x_t = l] over the
+  // neighbours t of its site s (n: their 3-site clique count). A site's local
+  // difference is read from its own word, so the sweep reads no neighbour (the
+  // words, the labels and the unary table are read front to back in colour
+  // order); an accepted change adds
   // n·(2^(W·prop) − 2^(W·cur)) to each neighbour's word (modulo 2^bits, which
   // leaves every field exact: the true sums fit). Few proposals are accepted
   // (about 0.3 % at a million sites, 14 % on Lion Head), so this does much
   // less work than gathering every neighbour's label: at a million sites,
   // C = 3, the annealing stage 0.44 → 0.26 s on one thread, 0.22 → 0.15 s on
-  // two (calm runs); Table 1's Lion Head 3.9 → 2.9 ms. It costs 5 bytes
-  // per site (the word and the label by position). The words hold exact
+  // two (calm runs); Table 1's Lion Head 3.9 → 2.9 ms. It costs 9 bytes per
+  // site (the word, the label and the site's position). The words hold exact
   // integers, so they, and the decisions, are those of the comparing loop,
   // for any order of the updates. A neighbour is never in the site's colour
   // class, so no word is read while another thread may add to it; two sites
@@ -322,11 +314,10 @@ class Sweeper {
                       double inv_t) const {
     Label* const x = x_.data();
     Label* const xp = ordered_labels_.data();  // labels by position
-    const SiteIndex* const row_begin = rows_.begin.data();
-    const SiteIndex* const row_positions = rows_.neighbours.data();
-    const std::uint8_t* const row_triples = rows_.triples.data();
-    const bool each = rows_.triples_each != 0;
-    const std::int32_t multiple = each ? rows_.triples_each : 1;
+    const SiteIndex* const rowstart = rowstart_;
+    const SiteIndex* const column = column_;
+    const NeighbourCliques* const cliques = cliques_;
+    const SiteIndex* const position = position_.data();
     const bool shared = shared_;
     const double two_beta = two_beta_;
     const unsigned C = N != 0 ? N : static_cast<unsigned>(C_);
@@ -343,13 +334,15 @@ class Sweeper {
     Word moves[batch];
     std::size_t pending = 0;
     auto flush = [&] {
-      for (std::size_t j = 0; j < pending; ++j) row_first[j] = row_begin[moved[j]], row_end[j] = row_begin[moved[j] + 1];
+      for (std::size_t j = 0; j < pending; ++j) row_first[j] = rowstart[moved[j]], row_end[j] = rowstart[moved[j] + 1];
       for (std::size_t j = 0; j < pending; ++j)
-        for (SiteIndex e = row_first[j]; e < row_end[j]; ++e) __builtin_prefetch(words + row_positions[e], 1);
+        for (SiteIndex e = row_first[j]; e < row_end[j]; ++e) __builtin_prefetch(position + column[e]);
+      for (std::size_t j = 0; j < pending; ++j)
+        for (SiteIndex e = row_first[j]; e < row_end[j]; ++e) __builtin_prefetch(words + position[column[e]], 1);
       for (std::size_t j = 0; j < pending; ++j)
         for (SiteIndex e = row_first[j]; e < row_end[j]; ++e) {
-          const Word add = each ? moves[j] : moves[j] * row_triples[e];
-          Word& w = words[row_positions[e]];
+          const Word add = moves[j] * cliques[e].triples;
+          Word& w = words[position[column[e]]];
           if (shared)
             std::atomic_ref<Word>(w).fetch_add(add, std::memory_order_relaxed);
           else
@@ -364,7 +357,7 @@ class Sweeper {
       const unsigned cur = xp[p];
       const unsigned prop = proposal<N>(r, cur, C);
       const Word a = words[p];
-      const std::int32_t d3 = (field<W>(a, prop) - field<W>(a, cur)) * multiple;
+      const std::int32_t d3 = field<W>(a, prop) - field<W>(a, cur);
       const double* u = unary + i * C;
       const double delta = u[prop] - u[cur] - two_beta * static_cast<double>(d3);
       if (!accepts(table, r, delta * inv_t)) continue;
@@ -372,7 +365,7 @@ class Sweeper {
       x[s] = static_cast<Label>(prop);
       delta_sum += delta;
       ++changes;
-      moved[pending] = static_cast<SiteIndex>(p);
+      moved[pending] = s;
       moves[pending] = (Word{1} << (prop * W)) - (Word{1} << (cur * W));
       if (++pending == batch) flush();
     }
@@ -380,28 +373,31 @@ class Sweeper {
     return BlockResult{delta_sum, changes};
   }
 
-  // The labels by position and every position's count word, from the
-  // starting labels.
+  // Every site's position in the colour order, the labels by position, and
+  // every position's count word, from the starting labels. By site, reading
+  // the neighbour graph's rows front to back; the writes by position go to
+  // one window per colour class (ColourClasses orders a class by stretch).
   template <class Word>
   void init_counts(detail::HugeBuffer<Word>& words) {
     const std::vector<SiteIndex>& sites = energy_.graph().colour_classes().sites;
     const std::size_t n = sites.size();
     const std::size_t workers = detail::worker_count(o_.threads, n);
     constexpr std::size_t chunk = std::size_t{1} << 15;
+    position_ = detail::HugeBuffer<SiteIndex>(n);
     ordered_labels_ = detail::HugeBuffer<Label>(n);
     words = detail::HugeBuffer<Word>(n);
-    Label* const xp = ordered_labels_.data();
+    SiteIndex* const position = position_.data();
     detail::for_chunks(n, chunk, workers, [&](std::size_t p, std::size_t end, std::size_t, std::size_t) {
-      for (; p < end; ++p) xp[p] = x_[sites[p]];
+      for (; p < end; ++p) position[sites[p]] = static_cast<SiteIndex>(p);
     });
-    const unsigned shift = counted_bits_;
-    const bool each = rows_.triples_each != 0;
-    detail::for_chunks(n, chunk, workers, [&](std::size_t p, std::size_t end, std::size_t, std::size_t) {
-      for (; p < end; ++p) {
+    const unsigned W = counted_bits_;
+    detail::for_chunks(n, chunk, workers, [&](std::size_t s, std::size_t end, std::size_t, std::size_t) {
+      for (; s < end; ++s) {
         Word a = 0;
-        for (SiteIndex e = rows_.begin[p]; e < rows_.begin[p + 1]; ++e)
-          a += Word{each ? std::uint8_t{1} : rows_.triples[e]} << (shift * xp[rows_.neighbours[e]]);
-        words[p] = a;
+        for (SiteIndex e = rowstart_[s]; e < rowstart_[s + 1]; ++e)
+          a += Word{cliques_[e].triples} << (W * x_[column_[e]]);
+        words[position[s]] = a;
+        ordered_labels_[position[s]] = x_[s];
       }
     });
   }
@@ -455,15 +451,16 @@ class Sweeper {
   const SiteIndex* rowstart_;
   const SiteIndex* column_;
   const NeighbourCliques* cliques_;
-  const SweepRows& rows_;
   const unsigned counted_bits_;
   const Kinds kinds_;
   const unsigned field_bits_;
   const bool shared_;
   const detail::HugeBuffer<double> unary_;  // colour order, Metropolis only
-  // The counted kind's state, which its sweeps update (hence mutable, as the
-  // labels behind x_ are): labels in colour order, and the count words (32-bit
-  // when C·W ≤ 32, else 64-bit).
+  // The counted kind's state: each site's position in the colour order, and,
+  // which its sweeps update (hence mutable, as the labels behind x_ are),
+  // the labels by position and the count words (32-bit when C·W ≤ 32, else
+  // 64-bit).
+  detail::HugeBuffer<SiteIndex> position_;
   mutable detail::HugeBuffer<Label> ordered_labels_;
   mutable detail::HugeBuffer<std::uint32_t> words32_;
   mutable detail::HugeBuffer<std::uint64_t> words64_;

@@ -93,13 +93,13 @@ TEST(Anneal, EveryKernelKeepsTheEnergyOfItsLabels) {
     }
   twice = grid_pairs;
   twice.insert(twice.end(), grid_pairs.begin(), grid_pairs.begin() + 40);  // some pairs count twice
-  // One triangle 300 times over: its edges' counts no longer fit the byte
-  // counts (SiteGraph::sweep_rows() is empty), so the sweeps read the
-  // neighbour graph's rows and 16-bit bundles.
+  // One triangle 300 times over: its sites' counts sum past 255, so the
+  // count words take 16-bit fields (C <= 4) or are not kept (C > 4: the
+  // loop that reads every neighbour's label).
   std::vector<Triple> heavy = test::torus_grid_triangles(w, h);
   heavy.insert(heavy.end(), 300, Triple{0, 1, static_cast<SiteIndex>(w)});
-  // With a boundary (40 triangles fewer): counts 1 and 2, read as bytes; the
-  // closed torus has every count 2, and its sweeps read none.
+  // With a boundary (40 triangles fewer): counts 1 and 2; the closed torus
+  // has every count 2.
   std::vector<Triple> open = test::torus_grid_triangles(w, h);
   open.resize(open.size() - 40);
   const std::vector<std::pair<const char*, SiteGraph>> graphs = {
@@ -136,9 +136,6 @@ TEST(Anneal, EveryKernelKeepsTheEnergyOfItsLabels) {
           ++checked;
           return true;
         };
-        const std::string k = kind;
-        ASSERT_EQ(g.sweep_rows().begin.empty(), k != "triples" && k != "triples, counts 1 and 2") << kind;
-        ASSERT_EQ(g.sweep_rows().triples_each, k == "triples" ? 2 : 0) << kind;
         anneal(e, Labeling(n, 0), o);
         EXPECT_EQ(checked, 30);
         // The run must have moved: a kernel that changes nothing keeps its energy trivially.
@@ -227,7 +224,8 @@ TEST(Anneal, SameResultForAnyThreadCount) {
 // its triangles already have, with beta2 = 0: the same energy and the same
 // colouring, but the comparing loop. A 300-triangle fan beside the torus
 // makes its hub's counts sum past 255, so that C <= 4 takes 16-bit fields
-// there; C = 5..8 take 64-bit words of 8-bit fields, C = 9 none.
+// and C > 4 the comparing loop there; elsewhere C = 5..8 take 64-bit words of
+// 8-bit fields, and C = 9 the comparing loop.
 TEST(Anneal, CountedKernelMakesTheDecisionsOfTheComparingLoop) {
   const int w = 300, h = 200;
   std::vector<Triple> base = test::torus_grid_triangles(w, h);
@@ -240,8 +238,6 @@ TEST(Anneal, CountedKernelMakesTheDecisionsOfTheComparingLoop) {
                                       std::tuple{"open", open, std::size_t(w * h)},
                                       std::tuple{"fan", fan, std::size_t(w * h + 301)}}) {
     const SiteGraph counted(n, {}, tri), comparing(n, {{tri[0][0], tri[0][1]}}, tri);
-    ASSERT_FALSE(counted.sweep_rows().begin.empty()) << name;
-    ASSERT_TRUE(comparing.sweep_rows().begin.empty()) << name;
     for (int C : {2, 3, 4, 5, 8, 9}) {
       Model m;
       m.beta = 0.4;

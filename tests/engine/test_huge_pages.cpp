@@ -7,7 +7,7 @@
 
 using namespace mrf;
 
-// Buffer and HugeBuffer skip only the zero-fill of resize(n) / vector(n):
+// HugeBuffer skips only the zero-fill of resize(n) / vector(n):
 // construction with a value, copies and growth must keep every element.
 template <class V>
 void check_buffer() {
@@ -27,13 +27,12 @@ void check_buffer() {
 }
 
 TEST(HugePages, BuffersKeepWhatIsWrittenAndGivenValues) {
-  check_buffer<detail::Buffer<int>>();
   check_buffer<detail::HugeBuffer<int>>();
   check_buffer<detail::HugeVector<int>>();
 }
 
 TEST(HugePages, BuffersConstructClassElementsWithTheirArguments) {
-  detail::Buffer<std::string> s(2, "site");
+  detail::HugeBuffer<std::string> s(2, "site");
   s.emplace_back(3, 'x');
   EXPECT_EQ(s[1], "site");
   EXPECT_EQ(s[2], "xxx");

@@ -207,68 +207,6 @@ TEST(SiteGraph, ColourClassesAreTheGreedyColouringInSiteOrderByDegree) {
   EXPECT_EQ(SiteGraph().colour_classes().begin, std::vector<std::size_t>{0});
 }
 
-TEST(SiteGraph, SweepRowsAreTheRowsInColourOrderWithByteCounts) {
-  // A torus grid with a boundary: counts 1 and 2.
-  std::vector<Triple> tri = test::torus_grid_triangles(30, 20);
-  tri.resize(tri.size() - 40);
-  const SiteGraph g(600, {}, tri);
-  const SweepRows& rows = g.sweep_rows();
-  EXPECT_EQ(&rows, &g.sweep_rows());  // computed once
-  const std::vector<SiteIndex>& order = g.colour_classes().sites;
-  const NeighbourGraph& n = g.neighbours();
-  ASSERT_EQ(rows.begin.size(), g.size() + 1);
-  ASSERT_EQ(rows.neighbours.size(), boost::num_edges(n));
-  ASSERT_EQ(rows.triples.size(), boost::num_edges(n));
-  std::size_t wrong = 0;
-  std::set<int> counts;
-  for (std::size_t p = 0; p < order.size(); ++p) {
-    std::size_t e = rows.begin[p];
-    for (auto edge : boost::make_iterator_range(boost::out_edges(order[p], n))) {
-      wrong += e >= rows.begin[p + 1] || order[rows.neighbours[e]] != boost::target(edge, n) || rows.triples[e] != n[edge].triples;
-      counts.insert(rows.triples[e++]);
-    }
-    wrong += e != rows.begin[p + 1];
-  }
-  EXPECT_EQ(wrong, 0u);
-  EXPECT_EQ(counts, (std::set<int>{1, 2}));
-  EXPECT_EQ(rows.triples_each, 0);
-  // Closed: every count 2, so one byte stands for all of them.
-  const SiteGraph closed = test::torus_grid(30, 20);
-  const SweepRows& closed_rows = closed.sweep_rows();
-  EXPECT_EQ(closed_rows.triples_each, 2);
-  EXPECT_TRUE(closed_rows.triples.empty());
-  ASSERT_EQ(closed_rows.begin.size(), closed.size() + 1);
-  for (std::size_t p = 0; p < closed.size(); ++p) {
-    const SiteIndex s = closed.colour_classes().sites[p];
-    std::vector<SiteIndex> row, expected;  // the neighbours' sites, from their positions
-    for (SiteIndex e = closed_rows.begin[p]; e < closed_rows.begin[p + 1]; ++e)
-      row.push_back(closed.colour_classes().sites[closed_rows.neighbours[e]]);
-    for (auto edge : boost::make_iterator_range(boost::out_edges(s, closed.neighbours())))
-      expected.push_back(boost::target(edge, closed.neighbours()));
-    wrong += row != expected;
-  }
-  EXPECT_EQ(wrong, 0u);
-  // 255 triangles on one edge fit a byte, 256 do not; 2-site cliques, or none, give no rows.
-  std::vector<Triple> fan;
-  for (SiteIndex k = 2; k < 257; ++k) fan.push_back({0, 1, k});
-  EXPECT_FALSE(SiteGraph(257, {}, fan).sweep_rows().begin.empty());
-  fan.push_back({1, 0, 2});
-  EXPECT_TRUE(SiteGraph(257, {}, fan).sweep_rows().begin.empty());
-  EXPECT_TRUE(SiteGraph(3, {{0, 1}}, {{0, 1, 2}}).sweep_rows().begin.empty());
-  EXPECT_TRUE(SiteGraph(3, {{0, 1}}, {}).sweep_rows().begin.empty());
-  EXPECT_TRUE(SiteGraph().sweep_rows().begin.empty());
-  EXPECT_THROW(SiteGraph(257, {}, fan).sweep_rows(-1), Error);
-}
-
-TEST(SiteGraph, SweepRowsOnAnyNumberOfThreads) {
-  const SiteGraph a = test::torus_grid(300, 300), b = test::torus_grid(300, 300);  // 3 chunks of rows
-  const SweepRows& one = a.sweep_rows(1);
-  const SweepRows& two = b.sweep_rows(2);
-  EXPECT_EQ(one.begin, two.begin);
-  EXPECT_EQ(one.neighbours, two.neighbours);
-  EXPECT_EQ(one.triples, two.triples);
-}
-
 TEST(SiteGraph, ColourClassesFromTwoThreadsAtOnce) {
   const SiteGraph g = test::torus_grid(300, 300);
   const ColourClasses* seen[2] = {nullptr, nullptr};

@@ -78,7 +78,10 @@ struct OptimizeResult {
 /// counter-based random numbers (seed, sweep, site) and per-block energy sums
 /// added in block order, labels and trace are identical for any thread count.
 /// Metropolis runs hold a copy of the unary table in colour order (n·C
-/// doubles) for the call, and use SiteGraph::sweep_rows() where it exists.
+/// doubles) for the call; on graphs of 3-site cliques only (triangle meshes)
+/// with C ≤ 8, also a word of per-label neighbour counts, the label and the
+/// colour position of every site (9 bytes per site when C ≤ 4), kept up to
+/// date as labels change, so that a sweep reads no neighbour's label.
 /// \param energy the bound model (n sites, C labels)
 /// \param labels n initial labels, each < C
 /// \throws mrf::Error on bad options or labels

@@ -13,7 +13,6 @@
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/range/iterator_range.hpp>
 
-#include <mrf/detail/huge_pages.hpp>
 
 namespace mrf {
 
@@ -49,23 +48,6 @@ struct NeighbourCliqueSums {
 struct ColourClasses {
   std::vector<SiteIndex> sites;     ///< n sites, class by class
   std::vector<std::size_t> begin;   ///< #classes + 1 offsets into sites
-};
-
-/// Rows of the neighbour graph in colour-class order (SiteGraph::sweep_rows):
-/// row p, that of site colour_classes().sites[p], is
-/// neighbours[begin[p], begin[p + 1]), in the order of the site's own row,
-/// each neighbour given by its position q in the colour order (the site
-/// colour_classes().sites[q]), and triples[e] is the count of 3-site cliques
-/// that neighbour shares with it.
-/// When every count is the same k (a closed triangle mesh: 2), triples is
-/// empty and triples_each = k, so that a sweep reads no counts at all.
-/// The arrays are detail::Buffer: the build's parallel passes write every
-/// entry, without a serial zero-fill first.
-struct SweepRows {
-  detail::Buffer<SiteIndex> begin;           ///< #sites + 1 offsets into neighbours and triples
-  detail::Buffer<SiteIndex> neighbours;      ///< #edges neighbours' positions in the colour order
-  detail::Buffer<std::uint8_t> triples;      ///< #edges 3-site clique counts, or none when triples_each > 0
-  std::uint8_t triples_each = 0;             ///< the count of every edge when they are all equal, else 0
 };
 
 /// Boost.Graph CSR graph of the neighbourhood: both directions of every
@@ -126,20 +108,6 @@ class SiteGraph {
   /// pipeline can have it computed beforehand on another thread; copies share it.
   const ColourClasses& colour_classes() const;
 
-  /// The neighbour rows once more, in the order of colour_classes().sites,
-  /// with each 3-site clique count as a byte (or, all counts equal, one byte
-  /// for all), when the graph has 3-site cliques only and every count is
-  /// below 256 (every triangle mesh); empty otherwise. The Metropolis sweeps
-  /// use these: a class's rows are then one contiguous stretch instead of
-  /// every few sites' rows among the other classes', the counts take a
-  /// byte instead of a 4-byte bundle, and the neighbours' positions index the
-  /// annealing's tables in colour order (its count words, anneal.cpp).
-  /// Computed on first use, once,
-  /// thread-safely (4 bytes per site and 5 per edge, 4 when the counts are all
-  /// equal), on `threads` threads (0: all cores; the first call's count is
-  /// used); copies share it. Throws mrf::Error if threads < 0.
-  const SweepRows& sweep_rows(int threads = 1) const;
-
  private:
   struct Index {
     std::vector<std::uint32_t> offsets, entries;  // entries[offsets[s]..offsets[s+1])
@@ -157,17 +125,12 @@ class SiteGraph {
     std::once_flag built;
     ColourClasses classes;
   };
-  struct Rows {
-    std::once_flag built;
-    SweepRows rows;
-  };
 
   std::size_t sites_ = 0;
   std::vector<Pair> pairs_;
   std::vector<Triple> triples_;
   std::shared_ptr<Incidence> incidence_ = std::make_shared<Incidence>();
   std::shared_ptr<Colouring> colouring_ = std::make_shared<Colouring>();
-  std::shared_ptr<Rows> sweep_rows_ = std::make_shared<Rows>();
   NeighbourGraph graph_;
   NeighbourCliqueSums max_clique_sums_;
 };

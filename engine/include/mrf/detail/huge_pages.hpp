@@ -126,12 +126,8 @@ struct DefaultInitAllocator : Base {
   }
 };
 
-/// A vector whose elements start unwritten (DefaultInitAllocator over
-/// std::allocator): every element is to be written before it is read.
-template <class T>
-using Buffer = std::vector<T, DefaultInitAllocator<T>>;
-
-/// The same with HugePageAllocator's blocks (a mapping of their own).
+/// A vector whose elements start unwritten (DefaultInitAllocator) in
+/// HugePageAllocator's blocks: every element is to be written before it is read.
 template <class T>
 using HugeBuffer = std::vector<T, DefaultInitAllocator<T, HugePageAllocator<T>>>;
 
