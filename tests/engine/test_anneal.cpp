@@ -36,6 +36,29 @@ double brute_force_minimum(const Energy& e) {
   return best;
 }
 
+// C labels, label l with mean l and variance 0.8, α_l = 1 + 0.1·l, and n
+// observations planted in C stripes across a grid w sites wide.
+struct Stripes {
+  Model model;
+  Eigen::MatrixXd y;
+};
+
+Stripes stripes(int C, double beta, double beta2, std::size_t n, int w, std::uint64_t seed) {
+  Stripes out;
+  out.model.beta = beta;
+  out.model.beta2 = beta2;
+  std::vector<double> means;
+  for (int l = 0; l < C; ++l) {
+    out.model.alpha.push_back(1.0 + 0.1 * l);
+    out.model.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Constant(1, 1, 0.8)});
+    means.push_back(l);
+  }
+  Labeling truth(n);
+  for (std::size_t s = 0; s < n; ++s) truth[s] = static_cast<Label>((s % static_cast<std::size_t>(w)) * C / w);
+  out.y = test::planted_observations(truth, means, 1.0, seed);
+  return out;
+}
+
 }  // namespace
 
 TEST(Anneal, SlowScheduleReachesTheBruteForceMinimum) {
@@ -112,18 +135,8 @@ TEST(Anneal, EveryKernelKeepsTheEnergyOfItsLabels) {
   for (const auto& [kind, g] : graphs)
     for (int C : {2, 3, 4, 5, 9})
       for (SiteUpdate update : {SiteUpdate::metropolis, SiteUpdate::heat_bath}) {
-        Model m;
-        m.beta = 0.45;
-        m.beta2 = 0.35;
-        std::vector<double> means;
-        for (int l = 0; l < C; ++l) {
-          m.alpha.push_back(1.0 + 0.1 * l);
-          m.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Constant(1, 1, 0.8)});
-          means.push_back(l);
-        }
-        Labeling truth(n);
-        for (std::size_t s = 0; s < n; ++s) truth[s] = static_cast<Label>((s % static_cast<std::size_t>(w)) * C / w);
-        const Energy e(g, m, test::planted_observations(truth, means, 1.0, 3));
+        const Stripes m = stripes(C, 0.45, 0.35, n, w, 3);
+        const Energy e(g, m.model, m.y);
         AnnealOptions o;
         o.update = update;
         o.iterations = 30;
@@ -239,19 +252,8 @@ TEST(Anneal, CountedKernelMakesTheDecisionsOfTheComparingLoop) {
                                       std::tuple{"fan", fan, std::size_t(w * h + 301)}}) {
     const SiteGraph counted(n, {}, tri), comparing(n, {{tri[0][0], tri[0][1]}}, tri);
     for (int C : {2, 3, 4, 5, 8, 9}) {
-      Model m;
-      m.beta = 0.4;
-      m.beta2 = 0.0;
-      std::vector<double> means;
-      for (int l = 0; l < C; ++l) {
-        m.alpha.push_back(1.0 + 0.1 * l);
-        m.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Constant(1, 1, 0.8)});
-        means.push_back(l);
-      }
-      Labeling truth(n);
-      for (std::size_t s = 0; s < n; ++s) truth[s] = static_cast<Label>((s % static_cast<std::size_t>(w)) * C / w);
-      const Eigen::MatrixXd y = test::planted_observations(truth, means, 1.0, 5);
-      const Energy a(counted, m, y), b(comparing, m, y);
+      const Stripes m = stripes(C, 0.4, 0.0, n, w, 5);
+      const Energy a(counted, m.model, m.y), b(comparing, m.model, m.y);
       for (int threads : {1, 2}) {
         AnnealOptions o;
         o.iterations = 20;
