@@ -302,7 +302,7 @@ class Sweeper {
   // (about 0.3 % at a million sites, 14 % on Lion Head), so this does much
   // less work than gathering every neighbour's label: at a million sites,
   // C = 3, the annealing stage 0.44 → 0.26 s on one thread, 0.22 → 0.15 s on
-  // two (calm runs); Table 1's Lion Head 3.9 → 2.9 ms. It costs 9 bytes per
+  // two (calm runs); Table 1's Lion Head 4.4 → 3.4 ms. It costs 9 bytes per
   // site (the word, the label and the site's position). The words hold exact
   // integers, so they, and the decisions, are those of the comparing loop,
   // for any order of the updates. A neighbour is never in the site's colour
