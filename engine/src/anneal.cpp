@@ -303,7 +303,7 @@ class Sweeper {
   // less work than gathering every neighbour's label: at a million sites,
   // C = 3, the annealing stage 0.44 → 0.26 s on one thread, 0.22 → 0.15 s on
   // two (calm runs); Table 1's Lion Head 4.4 → 3.4 ms. It costs 9 bytes per
-  // site (the word, the label and the site's position). The words hold exact
+  // site for C ≤ 4 (the word, the label and the site's position). The words hold exact
   // integers, so they, and the decisions, are those of the comparing loop,
   // for any order of the updates. A neighbour is never in the site's colour
   // class, so no word is read while another thread may add to it; two sites
