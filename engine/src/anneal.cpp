@@ -119,9 +119,8 @@ class PhaseBarrier {
 // an absent kind (a mesh has triangles only). counted: 3-site cliques only,
 // with a packed count word per site that fits (counted_bits), kept up to
 // date as labels change, so that a sweep reads no neighbour at all (see
-// Sweeper::counted). unit_pairs: 2-site cliques only,
-// each neighbour in exactly one (face sites), so the loop needs no
-// multiplicities.
+// Sweeper::counted). unit_pairs: 2-site cliques only, each neighbour in
+// exactly one (face sites), so the loop needs no multiplicities.
 enum class Kinds { triples, counted, pairs, unit_pairs, both };
 
 // The width of the fields, one per label, in which the Metropolis kernels
@@ -137,7 +136,8 @@ unsigned field_bits(const SiteGraph& graph, int C) {
 
 // The field width of the count words of the counted kernel: the narrowest of
 // 8 and 16 bits in which every site's 3-site clique counts sum, C fields
-// within 64 bits; 0 when none fits (C > 8, or a hub of over 32767 triangles).
+// within 64 bits; 0 when none fits (C > 8; C > 4 and a site of degree 128 or
+// more; a hub of over 32767 triangles).
 unsigned counted_bits(const SiteGraph& graph, int C) {
   const std::uint64_t largest = graph.max_clique_sums().triples;
   if (C <= 8 && largest <= 0xff) return 8;
