@@ -136,8 +136,9 @@ unsigned field_bits(const SiteGraph& graph, int C) {
 
 // The field width of the count words of the counted kernel: the narrowest of
 // 8 and 16 bits in which every site's 3-site clique counts sum, C fields
-// within 64 bits; 0 when none fits (C > 8; C > 4 and a site of degree 128 or
-// more; a hub of over 32767 triangles).
+// within 64 bits; 0 when none fits (C > 8; C > 4 and a site whose counts sum
+// past 255, as a closed mesh's vertex of degree 128 does; a hub of over 32767
+// triangles).
 unsigned counted_bits(const SiteGraph& graph, int C) {
   const std::uint64_t largest = graph.max_clique_sums().triples;
   if (C <= 8 && largest <= 0xff) return 8;
