@@ -3,14 +3,21 @@ include(GoogleTest)
 
 # One executable per library, so that adding a test file needs no CMake edit.
 function(meshmrf_test_suite name dir)
+  set(cli "$<$<TARGET_EXISTS:meshmrf>:$<TARGET_FILE:meshmrf>>")
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
-  add_executable(${name} ${sources})
+  # The paths live in one generated file (support/test_paths.hpp), so that the
+  # other objects do not depend on where the tree and the build are.
+  set(paths ${CMAKE_CURRENT_BINARY_DIR}/${name}_paths.cpp)
+  file(GENERATE OUTPUT ${paths} CONTENT "#include \"test_paths.hpp\"
+namespace mrf::test {
+const char* cli_path() { return R\"(${cli})\"; }
+const char* data_dir() { return R\"(${MESHMRF_DATA_DIR})\"; }
+const char* test_data_dir() { return R\"(${CMAKE_CURRENT_SOURCE_DIR}/data)\"; }
+}
+")
+  add_executable(${name} ${sources} ${paths})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  target_compile_definitions(${name} PRIVATE
-    MESHMRF_DATA_DIR="${MESHMRF_DATA_DIR}"
-    MESHMRF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    MESHMRF_CLI="$<$<TARGET_EXISTS:meshmrf>:$<TARGET_FILE:meshmrf>>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 

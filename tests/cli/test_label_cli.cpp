@@ -202,7 +202,7 @@ TEST(LabelCli, RefusesToOverwriteItsInputAndMissingFolders) {
 TEST(LabelCli, HelpListsEveryOptionWithDefaults) {
   test::TempDir dir;
   const std::string out = dir / "help.txt";
-  const int status = std::system((std::string("'") + MESHMRF_CLI + "' label --help >'" + out + "' 2>&1").c_str());
+  const int status = std::system((std::string("'") + mrf::test::cli_path() + "' label --help >'" + out + "' 2>&1").c_str());
   ASSERT_EQ(WEXITSTATUS(status), 0);
   const std::string help = test::read_text(out);
   for (const char* opt : {"-k", "--attribute", "--out", "--labels", "--report", "--seed", "--iterations", "--t1",

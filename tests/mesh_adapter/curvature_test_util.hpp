@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "mrf/mesh/surface_mesh.hpp"
+#include "test_paths.hpp"
 
 namespace mrf::mesh::test {
 
@@ -30,7 +31,7 @@ inline SurfaceMesh scaled(const SurfaceMesh& mesh, double s) {
 /// Reads a sample mesh with CGAL's reader (the project reader lives elsewhere).
 inline SurfaceMesh sample_mesh(const std::string& name) {
   SurfaceMesh m;
-  const std::string path = std::string(MESHMRF_DATA_DIR) + "/" + name;
+  const std::string path = std::string(mrf::test::data_dir()) + "/" + name;
   if (!CGAL::IO::read_OFF(path, m)) m.clear();
   return m;
 }

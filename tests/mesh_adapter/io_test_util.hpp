@@ -24,6 +24,7 @@
 #include <mrf/mesh/surface_mesh.hpp>
 
 #include "temp_dir.hpp"
+#include "test_paths.hpp"
 
 namespace mrf::mesh::io_test {
 
@@ -99,6 +100,6 @@ inline SurfaceMesh test_sphere(int levels, double r) {
   return mesh;
 }
 
-inline std::string data_file(const std::string& name) { return std::string(MESHMRF_DATA_DIR) + "/" + name; }
+inline std::string data_file(const std::string& name) { return std::string(mrf::test::data_dir()) + "/" + name; }
 
 }  // namespace mrf::mesh::io_test

@@ -18,7 +18,7 @@ using namespace mrf::mesh::io_test;
 namespace {
 
 std::string finding(const std::string& target, const std::string& name) {
-  return std::string(MESHMRF_TEST_DATA_DIR) + "/fuzz/" + target + "/" + name;
+  return std::string(mrf::test::test_data_dir()) + "/fuzz/" + target + "/" + name;
 }
 
 }  // namespace
@@ -60,7 +60,7 @@ TEST(ReadMeshRegressions, AsciiOffNegativeFaceEntry) {
 TEST(ReadMeshRegressions, EveryFindingIsAnErrorOrAMesh) {
   std::size_t files = 0;
   for (const std::string target : {"read_off", "read_ply", "read_obj", "read_stl"}) {
-    const std::filesystem::path folder = std::string(MESHMRF_TEST_DATA_DIR) + "/fuzz/" + target;
+    const std::filesystem::path folder = std::string(mrf::test::test_data_dir()) + "/fuzz/" + target;
     if (!std::filesystem::exists(folder)) continue;
     for (const auto& entry : std::filesystem::directory_iterator(folder)) {
       ++files;

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "temp_dir.hpp"
+#include "test_paths.hpp"
 
 namespace mrf::test {
 
@@ -23,7 +24,7 @@ struct Run {
 // Runs `meshmrf ARGS` (ARGS already shell-quoted), capturing stderr.
 inline Run run_cli(const TempDir& dir, const std::string& args) {
   const std::string err_file = dir / ".stderr";
-  const std::string cmd = std::string("'") + MESHMRF_CLI + "' " + args + " 2>'" + err_file + "' >/dev/null";
+  const std::string cmd = std::string("'") + cli_path() + "' " + args + " 2>'" + err_file + "' >/dev/null";
   const int status = std::system(cmd.c_str());
   Run r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
@@ -33,7 +34,7 @@ inline Run run_cli(const TempDir& dir, const std::string& args) {
 }
 
 inline std::string sample_mesh(const std::string& name) {
-  const std::string p = std::string(MESHMRF_DATA_DIR) + "/" + name;
+  const std::string p = std::string(data_dir()) + "/" + name;
   if (!std::filesystem::exists(p))
     ADD_FAILURE() << "sample mesh " << p << " missing: run `bash .ci/test` (it extracts libcgal-demo's meshes)";
   return p;
