@@ -44,24 +44,47 @@ if(MESHMRF_BUILD_FUZZERS)
 endif()
 
 # --- Installation: headers, libraries and the CMake package `meshmrf` -------
+# One export set per component, so that find_package(meshmrf COMPONENTS engine)
+# needs only Boost and Eigen; the adapter's set adds CGAL and libpng.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS meshmrf_engine meshmrf_mesh_adapter EXPORT meshmrfTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY engine/include/ mesh_adapter/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(MESHMRF_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/meshmrf)
-install(EXPORT meshmrfTargets NAMESPACE meshmrf:: DESTINATION ${MESHMRF_CMAKE_DIR})
+foreach(component engine mesh_adapter)
+  install(TARGETS meshmrf_${component} EXPORT meshmrf_${component}_targets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT meshmrf_${component}_targets NAMESPACE meshmrf:: DESTINATION ${MESHMRF_CMAKE_DIR})
+endforeach()
+install(DIRECTORY engine/include/ mesh_adapter/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/meshmrfConfig.cmake CONTENT [[
-# meshmrf CMake package: targets meshmrf::engine and meshmrf::mesh_adapter.
+# meshmrf CMake package. Components: engine (target meshmrf::engine: Boost,
+# Eigen) and mesh_adapter (meshmrf::mesh_adapter: the engine, CGAL, libpng);
+# without COMPONENTS, both.
 include(CMakeFindDependencyMacro)
+set(_meshmrf_components ${${CMAKE_FIND_PACKAGE_NAME}_FIND_COMPONENTS})
+if(NOT _meshmrf_components)
+  set(_meshmrf_components engine mesh_adapter)
+endif()
+foreach(_meshmrf_c IN LISTS _meshmrf_components)
+  if(NOT _meshmrf_c MATCHES "^(engine|mesh_adapter)$")
+    set(${CMAKE_FIND_PACKAGE_NAME}_FOUND FALSE)
+    set(${CMAKE_FIND_PACKAGE_NAME}_NOT_FOUND_MESSAGE "unknown component '${_meshmrf_c}' (engine, mesh_adapter)")
+    return()
+  endif()
+endforeach()
 find_dependency(Boost 1.74)
 find_dependency(Eigen3 3.3 NO_MODULE)
 find_dependency(Threads)
-find_dependency(CGAL 5.5)
-find_dependency(PNG)
-include("${CMAKE_CURRENT_LIST_DIR}/meshmrfTargets.cmake")
+include("${CMAKE_CURRENT_LIST_DIR}/meshmrf_engine_targets.cmake")
+if("mesh_adapter" IN_LIST _meshmrf_components)
+  find_dependency(CGAL 5.5)
+  find_dependency(PNG)
+  include("${CMAKE_CURRENT_LIST_DIR}/meshmrf_mesh_adapter_targets.cmake")
+endif()
+foreach(_meshmrf_c IN LISTS _meshmrf_components)
+  set(${CMAKE_FIND_PACKAGE_NAME}_${_meshmrf_c}_FOUND TRUE)
+endforeach()
 ]] @ONLY)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/meshmrfConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)

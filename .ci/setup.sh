@@ -1,6 +1,7 @@
 # Shared set-up of the README's two commands (sourced by .ci/demo and .ci/test):
 # installs the Debian packages that are missing, extracts CGAL's sample meshes
-# into _data/, configures and builds into build/. Idempotent: a second run
+# into _data/, configures and builds into build/ (only MESHMRF_BUILD_TARGETS
+# when the sourcing script sets it). Idempotent: a second run
 # installs nothing, extracts nothing and rebuilds only what changed.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -42,5 +43,13 @@ if [ ! -f "$ROOT/_data/meshes/dino.off" ]; then
   mv "$tmp/data/meshes" "$ROOT/_data/meshes"
 fi
 
+# A compiler cache, where one is installed, makes rebuilds of other checkouts
+# and of the sanitized build (.ci/sanitize) cheap; nothing depends on it.
+# CMake reads the variable when it first configures a build folder.
+if command -v ccache >/dev/null 2>&1 && [ -z "${CMAKE_CXX_COMPILER_LAUNCHER:-}" ]; then
+  export CMAKE_CXX_COMPILER_LAUNCHER=ccache
+fi
 cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$BUILD" -j "$JOBS"
+# MESHMRF_BUILD_TARGETS: what the sourcing script needs (default: everything).
+# shellcheck disable=SC2086
+cmake --build "$BUILD" -j "$JOBS" ${MESHMRF_BUILD_TARGETS:+--target $MESHMRF_BUILD_TARGETS}

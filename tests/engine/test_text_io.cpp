@@ -5,7 +5,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <ctime>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -158,7 +157,8 @@ TEST(TextIo, WrongRowCountUsesNoun) {
   EXPECT_EQ(generic, path + ": 2 rows, expected 1 (one per site)");
 }
 
-TEST(TextIo, MillionRowsAreFast) {
+// A million rows parse to the values written (their speed: bench_read_speed).
+TEST(TextIo, MillionRowsParse) {
   TempDir dir;
   const std::string path = dir.file("big.txt");
   {
@@ -168,18 +168,12 @@ TEST(TextIo, MillionRowsAreFast) {
       text += std::to_string(i * 0.001) + " " + std::to_string(-i) + " 1.5e-3\n";
     std::ofstream(path, std::ios::binary) << text;
   }
-  // Processor time, so that a loaded machine does not fail the test.
-  const std::clock_t start = std::clock();
   const Eigen::MatrixXd m = mrf::read_matrix_file(path, 1'000'000);
-  const double seconds = double(std::clock() - start) / CLOCKS_PER_SEC;
   ASSERT_EQ(m.rows(), 1'000'000);
   ASSERT_EQ(m.cols(), 3);
   EXPECT_EQ(m(999'999, 1), -999'999);
+  EXPECT_EQ(m(123'456, 0), 123.456);
   EXPECT_EQ(m(12, 2), 1.5e-3);
-#ifdef NDEBUG
-  EXPECT_LT(seconds, 0.5);
-#endif
-  (void)seconds;
 }
 
 TEST(TextIo, LabelsFileIsOneIntegerPerLine) {

@@ -1,7 +1,7 @@
 // Inputs that the fuzz targets (tests/fuzz/) found to crash a mesh reader or
 // hit undefined behaviour, kept byte for byte in tests/data/fuzz/TARGET/.
-// Each now gives the mrf::Error named here; under the sanitizers.unit_tests
-// ctest (ASan + UBSan) a regression also shows as a sanitizer report.
+// Each now gives the mrf::Error named here; in the sanitized run of the tests
+// (.ci/sanitize: ASan + UBSan) a regression also shows as a sanitizer report.
 
 #include <mrf/mesh/read_mesh.hpp>
 #include <mrf/memory_limit.hpp>
