@@ -13,9 +13,10 @@ file(REMOVE_RECURSE ${WORK})
 set(consumer_build ${WORK}/consumer)
 # The program is a C++ block of docs/library.md, so the documented examples
 # are the ones compiled: the first block (the mesh adapter's example) for
-# find_package and subdirectory, the second (the engine's) for engine.
+# find_package, the second (the engine's) for engine and subdirectory (which
+# then builds the engine alone from the source tree).
 file(READ ${SOURCE}/docs/library.md rest)
-if(MODE STREQUAL "engine")
+if(NOT MODE STREQUAL "find_package")
   set(skip 1)
 else()
   set(skip 0)
@@ -45,7 +46,7 @@ else()
       -DCMAKE_BUILD_TYPE=Release -DMESHMRF_SOURCE_DIR=${SOURCE} -DCONSUMER_SOURCE=${WORK}/consumer.cpp)
 endif()
 run(${CMAKE_COMMAND} --build ${consumer_build} -j 2)
-if(MODE STREQUAL "engine")
+if(NOT MODE STREQUAL "find_package")
   run(${consumer_build}/consumer)
   set(expected "^sites 40 regions 2 labels 20 20")
 else()
