@@ -27,8 +27,8 @@ TEST(Palette, OkabeItoOrderAndCycle) {
   EXPECT_EQ(label_colour(5), (C{0xD5, 0x5E, 0x00}));
   EXPECT_EQ(label_colour(6), (C{0xCC, 0x79, 0xA7}));
   EXPECT_EQ(label_colour(7), (C{0x99, 0x99, 0x99}));
-  EXPECT_EQ(label_colour(8), label_colour(0));
-  EXPECT_EQ(label_colour(255), label_colour(7));
+  EXPECT_EQ(label_colour(24), label_colour(0));
+  EXPECT_EQ(label_colour(255), label_colour(15));
 }
 
 // A mesh with awkward coordinates, a quad, a triangle and an isolated vertex.
