@@ -14,7 +14,6 @@
 
 #include <mrf/error.hpp>
 #include <mrf/mesh/palette.hpp>
-#include <mrf/mesh/write_labeled_elements.hpp>
 #include <mrf/text_io.hpp>
 
 namespace mrf::mesh {
@@ -33,28 +32,70 @@ void check_size(int width, int height, const std::string& who) {
 }
 
 // Orthographic camera: screen x along right, screen y along up, depth along
-// eye (towards the viewer, larger is nearer).
+// eye (towards the viewer, larger is nearer); light towards the light.
 struct Camera {
-  Vec3 eye, right, up;
+  Vec3 eye, right, up, light;
 };
 
-Camera make_camera(RenderOptions::View view) {
-  const Vec3 world_up(0, 0, 1);
-  Camera c;
-  switch (view) {
-    case RenderOptions::View::front: c.eye = Vec3(0, -1, 0); break;
-    case RenderOptions::View::side: c.eye = Vec3(1, 0, 0); break;
-    case RenderOptions::View::top: c.eye = Vec3(0, 0, 1); break;
-    case RenderOptions::View::iso: c.eye = Vec3(1, -1, 1).normalized(); break;
+// The front, right and up axes of each choice of up (see render.hpp).
+struct Axes {
+  Vec3 front, right, up;
+};
+
+Axes axes_of(RenderOptions::Up up) {
+  switch (up) {
+    case RenderOptions::Up::x: return {Vec3(0, 0, -1), Vec3(0, 1, 0), Vec3(1, 0, 0)};
+    case RenderOptions::Up::z: return {Vec3(0, -1, 0), Vec3(1, 0, 0), Vec3(0, 0, 1)};
+    case RenderOptions::Up::y: break;
   }
+  return {Vec3(0, 0, 1), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+}
+
+Vec3 eye_of(RenderOptions::View view, const Axes& a) {
+  switch (view) {
+    case RenderOptions::View::front: return a.front;
+    case RenderOptions::View::side: return a.right;
+    case RenderOptions::View::top: return a.up;
+    case RenderOptions::View::iso:
+    case RenderOptions::View::automatic: break;
+  }
+  return (a.front + a.right + a.up).normalized();
+}
+
+// view is not automatic.
+Camera make_camera(RenderOptions::View view, RenderOptions::Up up) {
+  const Axes a = axes_of(up);
+  Camera c;
+  c.eye = eye_of(view, a);
   if (view == RenderOptions::View::top) {
-    c.right = Vec3(1, 0, 0);
-    c.up = Vec3(0, 1, 0);
+    c.right = a.right;
+    c.up = -a.front;
   } else {
-    c.right = (-c.eye).cross(world_up).normalized();
+    c.right = (-c.eye).cross(a.up).normalized();
     c.up = c.right.cross(-c.eye);
   }
+  c.light = (c.eye + 0.4 * c.up - 0.3 * c.right).normalized();
   return c;
+}
+
+// The view of options.view == automatic (see render.hpp) from the face
+// normals (Newell: length twice the area, so |n . d| / 2 is the projected area).
+RenderOptions::View resolve_view(const RenderOptions& o, const std::vector<Vec3>& face_normals) {
+  using View = RenderOptions::View;
+  if (o.view != View::automatic) return o.view;
+  const Axes a = axes_of(o.up);
+  const auto projected = [&](View v) {
+    const Vec3 d = eye_of(v, a);
+    double sum = 0.0;
+    for (const Vec3& n : face_normals) sum += std::abs(n.dot(d));
+    return 0.5 * sum;
+  };
+  View best = View::iso;
+  double best_area = 1.1 * projected(View::iso);
+  for (const View v : {View::front, View::side, View::top})
+    if (const double area = projected(v); area >= best_area && (best == View::iso || area > best_area))
+      best = v, best_area = area;
+  return best;
 }
 
 // A key per vertex or face: equal keys, same region (no line between).
@@ -66,20 +107,20 @@ struct Scene {
   // blending (labels). Ignored for face colours.
   bool crisp = false;
   std::span<const std::uint32_t> keys;  // same length as colours; empty: no lines
+  // Lines between vertex pairs in their own colours, drawn over the surface.
+  std::span<const std::array<std::uint32_t, 2>> edge_lines;
+  std::span<const Colour> edge_colours;  // same length as edge_lines
+  // Rows at the bottom of the picture kept free of the mesh (the legend).
+  int bottom_band = 0;
 };
 
 class Rasteriser {
  public:
-  Rasteriser(const SurfaceMesh& mesh, const RenderOptions& o) : o_(o), cam_(make_camera(o.view)) {
+  // world: the vertex positions (finite); band: rows at the bottom left free.
+  Rasteriser(const SurfaceMesh& mesh, std::vector<Vec3> world, const RenderOptions& o, const Camera& cam, int band)
+      : o_(o), cam_(cam), world_(std::move(world)) {
     const std::size_t nv = mesh.number_of_vertices();
-    world_.resize(nv);
     screen_.resize(nv);
-    for (const auto v : mesh.vertices()) {
-      const Point& p = mesh.point(v);
-      const Vec3 q(p.x(), p.y(), p.z());
-      if (!q.allFinite()) throw Error("render: vertex " + std::to_string(v.idx()) + " has a non-finite coordinate");
-      world_[v.idx()] = q;
-    }
     // Fit the projected vertices of the faces (isolated vertices are not drawn).
     double lo_x = std::numeric_limits<double>::infinity(), hi_x = -lo_x, lo_y = lo_x, hi_y = -lo_x;
     double lo_z = lo_x, hi_z = -lo_x;
@@ -91,7 +132,7 @@ class Rasteriser {
       lo_y = std::min(lo_y, y), hi_y = std::max(hi_y, y);
       lo_z = std::min(lo_z, z), hi_z = std::max(hi_z, z);
     }
-    const double W = o.width, H = o.height;
+    const double W = o.width, H = o.height - band;
     const double margin = 0.05 * std::min(W, H);
     const double aw = W - 2 * margin > 0 ? W - 2 * margin : W, ah = H - 2 * margin > 0 ? H - 2 * margin : H;
     const double w = hi_x - lo_x, h = hi_y - lo_y;
@@ -102,6 +143,7 @@ class Rasteriser {
     if (!std::isfinite(s) || s <= 0) s = 1.0;  // overflowing extents
     scale_ = s;
     const double cx = 0.5 * (lo_x + hi_x), cy = 0.5 * (lo_y + hi_y);
+    band_ = band;
     for (std::size_t i = 0; i < nv; ++i) {
       const Vec3& q = world_[i];
       screen_[i] = project(q, cx, cy);
@@ -119,14 +161,14 @@ class Rasteriser {
   // Screen position (pixel units, y down) and depth.
   Vec3 project(const Vec3& q, double cx, double cy) const {
     return Vec3(0.5 * o_.width + (q.dot(cam_.right) - cx) * scale_,
-                0.5 * o_.height - (q.dot(cam_.up) - cy) * scale_, q.dot(cam_.eye));
+                0.5 * (o_.height - band_) - (q.dot(cam_.up) - cy) * scale_, q.dot(cam_.eye));
   }
   Vec3 project(const Vec3& q) const { return project(q, cx_, cy_); }
 
   double shade(const Vec3& n) const {
     const double len = n.norm();
     if (!(len > 0) || !std::isfinite(len)) return ambient + diffuse;
-    return ambient + diffuse * std::abs(n.dot(cam_.eye)) / len;
+    return ambient + diffuse * std::abs(n.dot(cam_.light)) / len;
   }
 
   const Vec3& world(std::size_t v) const { return world_[v]; }
@@ -163,8 +205,8 @@ class Rasteriser {
     }
   }
 
-  // A black depth-tested line between two world points.
-  void line(const Vec3& p, const Vec3& q) {
+  // A depth-tested line between two world points.
+  void line(const Vec3& p, const Vec3& q, const Colour& colour = {0, 0, 0}) {
     const Vec3 a = project(p), b = project(q);
     const int thickness = std::min(o_.width, o_.height) >= 600 ? 2 : 1;
     const double len = std::max(std::abs(b.x() - a.x()), std::abs(b.y() - a.y()));
@@ -181,7 +223,7 @@ class Rasteriser {
           if (px < 0 || py < 0 || px >= o_.width || py >= o_.height) continue;
           const std::size_t i = std::size_t(py) * std::size_t(o_.width) + std::size_t(px);
           if (z + depth_tolerance_ < depth_[i]) continue;
-          image_.rgb[3 * i] = image_.rgb[3 * i + 1] = image_.rgb[3 * i + 2] = 0;
+          std::memcpy(&image_.rgb[3 * i], colour.data(), 3);
         }
     }
   }
@@ -193,17 +235,18 @@ class Rasteriser {
   Camera cam_;
   std::vector<Vec3> world_, screen_;
   double scale_ = 1.0, cx_ = 0.0, cy_ = 0.0, depth_tolerance_ = 0.0;
+  int band_ = 0;
   Image image_;
   std::vector<double> depth_;
 };
 
 // Newell normal of a face: its direction is the face normal, its length twice
 // the area of a planar polygon.
-Vec3 newell_normal(const std::vector<std::size_t>& corners, const Rasteriser& r) {
+Vec3 newell_normal(const std::vector<std::size_t>& corners, const std::vector<Vec3>& world) {
   Vec3 n = Vec3::Zero();
   for (std::size_t k = 0; k < corners.size(); ++k) {
-    const Vec3& p = r.world(corners[k]);
-    const Vec3& q = r.world(corners[(k + 1) % corners.size()]);
+    const Vec3& p = world[corners[k]];
+    const Vec3& q = world[corners[(k + 1) % corners.size()]];
     n += Vec3((p.y() - q.y()) * (p.z() + q.z()), (p.z() - q.z()) * (p.x() + q.x()), (p.x() - q.x()) * (p.y() + q.y()));
   }
   return n;
@@ -218,40 +261,60 @@ Image render(const Scene& scene, const RenderOptions& o) {
   if (scene.colours.size() != n)
     throw Error("render: " + std::to_string(scene.colours.size()) + " colours for " + std::to_string(n) +
                 (scene.per_face ? " faces" : " vertices"));
-  Rasteriser r(mesh, o);
+  std::vector<Vec3> world(mesh.number_of_vertices());
+  for (const auto v : mesh.vertices()) {
+    const Point& p = mesh.point(v);
+    world[v.idx()] = Vec3(p.x(), p.y(), p.z());
+    if (!world[v.idx()].allFinite())
+      throw Error("render: vertex " + std::to_string(v.idx()) + " has a non-finite coordinate");
+  }
 
-  // Corner lists and face normals; vertex normals are their sums (area weighted).
+  // Corner lists, face normals and the faces around each vertex.
   std::vector<std::vector<std::size_t>> faces;
   faces.reserve(mesh.number_of_faces());
   std::vector<Vec3> face_normal;
   face_normal.reserve(mesh.number_of_faces());
-  std::vector<Vec3> vertex_normal(mesh.number_of_vertices(), Vec3::Zero());
+  std::vector<std::vector<std::size_t>> vertex_faces(mesh.number_of_vertices());
   for (const auto f : mesh.faces()) {
     std::vector<std::size_t> corners;
     for (const auto v : mesh.vertices_around_face(mesh.halfedge(f))) corners.push_back(v.idx());
-    const Vec3 nf = newell_normal(corners, r);
-    for (const std::size_t v : corners) vertex_normal[v] += nf;
-    face_normal.push_back(nf);
+    for (const std::size_t v : corners) vertex_faces[v].push_back(faces.size());
+    face_normal.push_back(newell_normal(corners, world));
     faces.push_back(std::move(corners));
   }
+  const Camera camera = make_camera(resolve_view(o, face_normal), o.up);
+  Rasteriser r(mesh, std::move(world), o, camera, scene.bottom_band);
 
-  std::vector<double> vertex_shade(mesh.number_of_vertices(), ambient + diffuse);
-  if (o.gouraud)
-    for (std::size_t v = 0; v < vertex_normal.size(); ++v) vertex_shade[v] = r.shade(vertex_normal[v]);
+  // Shade at each corner: the normals of the faces around the vertex within
+  // the crease angle of this face's (always this face itself).
+  const double crease = std::clamp(std::isfinite(o.crease_degrees) ? o.crease_degrees : 0.0, 0.0, 180.0);
+  const double cos_crease = crease >= 180.0 ? -2.0 : std::cos(crease * 3.14159265358979323846 / 180.0);
+  std::vector<std::vector<double>> corner_shade(faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const Vec3& nf = face_normal[f];
+    const double flat = r.shade(nf);
+    for (const std::size_t v : faces[f]) {
+      if (crease <= 0.0) {
+        corner_shade[f].push_back(flat);
+        continue;
+      }
+      Vec3 n = nf;
+      for (const std::size_t g : vertex_faces[v]) {
+        const Vec3& ng = face_normal[g];
+        if (g != f && nf.dot(ng) >= cos_crease * nf.norm() * ng.norm()) n += ng;
+      }
+      // A vertex whose normals cancel out takes the face's own.
+      corner_shade[f].push_back(n.squaredNorm() > 0 ? r.shade(n) : flat);
+    }
+  }
 
   const bool lines = o.label_edges && !scene.keys.empty();
   std::vector<std::pair<Vec3, Vec3>> segments;
   for (std::size_t f = 0; f < faces.size(); ++f) {
     const std::vector<std::size_t>& c = faces[f];
-    const double flat = r.shade(face_normal[f]);
     for (std::size_t k = 1; k + 1 < c.size(); ++k) {
       const std::array<std::size_t, 3> t{c[0], c[k], c[k + 1]};
-      std::array<double, 3> shade{flat, flat, flat};
-      if (o.gouraud)
-        for (int j = 0; j < 3; ++j) {
-          // A vertex whose normals cancel out takes the face's own.
-          shade[j] = vertex_normal[t[j]].squaredNorm() > 0 ? vertex_shade[t[j]] : flat;
-        }
+      const std::array<double, 3> shade{corner_shade[f][0], corner_shade[f][k], corner_shade[f][k + 1]};
       const auto at = [&](double w0, double w1, double w2) {
         const double s = w0 * shade[0] + w1 * shade[1] + w2 * shade[2];
         std::array<double, 3> rgb{};
@@ -301,6 +364,8 @@ Image render(const Scene& scene, const RenderOptions& o) {
         segments.emplace_back(r.world(mesh.source(h).idx()), r.world(mesh.target(h).idx()));
     }
   for (const auto& [p, q] : segments) r.line(p, q);
+  for (std::size_t e = 0; e < scene.edge_lines.size(); ++e)
+    r.line(r.world(scene.edge_lines[e][0]), r.world(scene.edge_lines[e][1]), scene.edge_colours[e]);
   return r.take();
 }
 
@@ -328,6 +393,82 @@ Colour cool_warm(double t) {
   Colour c;
   for (int k = 0; k < 3; ++k) c[k] = std::uint8_t(std::lround((1 - u) * table[i][k] + u * table[i + 1][k]));
   return c;
+}
+
+// --- legend ------------------------------------------------------------------
+
+// A 5x7 bitmap font for the characters of printf's %g: each glyph is 7 rows
+// of 5 bits, the most significant of the 5 on the left.
+const std::array<std::uint8_t, 7>* glyph(char ch) {
+  static constexpr std::array<std::uint8_t, 7> digits[10] = {
+      {0x0E, 0x11, 0x13, 0x15, 0x19, 0x11, 0x0E}, {0x04, 0x0C, 0x04, 0x04, 0x04, 0x04, 0x0E},
+      {0x0E, 0x11, 0x01, 0x02, 0x04, 0x08, 0x1F}, {0x1E, 0x01, 0x01, 0x0E, 0x01, 0x01, 0x1E},
+      {0x02, 0x06, 0x0A, 0x12, 0x1F, 0x02, 0x02}, {0x1F, 0x10, 0x1E, 0x01, 0x01, 0x11, 0x0E},
+      {0x06, 0x08, 0x10, 0x1E, 0x11, 0x11, 0x0E}, {0x1F, 0x01, 0x02, 0x04, 0x08, 0x08, 0x08},
+      {0x0E, 0x11, 0x11, 0x0E, 0x11, 0x11, 0x0E}, {0x0E, 0x11, 0x11, 0x0F, 0x01, 0x02, 0x0C}};
+  static constexpr std::array<std::uint8_t, 7> minus{0x00, 0x00, 0x00, 0x1F, 0x00, 0x00, 0x00};
+  static constexpr std::array<std::uint8_t, 7> plus{0x00, 0x04, 0x04, 0x1F, 0x04, 0x04, 0x00};
+  static constexpr std::array<std::uint8_t, 7> point{0x00, 0x00, 0x00, 0x00, 0x00, 0x0C, 0x0C};
+  static constexpr std::array<std::uint8_t, 7> e{0x00, 0x00, 0x0E, 0x11, 0x1F, 0x10, 0x0E};
+  if (ch >= '0' && ch <= '9') return &digits[ch - '0'];
+  if (ch == '-') return &minus;
+  if (ch == '+') return &plus;
+  if (ch == '.') return &point;
+  if (ch == 'e') return &e;
+  return nullptr;  // drawn as a space
+}
+
+void fill(Image& im, int x0, int y0, int w, int h, const Colour& c) {
+  for (int y = std::max(0, y0); y < std::min(im.height, y0 + h); ++y)
+    for (int x = std::max(0, x0); x < std::min(im.width, x0 + w); ++x)
+      std::memcpy(&im.rgb[3 * (std::size_t(y) * std::size_t(im.width) + std::size_t(x))], c.data(), 3);
+}
+
+// Text width in pixels at scale s: 6 s per character less the last gap.
+int text_width(const std::string& text, int s) { return text.empty() ? 0 : int(text.size()) * 6 * s - s; }
+
+void draw_text(Image& im, int x0, int y0, const std::string& text, int s) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto* g = glyph(text[i]);
+    if (!g) continue;
+    for (int row = 0; row < 7; ++row)
+      for (int col = 0; col < 5; ++col)
+        if ((*g)[row] >> (4 - col) & 1) fill(im, x0 + int(i) * 6 * s + col * s, y0 + row * s, s, s, {0, 0, 0});
+  }
+}
+
+// Legend geometry: glyph scale and band height (0: the picture is too small).
+struct Legend {
+  int scale = 1, band = 0;
+};
+
+Legend legend_layout(int width, int height) {
+  if (width < 60 || height < 40) return {};
+  Legend l;
+  l.scale = 1 + std::min(width, height) / 400;
+  l.band = 24 * l.scale;  // 4 margin, 8 bar, 3 gap, 7 text, 2 margin
+  return l;
+}
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+Colour cool_warm(double t);
+
+// The colour bar from lo to hi and both numbers, in the band at the bottom.
+void draw_legend(Image& im, const Legend& l, double lo, double hi) {
+  const int s = l.scale, top = im.height - l.band;
+  const int margin = std::max(2 * s, im.width / 20);
+  const int x0 = margin, x1 = im.width - margin;  // bar columns [x0, x1)
+  for (int x = x0; x < x1; ++x)
+    fill(im, x, top + 4 * s, 1, 8 * s, cool_warm(x1 - x0 > 1 ? double(x - x0) / double(x1 - x0 - 1) : 0.5));
+  const std::string a = number(lo), b = number(hi);
+  const int ty = top + 15 * s;
+  draw_text(im, x0, ty, a, s);
+  draw_text(im, std::max(x0 + text_width(a, s) + 3 * s, x1 - text_width(b, s)), ty, b, s);
 }
 
 // --- PNG ---------------------------------------------------------------------
@@ -406,10 +547,18 @@ Image render_labels(const SurfaceMesh& mesh, SiteKind kind, std::span<const std:
                                                       : std::string(to_string(kind)) + (n == 1 ? "" : "s");
     throw Error("render: " + std::to_string(labels.size()) + " labels for " + std::to_string(n) + " " + noun);
   }
-  std::vector<std::uint8_t> from_edges;
   if (kind == SiteKind::edge) {
-    from_edges = vertex_labels_from_edges(mesh, labels);
-    labels = from_edges;
+    // Coloured lines over a neutral surface.
+    const std::vector<std::array<std::uint32_t, 2>> pairs = edge_vertex_pairs(mesh);
+    std::vector<Colour> edge_colours(labels.size());
+    for (std::size_t i = 0; i < labels.size(); ++i) edge_colours[i] = label_colour(labels[i]);
+    const std::vector<Colour> grey(mesh.number_of_vertices(), Colour{215, 215, 215});
+    Scene s;
+    s.mesh = &mesh;
+    s.colours = grey;
+    s.edge_lines = pairs;
+    s.edge_colours = edge_colours;
+    return render(s, options);
   }
   std::vector<Colour> colours(labels.size());
   std::vector<std::uint32_t> keys(labels.size());
@@ -432,6 +581,7 @@ Image render_scalar(const SurfaceMesh& mesh, const Eigen::VectorXd& vertex_value
     if (!std::isfinite(vertex_values[i]))
       throw Error("render: vertex " + std::to_string(i) + " has a non-finite value");
   std::vector<Colour> colours(nv, cool_warm(0.5));
+  double lo = 0.0, hi = 0.0;
   if (nv > 0) {
     std::vector<double> sorted(vertex_values.data(), vertex_values.data() + nv);
     std::sort(sorted.begin(), sorted.end());
@@ -440,14 +590,19 @@ Image render_scalar(const SurfaceMesh& mesh, const Eigen::VectorXd& vertex_value
       const auto r = std::size_t(std::ceil(p * double(nv)));
       return sorted[std::clamp<std::size_t>(r, 1, nv) - 1];
     };
-    double lo = rank(0.01), hi = rank(0.99);
+    lo = rank(0.01), hi = rank(0.99);
     if (!(hi > lo)) lo = sorted.front(), hi = sorted.back();
     if (hi > lo)
       for (std::size_t i = 0; i < nv; ++i) colours[i] = cool_warm((vertex_values[Eigen::Index(i)] - lo) / (hi - lo));
   }
-  RenderOptions o = options;
-  o.label_edges = false;
-  return render_colored(mesh, colours, false, o);
+  const Legend legend = options.legend ? legend_layout(options.width, options.height) : Legend{};
+  Scene s;
+  s.mesh = &mesh;
+  s.colours = colours;
+  s.bottom_band = legend.band;
+  Image image = render(s, options);
+  if (legend.band > 0) draw_legend(image, legend, lo, hi);
+  return image;
 }
 
 void write_png(const std::string& path, const Image& image) {

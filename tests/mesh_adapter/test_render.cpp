@@ -8,6 +8,8 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <numbers>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -45,10 +47,52 @@ int closest_label(const Rgb& p, int labels) {
   return best;
 }
 
+// The views of the tests below are z up (the label splits are by z).
 RenderOptions options(int w, int h, RenderOptions::View view = RenderOptions::View::front) {
   RenderOptions o;
   o.width = w, o.height = h, o.view = view;
+  o.up = RenderOptions::Up::z;
   return o;
+}
+
+// Default options but the size.
+RenderOptions sized(int w, int h) {
+  RenderOptions o;
+  o.width = w, o.height = h;
+  return o;
+}
+
+// Axis-aligned box [0, sx] x [0, sy] x [0, sz], 12 outward triangles.
+SurfaceMesh box(double sx, double sy, double sz) {
+  SurfaceMesh m;
+  std::array<SurfaceMesh::Vertex_index, 8> v;
+  for (int i = 0; i < 8; ++i) v[i] = m.add_vertex(Point(i & 1 ? sx : 0, i & 2 ? sy : 0, i & 4 ? sz : 0));
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    m.add_face(v[q[0]], v[q[1]], v[q[2]]);
+    m.add_face(v[q[0]], v[q[2]], v[q[3]]);
+  }
+  return m;
+}
+
+bool is_background(const Rgb& p) { return p == Rgb{255, 255, 255}; }
+
+// Pixels the mesh covers (not the white background), as a fraction.
+double covered_fraction(const Image& im) {
+  std::size_t n = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) n += !is_background(pixel(im, x, y));
+  return double(n) / (double(im.width) * im.height);
+}
+
+// Bounding box of the covered pixels: {x0, y0, x1, y1}, inclusive.
+std::array<int, 4> covered_box(const Image& im) {
+  std::array<int, 4> b{im.width, im.height, -1, -1};
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x)
+      if (!is_background(pixel(im, x, y)))
+        b = {std::min(b[0], x), std::min(b[1], y), std::max(b[2], x), std::max(b[3], y)};
+  return b;
 }
 
 // Vertex label 1 above the plane z = 0 (up in every view but top), 0 below.
@@ -147,9 +191,9 @@ TEST(Render, FaceAndEdgeLabels) {
     for (const auto v : m.vertices_around_face(m.halfedge(f))) z += m.point(v).z();
     faces.push_back(z > 0 ? 2 : 4);
   }
-  for (const bool gouraud : {true, false}) {
+  for (const double crease : {30.0, 0.0, 180.0}) {
     RenderOptions o = options(200, 160);
-    o.gouraud = gouraud;
+    o.crease_degrees = crease;
     const Image im = render_labels(m, SiteKind::face, faces, o);
     EXPECT_EQ(closest_label(pixel(im, 100, 30), 8), 2);
     EXPECT_EQ(closest_label(pixel(im, 100, 130), 8), 4);
@@ -158,18 +202,28 @@ TEST(Render, FaceAndEdgeLabels) {
     EXPECT_GT(black, 0);
   }
   // Flat and smooth shading differ.
-  RenderOptions flat = options(200, 160);
-  flat.gouraud = false;
-  EXPECT_NE(render_labels(m, SiteKind::face, faces, flat).rgb,
-            render_labels(m, SiteKind::face, faces, options(200, 160)).rgb);
-  // Edge labels: drawn through their vertices.
+  RenderOptions flat = options(200, 160), smooth = options(200, 160);
+  flat.crease_degrees = 0;
+  smooth.crease_degrees = 180;
+  EXPECT_NE(render_labels(m, SiteKind::face, faces, flat).rgb, render_labels(m, SiteKind::face, faces, smooth).rgb);
+  // Edge labels: lines in their colours.
   const auto pairs = edge_vertex_pairs(m);
   std::vector<std::uint8_t> edges;
   for (const auto& [a, b] : pairs)
     edges.push_back(m.point(SurfaceMesh::Vertex_index(a)).z() + m.point(SurfaceMesh::Vertex_index(b)).z() > 0 ? 1 : 0);
   const Image im = render_labels(m, SiteKind::edge, edges, options(200, 160));
-  EXPECT_EQ(closest_label(pixel(im, 100, 30), 2), 1);
-  EXPECT_EQ(closest_label(pixel(im, 100, 130), 2), 0);
+  // Coloured (not grey) pixels near the top are label 1, near the bottom 0.
+  const auto majority = [&](int cy) {
+    int votes[2] = {0, 0};
+    for (int y = cy - 10; y <= cy + 10; ++y)
+      for (int x = 90; x <= 110; ++x) {
+        const Rgb p = pixel(im, x, y);
+        if (std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}) >= 8) ++votes[closest_label(p, 2)];
+      }
+    return votes[1] > 4 * votes[0] ? 1 : votes[0] > 4 * votes[1] ? 0 : -1;
+  };
+  EXPECT_EQ(majority(30), 1);
+  EXPECT_EQ(majority(130), 0);
 }
 
 TEST(Render, IsoViewKeepsZUp) {
@@ -195,10 +249,12 @@ TEST(Render, ScalarRampRedOnTopBlueAtBottom) {
   for (const auto v : m.vertices()) y[v.idx()] = m.point(v).z();
   // One huge outlier does not wash out the map (1st-99th percentile clamp).
   y[0] = 1e9;
-  const Image im = render_scalar(m, y, options(200, 160));
+  RenderOptions bare = options(200, 160);
+  bare.legend = false;
+  const Image im = render_scalar(m, y, bare);
   const Rgb top = pixel(im, 100, 80 - 60), bottom = pixel(im, 100, 80 + 60), middle = pixel(im, 100, 80);
   EXPECT_GT(top[0], top[2] + 60) << top[0] << " " << top[2];
-  EXPECT_GT(bottom[2], bottom[0] + 60) << bottom[0] << " " << bottom[2];
+  EXPECT_GT(bottom[2], 2 * bottom[0]) << bottom[0] << " " << bottom[2];  // lit from above: darker
   // The middle of the ramp is the pale middle of the map.
   EXPECT_LT(std::abs(middle[0] - middle[2]), 40);
   EXPECT_GT(middle[1], 150);
@@ -207,6 +263,173 @@ TEST(Render, ScalarRampRedOnTopBlueAtBottom) {
   // A constant field is drawn in one colour (shaded).
   const Image flat = render_scalar(m, Eigen::VectorXd::Constant(y.size(), 3.0), options(50, 50));
   EXPECT_EQ(closest_label(pixel(flat, 25, 25), 8), 7);  // the grey of the palette
+}
+
+TEST(Render, DefaultUpIsYSoATallYShapeStandsUpright) {
+  // A box 4 tall along y, its top half labelled 1.
+  const SurfaceMesh m = box(1, 4, 1);
+  std::vector<std::uint8_t> labels;
+  for (const auto v : m.vertices()) labels.push_back(m.point(v).y() > 2 ? 1 : 0);
+  const Image im = render_labels(m, SiteKind::vertex, labels, sized(300, 300));
+  const auto [x0, y0, x1, y1] = covered_box(im);
+  ASSERT_GE(x1, x0);
+  EXPECT_GT(y1 - y0, 2 * (x1 - x0)) << x0 << " " << y0 << " " << x1 << " " << y1;
+  // Label 1 (high y) at the top of the picture, 0 at the bottom.
+  const int cx = (x0 + x1) / 2;
+  EXPECT_EQ(closest_label(pixel(im, cx, y0 + 10), 2), 1);
+  EXPECT_EQ(closest_label(pixel(im, cx, y1 - 10), 2), 0);
+}
+
+TEST(Render, UpAndNamedViewsFollowTheUpAxis) {
+  // The same tall box along each axis, drawn with that axis up and each named view:
+  // always taller than wide (top: seen along the box, a square).
+  for (const auto up : {RenderOptions::Up::x, RenderOptions::Up::y, RenderOptions::Up::z}) {
+    const SurfaceMesh m = up == RenderOptions::Up::x ? box(4, 1, 1) : up == RenderOptions::Up::y ? box(1, 4, 1) : box(1, 1, 4);
+    for (const auto view : {RenderOptions::View::front, RenderOptions::View::side, RenderOptions::View::iso}) {
+      RenderOptions o = sized(200, 200);
+      o.up = up, o.view = view;
+      const auto [x0, y0, x1, y1] = covered_box(render_labels(m, SiteKind::vertex, std::vector<std::uint8_t>(8, 0), o));
+      EXPECT_GT(y1 - y0, 2 * (x1 - x0)) << int(up) << " " << int(view);
+    }
+    RenderOptions o = sized(200, 200);
+    o.up = up, o.view = RenderOptions::View::top;
+    const auto [x0, y0, x1, y1] = covered_box(render_labels(m, SiteKind::vertex, std::vector<std::uint8_t>(8, 0), o));
+    EXPECT_NEAR(y1 - y0, x1 - x0, 2) << int(up);
+  }
+}
+
+TEST(Render, DefaultViewFacesAFlatPlate) {
+  // A thin plate 4 wide (z) and 3 high (y), 0.02 thick along x: the default view
+  // sees it face-on, filling most of a 4:3 picture; iso sees it at a slant.
+  const SurfaceMesh m = box(0.02, 3, 4);
+  const std::vector<std::uint8_t> labels(8, 0);
+  const double seen = covered_fraction(render_labels(m, SiteKind::vertex, labels, sized(400, 300)));
+  EXPECT_GT(seen, 0.7);
+  RenderOptions iso = sized(400, 300);
+  iso.view = RenderOptions::View::iso;
+  EXPECT_LT(covered_fraction(render_labels(m, SiteKind::vertex, labels, iso)), 0.6);
+  // Lying flat (thin along y, the up axis): seen from the top.
+  const SurfaceMesh lying = box(4, 0.02, 3);
+  EXPECT_GT(covered_fraction(render_labels(lying, SiteKind::vertex, labels, sized(400, 300))), 0.7);
+  // A cube is seen iso: three faces, so the default view is not face-on.
+  const SurfaceMesh cube = box(1, 1, 1);
+  const auto [x0, y0, x1, y1] = covered_box(render_labels(cube, SiteKind::vertex, labels, sized(300, 300)));
+  EXPECT_NE(y1 - y0, x1 - x0);
+}
+
+TEST(Render, CubeFacesAreFlatByDefault) {
+  // Default shading (crease angle 30 degrees): each face of a cube is one shade,
+  // the three visible faces differ; smooth shading (180) varies across a face.
+  const SurfaceMesh cube = box(1, 1, 1);
+  const std::vector<std::uint8_t> labels(8, 0);
+  const auto shades = [&](const RenderOptions& o) {
+    const Image im = render_labels(cube, SiteKind::vertex, labels, o);
+    std::set<Rgb> seen;
+    for (int y = 0; y < im.height; ++y)
+      for (int x = 0; x < im.width; ++x)
+        if (const Rgb p = pixel(im, x, y); !is_background(p)) seen.insert(p);
+    return seen.size();
+  };
+  RenderOptions o = sized(200, 200);
+  o.view = RenderOptions::View::iso;
+  const std::size_t flat = shades(o);
+  EXPECT_GE(flat, 3u);
+  EXPECT_LE(flat, 6u);  // 3 faces, a rounding step each at most
+  o.crease_degrees = 180;
+  EXPECT_GT(shades(o), 20u);
+  o.crease_degrees = 0;
+  EXPECT_LE(shades(o), 6u);
+  // A sphere's smooth parts stay smooth under the default crease angle.
+  const SurfaceMesh sphere = icosphere(3);
+  RenderOptions d = options(200, 160);
+  RenderOptions g = d;
+  g.crease_degrees = 180;
+  const auto labels_s = split_by_z(sphere);
+  EXPECT_EQ(render_labels(sphere, SiteKind::vertex, labels_s, d).rgb,
+            render_labels(sphere, SiteKind::vertex, labels_s, g).rgb);
+}
+
+TEST(Render, PaletteHasTwentyFourDistinctColours) {
+  for (unsigned a = 0; a < 24; ++a)
+    for (unsigned b = a + 1; b < 24; ++b) {
+      const auto p = label_colour(a), q = label_colour(b);
+      double d2 = 0;
+      for (int k = 0; k < 3; ++k) d2 += (double(p[k]) - q[k]) * (double(p[k]) - q[k]);
+      EXPECT_GT(std::sqrt(d2), 20.0) << a << " " << b;
+    }
+  EXPECT_EQ(label_colour(24), label_colour(0));
+  // A labelling with 20 labels shows 20 colours.
+  const SurfaceMesh m = icosphere(3);
+  std::vector<std::uint8_t> faces;
+  for (const auto f : m.faces()) {
+    const auto p = m.point(m.target(m.halfedge(f)));
+    faces.push_back(std::uint8_t(std::min(19.0, std::floor((std::atan2(p.y(), p.x()) + std::numbers::pi) / (2 * std::numbers::pi) * 20))));
+  }
+  RenderOptions top = options(400, 400, RenderOptions::View::top);
+  top.label_edges = false;
+  top.crease_degrees = 0;
+  const Image im = render_labels(m, SiteKind::face, faces, top);
+  std::set<int> found;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x)
+      if (const Rgb p = pixel(im, x, y); !is_background(p)) found.insert(closest_label(p, 24));
+  EXPECT_GE(found.size(), 20u);
+}
+
+TEST(Render, ScalarLegendBarAndNumbers) {
+  const SurfaceMesh m = icosphere(3);
+  Eigen::VectorXd y(m.number_of_vertices());
+  for (const auto v : m.vertices()) y[v.idx()] = m.point(v).z();
+  const Image im = render_scalar(m, y, sized(300, 240));
+  // The bottom band: blue at the left end of the bar, red at the right, black digits under it.
+  int blue = 0, red = 0, black = 0;
+  for (int row = 240 - 30; row < 240; ++row)
+    for (int x = 0; x < 300; ++x) {
+      const Rgb p = pixel(im, x, row);
+      if (x < 60 && p[2] > p[0] + 80) ++blue;
+      if (x > 240 && p[0] > p[2] + 80) ++red;
+      black += is_black(p);
+    }
+  EXPECT_GT(blue, 50);
+  EXPECT_GT(red, 50);
+  EXPECT_GT(black, 20);
+  // The numbers differ with the range; none without a legend.
+  Eigen::VectorXd z = 1000.0 * y;
+  EXPECT_NE(render_scalar(m, z, sized(300, 240)).rgb, im.rgb);
+  RenderOptions off = sized(300, 240);
+  off.legend = false;
+  const Image bare = render_scalar(m, y, off);
+  for (int row = 0; row < 240; ++row)
+    for (int x = 0; x < 300; ++x) ASSERT_FALSE(is_black(pixel(bare, x, row)));
+}
+
+TEST(Render, EdgeLabelsAreColouredLinesOnAGreySurface) {
+  // Label 1 on the edges of a ring round the equator only: every vertex has a
+  // majority of label-0 edges, yet the ring shows in label 1's colour.
+  const SurfaceMesh m = icosphere(3);
+  std::vector<std::uint8_t> edges;
+  std::size_t ring = 0;
+  for (const auto& [a, b] : edge_vertex_pairs(m)) {
+    const bool on = std::abs(m.point(SurfaceMesh::Vertex_index(a)).z()) < 0.2 &&
+                    std::abs(m.point(SurfaceMesh::Vertex_index(b)).z()) < 0.2;
+    edges.push_back(on ? 1 : 0);
+    ring += on;
+  }
+  ASSERT_GT(ring, 20u);
+  const Image im = render_labels(m, SiteKind::edge, edges, options(300, 300));
+  int one = 0, zero = 0, grey = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const Rgb p = pixel(im, x, y);
+      if (is_background(p)) continue;
+      const int spread = std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]});
+      if (spread < 8) ++grey;
+      else if (closest_label(p, 2) == 1 && y > 120 && y < 180) ++one;
+      else if (closest_label(p, 2) == 0) ++zero;
+    }
+  EXPECT_GT(one, 200);
+  EXPECT_GT(zero, 200);
+  EXPECT_GT(grey, 5000);
 }
 
 TEST(Render, Errors) {

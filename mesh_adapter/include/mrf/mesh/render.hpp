@@ -3,19 +3,26 @@
 /// Off-screen pictures of a mesh coloured by labels or by a scalar field: a
 /// small z-buffer software rasteriser (no GPU, no window) and PNG output.
 ///
-/// Camera: orthographic, z up (the CAD convention; dino.off stands on it).
-/// The views look at the mesh from -y (front: x to the right, z up), from +x
-/// (side: y to the right, z up), from +z (top: x to the right, y up) and from
-/// (1, -1, 1) (iso: front, right side and top visible, z up). The
-/// projected bounding box of the vertices is centred and scaled to fill the
-/// picture less a margin of 5% of its smaller side on every side.
+/// Camera: orthographic, with a chosen world axis up (+y by default, as most
+/// viewers assume; +z for CAD meshes). With up u, the front axis f and the
+/// right axis r are (up y: f = +z, r = +x), (up z: f = -y, r = +x), (up x:
+/// f = -z, r = +y), so that r x u = f. The views look at the mesh from +f
+/// (front: r to the right, u up), from +r (side: -f to the right, u up), from
+/// +u (top: r to the right, -f up: the front at the bottom) and from
+/// f + r + u (iso: front, right side and top visible, u up). The projected
+/// bounding box of the vertices is centred and scaled to fill the picture
+/// less a margin of 5% of its smaller side on every side (and less the legend
+/// band of render_scalar).
 ///
-/// Shading: a headlight (light from the camera) with two-sided Lambert plus
-/// ambient, intensity 0.25 + 0.75 |n · l|, so back faces of open meshes are lit
-/// too. Flat shading uses the (Newell) normal of each face; Gouraud shading the
-/// area-weighted vertex normals, interpolated per pixel. Polygons are drawn as
-/// fans of triangles from their first vertex.
-
+/// Shading: one light from the camera's upper left (the view direction tilted
+/// by 0.4 towards screen up and 0.3 towards screen left, so that the three
+/// faces of a cube seen iso differ), two-sided Lambert plus ambient, intensity
+/// 0.25 + 0.75 |n . l|, so back faces of open meshes are lit too. The normal
+/// at a face's corner is the sum of the (Newell, area-weighted) normals of the
+/// faces around that vertex whose normal is within the crease angle of this
+/// face's, interpolated per pixel: smooth over curved parts, flat on both
+/// sides of a sharp edge. Polygons are drawn as fans of triangles from their
+/// first vertex.
 #include <array>
 #include <cstdint>
 #include <span>
@@ -33,12 +40,24 @@ namespace mrf::mesh {
 struct RenderOptions {
   /// Picture size in pixels, each 1..16384.
   int width = 1024, height = 768;
-  /// Direction the mesh is seen from, z up (see the file comment).
-  enum class View { front, side, top, iso } view = View::iso;
-  /// Gouraud (smooth) shading if true, flat shading per face otherwise.
-  bool gouraud = true;
+  /// World axis drawn upwards (see the file comment).
+  enum class Up { x, y, z } up = Up::y;
+  /// Direction the mesh is seen from, relative to up (see the file comment).
+  /// automatic: iso, unless front, side or top shows at least 1.1 times the
+  /// projected area of iso; then the largest of those three (ties: front, side,
+  /// top). The projected area along d is (1/2) sum_f area_f |n_f . d|, the
+  /// area of the silhouette for a closed convex mesh: a flat plate is seen
+  /// face-on, a bulky shape iso. Deterministic (depends only on the mesh).
+  enum class View { automatic, front, side, top, iso } view = View::automatic;
+  /// Crease angle in degrees, 0..180: corner normals average the faces around
+  /// the vertex whose normals differ by at most this from the face's own.
+  /// 0 draws every face flat, 180 smooths over every edge (Gouraud).
+  double crease_degrees = 30.0;
   /// Black lines where labels change (ignored by render_scalar).
   bool label_edges = true;
+  /// A colour bar with the numbers at its ends under the picture (render_scalar
+  /// only).
+  bool legend = true;
   /// Colour of the pixels the mesh does not cover.
   std::array<std::uint8_t, 3> background{255, 255, 255};
 };
@@ -77,9 +96,10 @@ Image render_colored(const SurfaceMesh& mesh, const std::vector<std::array<std::
 /// triangle takes the label with the largest sum of barycentric weights of
 /// the corners carrying it, so a region ends exactly at the label-change line
 /// of render_colored (through the midpoints of the edges whose endpoint labels
-/// differ). Edge labels are drawn as vertex labels from
-/// vertex_labels_from_edges (majority of the incident edges).
-/// Lines compare labels, not colours (labels 0 and 8 share a colour).
+/// differ). Edge labels are drawn as lines in their colours (1 px wide, 2 px
+/// from 600 px on the picture's smaller side, depth-tested) over the surface
+/// in a neutral light grey; no label-change lines then.
+/// Lines compare labels, not colours (labels 0 and 24 share a colour).
 ///
 /// \param labels  site_count(mesh, kind) labels in site order
 /// \throws mrf::Error as render_colored, or for a wrong label count
@@ -91,7 +111,11 @@ Image render_labels(const SurfaceMesh& mesh, SiteKind kind, std::span<const std:
 /// 1st and 99th percentiles of the values (nearest rank), so that a few
 /// outliers do not wash out the rest; values outside are clamped to the end
 /// colours. If lo == hi the map spans [min, max], and a constant field is
-/// drawn in the middle colour. No lines are drawn.
+/// drawn in the middle colour. No lines are drawn. With options.legend a band
+/// at the bottom of the picture holds a horizontal colour bar from lo (left)
+/// to hi (right) with both numbers written under its ends (printf %.4g; black
+/// digits of a built-in 5x7 bitmap font, scaled by 1 + min(W, H) / 400).
+/// Pictures too small for the band (under 40 px high or 60 px wide) have none.
 ///
 /// \param vertex_values  #V finite values, entry i for Vertex_index(i)
 /// \throws mrf::Error as render_colored, for a wrong value count, or naming
