@@ -14,12 +14,14 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "render_options.hpp"
 
 namespace meshmrf_cli {
 namespace {
 
 struct AttributeArgs {
   std::string mesh, kind = "curvature", measure = "max", out, render;
+  PictureArgs picture;  // --render-size, --render-view, --render-up
   double radius = 0.0;
   int threads = 0;
   bool quiet = false;
@@ -29,6 +31,7 @@ int run_attribute(const AttributeArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   Progress progress(a.quiet);
   check_outputs({a.out, a.render}, {a.mesh});
+  const mrf::mesh::RenderOptions picture = render_options(a.picture, "render-");
   std::string spec = a.kind + ":" + (a.kind == "roughness" ? "" : a.measure);
   if (a.radius != 0.0) {
     char buf[64];
@@ -65,7 +68,7 @@ int run_attribute(const AttributeArgs& a) {
     written.add(a.out);
   }
   if (!a.render.empty()) {
-    mrf::mesh::write_png(a.render, mrf::mesh::render_scalar(input.mesh, values, {}));
+    mrf::mesh::write_png(a.render, mrf::mesh::render_scalar(input.mesh, values, picture));
     written.add(a.render);
   }
   written.commit();
@@ -97,12 +100,18 @@ std::function<int()> add_attribute_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("-o,--out", args->out, "Write the values, one per line in vertex order");
   cmd->add_option("--render", args->render,
-                  "Write a PNG of the field (meshmrf render --scalar's defaults: 1024x768, iso view)");
+                  "Write a PNG of the field with a legend, as meshmrf render --scalar draws it (size, view and up "
+                  "from --render-size, --render-view, --render-up)");
+  add_picture_options(cmd, args->picture, "render-", false);
   cmd->add_option("--threads", args->threads, "Threads, 0 = all cores (same result for any count)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1024));
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
-  return [args] { return run_attribute(*args); };
+  return [args, cmd] {
+    if (any_picture_option_given(cmd, "render-") && args->render.empty())
+      throw mrf::Error("--render-size, --render-view and --render-up need --render FILE.png");
+    return run_attribute(*args);
+  };
 }
 
 }  // namespace meshmrf_cli

@@ -29,6 +29,7 @@
 #include "attribute_json.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "render_options.hpp"
 #include "report.hpp"
 
 namespace meshmrf_cli {
@@ -43,6 +44,8 @@ struct LabelArgs {
   std::string sites = "vertex";
   std::string attribute;  // empty: the kind's default
   std::string out, regions, render;
+  PictureArgs picture;       // --render-size, --render-view, --render-up
+  bool render_each = false;  // batch mode: NAME.png for each mesh
   std::size_t min_region = 0;
   bool ascii = false;
 };
@@ -79,6 +82,7 @@ int run_label(const LabelArgs& a) {
   const std::string attribute = a.attribute.empty() ? default_attribute(kind) : a.attribute;
   const std::vector<std::string> outputs = {a.out, a.model.labels_file, a.regions, a.render, a.model.report};
   check_outputs(outputs, {a.mesh, attribute});
+  const mrf::mesh::RenderOptions picture = render_options(a.picture, "render-");
   mrf::LabelOptions o = make_label_options(a.model, progress);
 
   auto t = std::chrono::steady_clock::now();
@@ -149,7 +153,7 @@ int run_label(const LabelArgs& a) {
     written.add(a.regions);
   }
   if (!a.render.empty()) {
-    mrf::mesh::write_png(a.render, mrf::mesh::render_labels(input.mesh, kind, result.labels, {}));
+    mrf::mesh::write_png(a.render, mrf::mesh::render_labels(input.mesh, kind, result.labels, picture));
     written.add(a.render);
   }
   const double write_s = seconds_since(t);
@@ -246,6 +250,7 @@ int run_batch(const LabelArgs& a) {
       b.model.labels_file = base + ".labels.txt";
       b.regions = base + ".regions.txt";
       b.model.report = base + ".json";
+      if (a.render_each) b.render = base + ".png";
       b.model.quiet = true;
       // Jobs share the cores: "all cores" for each would oversubscribe them.
       if (a.jobs > 1 && b.model.threads == 0) b.model.threads = 1;
@@ -319,7 +324,10 @@ std::function<int()> add_label_command(CLI::App& app) {
                   "Write a PLY coloured by label with a 'label' property (per vertex, per face, or for edge sites "
                   "per vertex by majority of its edges plus an edge element)");
   cmd->add_option("--render", args->render,
-                  "Write a PNG of the labelled mesh (meshmrf render's defaults: 1024x768, iso view)");
+                  "Write a PNG of the labelled mesh as meshmrf render draws it (size, view and up from "
+                  "--render-size, --render-view, --render-up)");
+  cmd->add_flag("--render-each", args->render_each, "Batch mode: also write each mesh's NAME.png (as --render)");
+  add_picture_options(cmd, args->picture, "render-", false);
   cmd->add_option("--regions", args->regions,
                   "Write the region of each site (connected sites of equal label), one integer per line");
   cmd->add_option("--min-region", args->min_region,
@@ -327,8 +335,14 @@ std::function<int()> add_label_command(CLI::App& app) {
       ->capture_default_str();
   add_model_options(cmd, args->model, "vertex");
   cmd->add_flag("--ascii", args->ascii, "Write the PLY as ASCII instead of binary");
-  return [args] {
-    if (args->inputs.size() == 1 && args->output_dir.empty()) {
+  return [args, cmd] {
+    const bool batch = !(args->inputs.size() == 1 && args->output_dir.empty());
+    if (args->render_each && !batch)
+      throw mrf::Error("--render-each is for batch mode (--output-dir); for one mesh use --render FILE.png");
+    if (any_picture_option_given(cmd, "render-") && args->render.empty() && !args->render_each)
+      throw mrf::Error(std::string("--render-size, --render-view and --render-up need ") +
+                       (batch ? "--render-each" : "--render FILE.png"));
+    if (!batch) {
       args->mesh = args->inputs[0];
       return run_label(*args);
     }

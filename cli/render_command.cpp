@@ -1,6 +1,5 @@
 // `meshmrf render`: a PNG picture of a labelled mesh or of a vertex scalar field.
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -15,26 +14,16 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "render_options.hpp"
 
 namespace meshmrf_cli {
 namespace {
 
 struct RenderArgs {
-  std::string mesh, out, size = "1024x768", view = "iso", scalar;
-  bool flat = false, no_edges = false, quiet = false;
+  std::string mesh, out, scalar;
+  PictureArgs picture;
+  bool no_edges = false, no_legend = false, quiet = false;
 };
-
-// "WIDTHxHEIGHT", each 1..16384.
-void parse_size(const std::string& text, int& width, int& height) {
-  const auto bad = [&] { return mrf::Error("--size '" + text + "': expected WIDTHxHEIGHT, each 1..16384"); };
-  const std::size_t x = text.find('x');
-  if (x == std::string::npos) throw bad();
-  const char* end = text.data() + text.size();
-  const auto w = std::from_chars(text.data(), text.data() + x, width);
-  const auto h = std::from_chars(text.data() + x + 1, end, height);
-  if (w.ec != std::errc() || w.ptr != text.data() + x || h.ec != std::errc() || h.ptr != end) throw bad();
-  if (width < 1 || width > 16384 || height < 1 || height > 16384) throw bad();
-}
 
 // The "label" property of a PLY written by `meshmrf label --out`: per face if
 // present, else per vertex.
@@ -66,14 +55,9 @@ std::vector<std::uint8_t> read_labels(const mrf::mesh::MeshInput& input, mrf::me
 
 int run_render(const RenderArgs& a) {
   Progress progress(a.quiet);
-  mrf::mesh::RenderOptions o;
-  parse_size(a.size, o.width, o.height);
-  o.view = a.view == "front" ? mrf::mesh::RenderOptions::View::front
-           : a.view == "side" ? mrf::mesh::RenderOptions::View::side
-           : a.view == "top"  ? mrf::mesh::RenderOptions::View::top
-                              : mrf::mesh::RenderOptions::View::iso;
-  o.gouraud = !a.flat;
+  mrf::mesh::RenderOptions o = render_options(a.picture, "");
   o.label_edges = !a.no_edges;
+  o.legend = !a.no_legend;
   check_outputs({a.out}, {a.mesh, a.scalar});
   progress.line("reading " + a.mesh);
   const mrf::mesh::MeshInput input = mrf::mesh::read_mesh(a.mesh);
@@ -106,13 +90,9 @@ std::function<int()> add_render_command(CLI::App& app) {
   cmd->add_option("mesh", args->mesh, "Labelled PLY (or, with --scalar, any mesh: .off, .ply, .obj, .stl)")
       ->required();
   cmd->add_option("-o,--out", args->out, "Output PNG")->required();
-  cmd->add_option("--size", args->size, "Picture size WIDTHxHEIGHT in pixels, each 1..16384")->capture_default_str();
-  cmd->add_option("--view", args->view,
-                  "Seen from -y (front), +x (side), +z (top) or (1,-1,1) (iso); orthographic, z up")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"front", "side", "top", "iso"}));
-  cmd->add_flag("--flat", args->flat, "Flat shading per face instead of Gouraud");
+  add_picture_options(cmd, args->picture, "", true);
   cmd->add_flag("--no-edges", args->no_edges, "No black lines where labels change");
+  cmd->add_flag("--no-legend", args->no_legend, "With --scalar: no colour bar with the numbers at its ends");
   cmd->add_option("--scalar", args->scalar,
                   "Draw this per-vertex field instead of labels (one value per line, vertex order; blue-white-red "
                   "over the 1st to 99th percentile)");
