@@ -17,12 +17,14 @@ mkdir -p "$WORK"
 # json FILE EXPR: a value of a report, by a Python expression on `r`.
 json() { python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print($2)" "$1"; }
 
-# experiment NAME MESH C SPEC VIEW SIZE [label options...]: the attribute view, the
+# experiment NAME MESH C SPEC PICTURE [label options...]: the attribute view, the
 # k-means labels (no filter, no sweep), the paper's pipeline (--preset paper)
-# and meshmrf's default pipeline, each rendered; reports in $WORK.
+# and meshmrf's default pipeline, each rendered with the render options PICTURE
+# (size, view, up); reports in $WORK. MESH is a sample mesh's name or a path.
 experiment() {
-  local name=$1 mesh=$2 C=$3 spec=$4 view=$5 size=$6
-  shift 6
+  local name=$1 mesh=$2 C=$3 spec=$4 picture=$5
+  shift 5
+  [ -f "$mesh" ] || mesh="$MESHES/$mesh"
   local kind=${spec%%:*} rest=${spec#*:} measure radius
   measure=${rest%%:*}
   radius=${rest#*:}
@@ -31,19 +33,19 @@ experiment() {
   [ -n "$measure" ] && attr_args+=(--measure "$measure")
   [ -n "$radius" ] && attr_args+=(--radius "$radius")
   echo "gallery: $name"
-  "$MESHMRF" attribute "$MESHES/$mesh" "${attr_args[@]}" -o "$WORK/$name-attribute.txt" -q
-  "$MESHMRF" render "$MESHES/$mesh" --scalar "$WORK/$name-attribute.txt" -o "$PICS/$name-attribute.png" \
-    --size $size --view "$view" -q
-  "$MESHMRF" label "$MESHES/$mesh" -k "$C" -a "$spec" --seed 1 --estimation paper --optimizer anneal --iterations 0 \
+  "$MESHMRF" attribute "$mesh" "${attr_args[@]}" -o "$WORK/$name-attribute.txt" -q
+  "$MESHMRF" render "$mesh" --scalar "$WORK/$name-attribute.txt" -o "$PICS/$name-attribute.png" \
+    $picture -q
+  "$MESHMRF" label "$mesh" -k "$C" -a "$spec" --seed 1 --estimation paper --optimizer anneal --iterations 0 \
     --filter-passes 0 -o "$WORK/$name-kmeans.ply" --regions "$WORK/$name-kmeans-regions.txt" \
     --report "$WORK/$name-kmeans.json" -q "$@"
-  "$MESHMRF" render "$WORK/$name-kmeans.ply" -o "$PICS/$name-kmeans.png" --size $size --view "$view" -q
-  "$MESHMRF" label "$MESHES/$mesh" -k "$C" -a "$spec" --seed 1 --preset paper -o "$WORK/$name-paper.ply" \
+  "$MESHMRF" render "$WORK/$name-kmeans.ply" -o "$PICS/$name-kmeans.png" $picture -q
+  "$MESHMRF" label "$mesh" -k "$C" -a "$spec" --seed 1 --preset paper -o "$WORK/$name-paper.ply" \
     --regions "$WORK/$name-paper-regions.txt" --report "$WORK/$name-paper.json" -q "$@"
-  "$MESHMRF" render "$WORK/$name-paper.ply" -o "$PICS/$name-paper.png" --size $size --view "$view" -q
-  "$MESHMRF" label "$MESHES/$mesh" -k "$C" -a "$spec" --seed 1 -o "$WORK/$name-default.ply" \
+  "$MESHMRF" render "$WORK/$name-paper.ply" -o "$PICS/$name-paper.png" $picture -q
+  "$MESHMRF" label "$mesh" -k "$C" -a "$spec" --seed 1 -o "$WORK/$name-default.ply" \
     --regions "$WORK/$name-default-regions.txt" --report "$WORK/$name-default.json" -q "$@"
-  "$MESHMRF" render "$WORK/$name-default.ply" -o "$PICS/$name-default.png" --size $size --view "$view" -q
+  "$MESHMRF" render "$WORK/$name-default.ply" -o "$PICS/$name-default.png" $picture -q
 }
 
 # regions NAME RUN: "R regions" of a run.
@@ -63,10 +65,15 @@ row() {
 MD
 }
 
-# The blade is a thin strip (10 x 129 x 0.65): seen from above, in a tall picture.
-experiment blade blade.off 3 curvature:max:0.005 top 160x1200
-experiment dino dino.off 2 curvature:max:0.06 iso 640x480
-experiment lion lion-head.off 2 roughness::0.05 iso 640x480
+# The blade (a thin strip, 10 x 129 x 0.65, long along y) Loop-subdivided once:
+# 33K vertices, near the paper's 40K, so that r = 0.5 % spans about one mean
+# edge instead of half of one on the 8K-vertex original. The default view faces
+# its largest side, in a tall picture.
+"$BUILD/bench/bench_subdivide" "$MESHES/blade.off" 1 "$WORK/blade-loop1.off" 2>/dev/null
+experiment blade "$WORK/blade-loop1.off" 3 curvature:max:0.005 "--size 200x1200"
+# dino.off stands on z (CAD); lion-head.off faces +z with y up.
+experiment dino dino.off 2 curvature:max:0.06 "--size 640x480 --up z --view iso"
+experiment lion lion-head.off 2 roughness::0.05 "--size 640x480"
 python3 "$ROOT/docs/gallery/plot_trace.py" "$WORK/dino-paper.json" "$PICS/dino-energy.png"
 # The exact minimum of the same energy as the paper's run (C = 2: one cut).
 "$MESHMRF" label "$MESHES/dino.off" -k 2 -a curvature:max:0.06 --seed 1 --preset paper --certify \
@@ -88,10 +95,24 @@ Debian's \`libcgal-demo\` of the same names, drawn by \`meshmrf render\`. Genera
 attribute (blue = low, red = high), the k-means labels alone (no median filter, no
 sweep), the paper's pipeline (\`--preset paper\`: median filter, Derin–Elliott,
 50 Metropolis sweeps), and meshmrf's default (\`-k C\` alone). Black lines separate
-labels. Region counts are the connected regions of equal label.
+labels. Region counts are the connected regions of equal label. Pictures are drawn
+with +y up (Dyno +z, as it is modelled), in the default view (iso, or face-on for a
+flat object), shaded flat across edges sharper than 30°; the attribute pictures carry
+the colour bar's end values.
 
 MD
-  row blade "Blade: maximum curvature, r = 0.5 %, 3 clusters (paper Figure 4)"
+  row blade "Blade, Loop-subdivided once ($(json "$WORK/blade-default.json" "r['input']['sites']") vertices; the paper's has about 40K): maximum curvature, r = 0.5 %, 3 clusters (paper Figure 4)"
+  cat <<MD
+The sample blade.off has 8K vertices, on which r = 0.5 % of the largest side is half
+a mean edge; one Loop subdivision (CGAL, \`bench_subdivide\`) brings it near the
+paper's vertex count, where r is $(json "$WORK/blade-default.json" "'%.1f' % (r['attribute']['settings']['radius'] / r['attribute']['settings']['mean_edge_length'])")
+mean edges. The blade is seen face-on (the default view picks its largest side). Its
+curvature lies in the rounded rims, which face-on are seen edge-on: the two
+high-curvature labels ($(json "$WORK/blade-default.json" "round(100 * (1 - max(r['label_counts']) / r['input']['sites']))") % of the vertices) are the thin lines along both
+sides, and all three labellings find 8 regions; the difference the MRF makes shows
+in the rows below.
+
+MD
   row dino "Dyno: maximum curvature, r = 6 %, 2 clusters, with region growing (paper Figure 5)"
   row lion "Lion Head: roughness, window 5 %, 2 clusters (paper Figure 6)"
   cat <<MD
