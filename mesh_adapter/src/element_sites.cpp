@@ -130,6 +130,52 @@ std::vector<std::array<std::uint32_t, 2>> edge_vertex_pairs(const SurfaceMesh& m
   return out;
 }
 
+std::vector<SiteIndex> input_sites(const MeshInput& input, SiteKind kind,
+                                   std::vector<std::array<std::uint32_t, 2>>* edge_vertices) {
+  const SurfaceMesh& mesh = input.mesh;
+  check_mesh(mesh, "input_sites");
+  std::vector<SiteIndex> sites;
+  if (kind == SiteKind::vertex) {
+    sites.resize(mesh.number_of_vertices());
+    for (std::size_t j = 0; j < sites.size(); ++j) sites[j] = static_cast<SiteIndex>(j);
+    return sites;
+  }
+  if (kind == SiteKind::face) {
+    sites.reserve(mesh.number_of_faces() + input.skipped_faces.size());
+    SiteIndex next = 0;
+    for (const SkippedFace& s : input.skipped_faces) {
+      while (sites.size() < s.index) sites.push_back(next++);
+      sites.push_back(no_site);
+    }
+    while (next < mesh.number_of_faces()) sites.push_back(next++);
+    return sites;
+  }
+  // Edges: the mesh's (its edge sites, in order) merged with the sides of
+  // skipped faces that the mesh does not have.
+  const std::vector<std::array<std::uint32_t, 2>> kept = edge_vertex_pairs(mesh);
+  std::vector<std::array<std::uint32_t, 2>> extra;
+  for (const SkippedFace& s : input.skipped_faces)
+    for (std::size_t k = 0; k < s.vertices.size(); ++k) {
+      const std::uint32_t a = s.vertices[k], b = s.vertices[(k + 1) % s.vertices.size()];
+      if (a == b) continue;
+      if (mesh.halfedge(SurfaceMesh::Vertex_index(a), SurfaceMesh::Vertex_index(b)) != SurfaceMesh::null_halfedge())
+        continue;
+      extra.push_back({std::min(a, b), std::max(a, b)});
+    }
+  std::sort(extra.begin(), extra.end());
+  extra.erase(std::unique(extra.begin(), extra.end()), extra.end());
+  sites.reserve(kept.size() + extra.size());
+  if (edge_vertices) edge_vertices->clear(), edge_vertices->reserve(kept.size() + extra.size());
+  std::size_t i = 0, x = 0;
+  while (i < kept.size() || x < extra.size()) {
+    const bool from_mesh = x == extra.size() || (i < kept.size() && kept[i] < extra[x]);
+    if (edge_vertices) edge_vertices->push_back(from_mesh ? kept[i] : extra[x]);
+    if (from_mesh) sites.push_back(static_cast<SiteIndex>(i++));
+    else sites.push_back(no_site), ++x;
+  }
+  return sites;
+}
+
 SiteGraph site_graph(const SurfaceMesh& mesh, SiteKind kind, int threads) {
   switch (kind) {
     case SiteKind::vertex: return vertex_site_graph(mesh, threads);

@@ -736,12 +736,22 @@ MeshInput build_mesh(const std::string& path, Soup soup) {
     }
     std::vector<SurfaceMesh::Vertex_index> distinct = corners;
     std::sort(distinct.begin(), distinct.end());
+    const auto skip = [&] {
+      SkippedFace& s = input.skipped_faces.emplace_back();
+      s.index = f;
+      for (const auto v : corners) s.vertices.push_back(static_cast<std::uint32_t>(v.idx()));
+    };
     if (distinct.size() < 3 || std::adjacent_find(distinct.begin(), distinct.end()) != distinct.end()) {
       if (degenerate++ == 0) first_degenerate = f;
+      skip();
       continue;
     }
-    if (mesh.add_face(corners) != SurfaceMesh::null_face()) kept.push_back(f);
-    else if (rejected++ == 0) first_rejected = f;
+    if (mesh.add_face(corners) != SurfaceMesh::null_face()) {
+      kept.push_back(f);
+    } else {
+      if (rejected++ == 0) first_rejected = f;
+      skip();
+    }
   }
   for (const auto& [name, values] : soup.face_properties) {
     auto [map, created] = mesh.add_property_map<SurfaceMesh::Face_index, double>(

@@ -6,10 +6,12 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string_view>
 #include <vector>
 
 #include <mrf/site_graph.hpp>
+#include <mrf/mesh/read_mesh.hpp>
 #include <mrf/mesh/surface_mesh.hpp>
 
 namespace mrf::mesh {
@@ -43,6 +45,29 @@ std::vector<SurfaceMesh::Edge_index> ordered_edges(const SurfaceMesh& mesh);
 /// \returns #E pairs
 /// \throws mrf::Error if the mesh has garbage
 std::vector<std::array<std::uint32_t, 2>> edge_vertex_pairs(const SurfaceMesh& mesh);
+
+/// The entry of input_sites for an input element that carries no site.
+inline constexpr SiteIndex no_site = std::numeric_limits<SiteIndex>::max();
+
+/// The site of every element of the input file, so that an output can keep one
+/// entry per input element (the CLI writes label -1 for those without a site).
+///
+/// - vertex: every vertex of the file is a site: entry j is j.
+/// - face: entry j is the site of face j of the file (Face_index(j - s), s the
+///   skipped faces before it), or no_site for a skipped face.
+/// - edge: the input edges are the vertex pairs {a, b}, a < b, joined by a
+///   side of at least one face of the file, kept or skipped (a side with equal
+///   ends joins nothing), sorted by (a, b). Entry j is the site of input edge
+///   j, or no_site for an edge that lies in skipped faces only. Without
+///   skipped faces the input edges are the edge sites, in the same order.
+///
+/// \param input          mesh as read_mesh returns it
+/// \param edge_vertices  if not null, edge kind only: receives the pair
+///                       {a, b} of every input edge, in input edge order
+/// \returns one entry per input element, strictly increasing where not no_site
+/// \throws mrf::Error if the mesh has garbage
+std::vector<SiteIndex> input_sites(const MeshInput& input, SiteKind kind,
+                                   std::vector<std::array<std::uint32_t, 2>>* edge_vertices = nullptr);
 
 /// Site graph of a labelling of one kind of mesh element.
 ///

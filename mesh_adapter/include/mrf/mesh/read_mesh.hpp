@@ -2,6 +2,8 @@
 /// \file read_mesh.hpp
 /// Reading a surface mesh from OFF, PLY, OBJ or STL, keeping the file's vertex order.
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -10,10 +12,25 @@
 
 namespace mrf::mesh {
 
+/// A face of the file that the halfedge mesh does not hold (fewer than 3
+/// distinct vertices, or one that would make it non-manifold or
+/// inconsistently oriented).
+struct SkippedFace {
+  /// Its position among the file's faces, 0-based.
+  std::size_t index = 0;
+  /// Its vertex indices as the file lists them (each < #V).
+  std::vector<std::uint32_t> vertices;
+};
+
 /// A mesh as read from a file.
 struct MeshInput {
   /// Vertex i of the file is Vertex_index(i); faces are in file order, minus skipped ones.
   SurfaceMesh mesh;
+  /// The file's faces that mesh does not hold, in file order (increasing
+  /// index). Face j of the file is thus either skipped_faces[s] or
+  /// Face_index(j - s), s being the number of skipped faces before j; the file
+  /// has mesh.number_of_faces() + skipped_faces.size() faces.
+  std::vector<SkippedFace> skipped_faces;
   /// Problems that did not stop reading, one line each (skipped faces...).
   std::vector<std::string> warnings;
   /// The path the mesh was read from.
@@ -49,8 +66,9 @@ inline constexpr std::string_view ply_face_property_prefix = "f:ply:";
 /// Every vertex of the file is kept, isolated ones included. Faces are kept as
 /// polygons; a face that the halfedge mesh cannot hold (fewer than 3 distinct
 /// vertices, or one that would make the mesh non-manifold or inconsistently
-/// oriented) is skipped, and each kind of skip gives one warning with its count
-/// and first face (0-based, in file order).
+/// oriented) is skipped (kept in MeshInput::skipped_faces with its file index),
+/// and each kind of skip gives one warning with its count and first face
+/// (0-based, in file order).
 ///
 /// \param path  mesh file
 /// \throws mrf::Error "FILE: ..." for a missing file, an unknown extension, a
