@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cctype>
 #include <charconv>
 #include <cstring>
 #include <ostream>
 
 #include <mrf/error.hpp>
 #include <mrf/mesh/palette.hpp>
-#include <mrf/mesh/write_labeled_mesh.hpp>
 #include <mrf/text_io.hpp>
 
 namespace mrf::mesh {
@@ -38,8 +38,9 @@ class PlyBody {
     text_.append(digits, stop);
     at_line_start_ = false;
   }
-  void colour_and_label(std::uint8_t label) {
-    for (const std::uint8_t c : label_colour(label)) put(c);
+  // label -1: an element without a site.
+  void colour_and_label(int label) {
+    for (const std::uint8_t c : label < 0 ? unlabelled_colour : label_colour(static_cast<unsigned>(label))) put(c);
     put(std::int32_t(label));
   }
   void end_record() {
@@ -64,53 +65,177 @@ void check_faces(const std::string& path, const SurfaceMesh& mesh) {
       throw Error(path + ": face " + std::to_string(f.idx()) + " has more than 255 vertices");
 }
 
-// Faces (index lists, plus colour and label when face_labels is not empty) and
-// vertices (plus colour and label when vertex_labels is not empty), then edges
-// when edge_labels is not empty.
-void write_ply(const std::string& path, const SurfaceMesh& mesh, std::span<const std::uint8_t> vertex_labels,
-               std::span<const std::uint8_t> face_labels, std::span<const std::uint8_t> edge_labels,
-               bool binary, const std::string& comment) {
-  const std::size_t nv = mesh.number_of_vertices(), nf = mesh.number_of_faces();
+// An element's label as written: -1 for no site.
+int label_of(SiteIndex site, std::span<const std::uint8_t> labels) { return site == no_site ? -1 : labels[site]; }
+
+std::array<std::uint8_t, 3> colour_of(int label) {
+  return label < 0 ? unlabelled_colour : label_colour(static_cast<unsigned>(label));
+}
+
+// Calls fn(corners, site) for every face of the file in file order: the mesh's
+// faces (site = face index) with the skipped ones (site = no_site) between them.
+template <typename Fn>
+void for_each_input_face(const SurfaceMesh& mesh, std::span<const SkippedFace> skipped, Fn&& fn) {
+  std::vector<std::uint32_t> corners;
+  std::size_t next_skipped = 0, file_index = 0;
+  for (const auto f : mesh.faces()) {
+    for (; next_skipped < skipped.size() && skipped[next_skipped].index == file_index; ++next_skipped, ++file_index)
+      fn(std::span<const std::uint32_t>(skipped[next_skipped].vertices), no_site);
+    corners.clear();
+    for (const auto v : mesh.vertices_around_face(mesh.halfedge(f))) corners.push_back(v.idx());
+    fn(std::span<const std::uint32_t>(corners), static_cast<SiteIndex>(f.idx()));
+    ++file_index;
+  }
+  for (; next_skipped < skipped.size(); ++next_skipped)
+    fn(std::span<const std::uint32_t>(skipped[next_skipped].vertices), no_site);
+}
+
+template <typename T>
+void put_number(std::string& out, T value) {
+  char digits[32];
+  const auto [stop, ec] = std::to_chars(digits, digits + sizeof digits, value);  // shortest round trip
+  out.append(digits, stop);
+}
+
+// What every format writes: the mesh, its skipped faces, the labels, and for
+// edge sites the input edges.
+struct Labelled {
+  const SurfaceMesh& mesh;
+  std::span<const SkippedFace> skipped;
+  SiteKind kind;
+  std::span<const std::uint8_t> labels;
+  std::vector<std::uint8_t> vertex_labels;            // vertex and edge kinds: one per vertex
+  std::vector<std::array<std::uint32_t, 2>> edge_vertices;  // edge kind: input edges
+  std::vector<SiteIndex> edge_sites;                   // edge kind: site of each input edge
+  std::size_t face_count = 0;                          // faces of the file
+};
+
+std::string ply_file(const Labelled& in, bool binary) {
+  const SurfaceMesh& mesh = in.mesh;
+  const bool vertex_colours = in.kind != SiteKind::face, face_colours = in.kind == SiteKind::face;
   PlyBody body(binary);
-  body.reserve(nv * 36 + nf * 20 + edge_labels.size() * 16);
+  body.reserve(mesh.number_of_vertices() * 36 + in.face_count * 20 + in.edge_sites.size() * 16);
   for (const auto v : mesh.vertices()) {
     const Point& p = mesh.point(v);
     body.put(p.x()), body.put(p.y()), body.put(p.z());
-    if (!vertex_labels.empty()) body.colour_and_label(vertex_labels[v.idx()]);
+    if (vertex_colours) body.colour_and_label(in.vertex_labels[v.idx()]);
     body.end_record();
   }
-  for (const auto f : mesh.faces()) {
-    body.put(static_cast<std::uint8_t>(mesh.degree(f)));
-    for (const auto v : mesh.vertices_around_face(mesh.halfedge(f))) body.put(static_cast<std::int32_t>(v.idx()));
-    if (!face_labels.empty()) body.colour_and_label(face_labels[f.idx()]);
+  for_each_input_face(mesh, in.skipped, [&](std::span<const std::uint32_t> corners, SiteIndex site) {
+    body.put(static_cast<std::uint8_t>(corners.size()));
+    for (const std::uint32_t c : corners) body.put(static_cast<std::int32_t>(c));
+    if (face_colours) body.colour_and_label(label_of(site, in.labels));
+    body.end_record();
+  });
+  for (std::size_t i = 0; i < in.edge_sites.size(); ++i) {
+    body.put(static_cast<std::int32_t>(in.edge_vertices[i][0])), body.put(static_cast<std::int32_t>(in.edge_vertices[i][1]));
+    body.colour_and_label(label_of(in.edge_sites[i], in.labels));
     body.end_record();
   }
-  if (!edge_labels.empty()) {
-    const auto pairs = edge_vertex_pairs(mesh);
-    for (std::size_t i = 0; i < pairs.size(); ++i) {
-      body.put(static_cast<std::int32_t>(pairs[i][0])), body.put(static_cast<std::int32_t>(pairs[i][1]));
-      body.colour_and_label(edge_labels[i]);
-      body.end_record();
-    }
-  }
-
+  const char* comment = in.kind == SiteKind::vertex ? "meshmrf vertex labels"
+                        : in.kind == SiteKind::face ? "meshmrf face labels"
+                                                    : "meshmrf edge labels (vertices: majority of incident edges)";
   std::string header = std::string("ply\nformat ") + (binary ? "binary_little_endian" : "ascii") +
-                       " 1.0\ncomment " + comment + "\nelement vertex " + std::to_string(nv) +
+                       " 1.0\ncomment " + comment + "\nelement vertex " + std::to_string(mesh.number_of_vertices()) +
                        "\nproperty double x\nproperty double y\nproperty double z\n";
-  if (!vertex_labels.empty()) header += colour_label_properties;
-  header += "element face " + std::to_string(nf) + "\nproperty list uchar int vertex_indices\n";
-  if (!face_labels.empty()) header += colour_label_properties;
-  if (!edge_labels.empty())
-    header += "element edge " + std::to_string(edge_labels.size()) +
+  if (vertex_colours) header += colour_label_properties;
+  header += "element face " + std::to_string(in.face_count) + "\nproperty list uchar int vertex_indices\n";
+  if (face_colours) header += colour_label_properties;
+  if (in.kind == SiteKind::edge)
+    header += "element edge " + std::to_string(in.edge_sites.size()) +
               "\nproperty int vertex1\nproperty int vertex2\n" + colour_label_properties;
   header += "end_header\n";
+  return header + body.str();
+}
+
+std::string off_file(const Labelled& in) {
+  const SurfaceMesh& mesh = in.mesh;
+  const bool face_colours = in.kind == SiteKind::face;
+  std::string out = face_colours ? "OFF\n" : "COFF\n";
+  out.reserve(mesh.number_of_vertices() * 64 + in.face_count * 32);
+  out += std::to_string(mesh.number_of_vertices()) + ' ' + std::to_string(in.face_count) + " 0\n";
+  for (const auto v : mesh.vertices()) {
+    const Point& p = mesh.point(v);
+    put_number(out, p.x()), out += ' ', put_number(out, p.y()), out += ' ', put_number(out, p.z());
+    if (!face_colours) {
+      for (const unsigned c : label_colour(in.vertex_labels[v.idx()])) out += ' ', put_number(out, c);
+      out += " 255";
+    }
+    out += '\n';
+  }
+  for_each_input_face(mesh, in.skipped, [&](std::span<const std::uint32_t> corners, SiteIndex site) {
+    put_number(out, corners.size());
+    for (const std::uint32_t c : corners) out += ' ', put_number(out, c);
+    if (face_colours)
+      for (const unsigned c : colour_of(label_of(site, in.labels))) out += ' ', put_number(out, c);
+    out += '\n';
+  });
+  return out;
+}
+
+std::string obj_file(const Labelled& in) {
+  const SurfaceMesh& mesh = in.mesh;
+  const bool face_labels = in.kind == SiteKind::face;
+  std::string out = std::string("# meshmrf ") + std::string(to_string(in.kind)) + " labels" +
+                    (in.kind == SiteKind::edge ? " (vertices: majority of incident edges)" : "") + "\n";
+  out.reserve(mesh.number_of_vertices() * 72 + in.face_count * 24);
+  for (const auto v : mesh.vertices()) {
+    const Point& p = mesh.point(v);
+    out += "v ", put_number(out, p.x()), out += ' ', put_number(out, p.y()), out += ' ', put_number(out, p.z());
+    if (!face_labels)
+      for (const unsigned c : label_colour(in.vertex_labels[v.idx()])) out += ' ', put_number(out, c / 255.0);
+    out += '\n';
+  }
+  int run = -2;  // label of the current run of faces
+  for_each_input_face(mesh, in.skipped, [&](std::span<const std::uint32_t> corners, SiteIndex site) {
+    if (face_labels) {
+      const int label = label_of(site, in.labels);
+      if (label != run) {
+        const std::string name = label < 0 ? "skipped" : "label_" + std::to_string(label);
+        out += "g " + name + "\nusemtl " + name + "\n";
+        run = label;
+      }
+    }
+    out += 'f';
+    for (const std::uint32_t c : corners) out += ' ', put_number(out, std::uint64_t{c} + 1);
+    out += '\n';
+  });
+  return out;
+}
+
+void write_labelled(const std::string& path, const SurfaceMesh& mesh, const MeshInput* input, SiteKind kind,
+                    std::span<const std::uint8_t> labels, MeshFormat format, bool binary) {
+  if (mesh.has_garbage()) throw Error(path + ": cannot write a mesh with removed elements");
+  const std::size_t n = site_count(mesh, kind);
+  if (labels.size() != n)
+    throw Error(path + ": " + std::to_string(labels.size()) + " labels for " + std::to_string(n) + " " +
+                std::string(to_string(kind)) + (n == 1 ? "" : "s"));
+  const std::span<const SkippedFace> skipped =
+      input ? std::span<const SkippedFace>(input->skipped_faces) : std::span<const SkippedFace>();
+  if (format == MeshFormat::ply) {
+    check_faces(path, mesh);
+    for (const SkippedFace& f : skipped)
+      if (f.vertices.size() > 255)
+        throw Error(path + ": face " + std::to_string(f.index) + " has more than 255 vertices");
+  }
+  Labelled in{mesh, skipped, kind, labels, {}, {}, {}, mesh.number_of_faces() + skipped.size()};
+  if (kind == SiteKind::vertex) in.vertex_labels.assign(labels.begin(), labels.end());
+  if (kind == SiteKind::edge) {
+    in.vertex_labels = vertex_labels_from_edges(mesh, labels);
+    if (input) {
+      in.edge_sites = input_sites(*input, kind, &in.edge_vertices);
+    } else {
+      in.edge_vertices = edge_vertex_pairs(mesh);
+      in.edge_sites.resize(in.edge_vertices.size());
+      for (std::size_t i = 0; i < in.edge_sites.size(); ++i) in.edge_sites[i] = static_cast<SiteIndex>(i);
+    }
+  }
+  const std::string file = format == MeshFormat::ply ? ply_file(in, binary)
+                           : format == MeshFormat::off ? off_file(in)
+                                                       : obj_file(in);
   write_file_atomically(
-      path,
-      [&](std::ostream& os) {
-        os.write(header.data(), static_cast<std::streamsize>(header.size()));
-        os.write(body.str().data(), static_cast<std::streamsize>(body.str().size()));
-      },
-      true);
+      path, [&](std::ostream& os) { os.write(file.data(), static_cast<std::streamsize>(file.size())); },
+      format == MeshFormat::ply);
 }
 
 }  // namespace
@@ -136,19 +261,41 @@ std::vector<std::uint8_t> vertex_labels_from_edges(const SurfaceMesh& mesh,
   return out;
 }
 
+std::string_view to_string(MeshFormat format) {
+  switch (format) {
+    case MeshFormat::ply: return "ply";
+    case MeshFormat::off: return "off";
+    case MeshFormat::obj: return "obj";
+  }
+  return "ply";
+}
+
+MeshFormat parse_mesh_format(std::string_view name) {
+  if (name == "ply") return MeshFormat::ply;
+  if (name == "off") return MeshFormat::off;
+  if (name == "obj") return MeshFormat::obj;
+  throw Error("mesh format '" + std::string(name) + "': unknown (known: ply, off, obj)");
+}
+
+std::optional<MeshFormat> mesh_format_of(std::string_view path) {
+  const std::size_t slash = path.find_last_of('/'), dot = path.find_last_of('.');
+  if (dot == std::string_view::npos || (slash != std::string_view::npos && dot < slash)) return std::nullopt;
+  std::string ext(path.substr(dot + 1));
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == "ply") return MeshFormat::ply;
+  if (ext == "off") return MeshFormat::off;
+  if (ext == "obj") return MeshFormat::obj;
+  return std::nullopt;
+}
+
+void write_labeled_mesh(const std::string& path, const MeshInput& input, SiteKind kind,
+                        std::span<const std::uint8_t> labels, MeshFormat format, bool binary) {
+  write_labelled(path, input.mesh, &input, kind, labels, format, binary);
+}
+
 void write_labeled_mesh(const std::string& path, const SurfaceMesh& mesh, SiteKind kind,
                         std::span<const std::uint8_t> labels, bool binary) {
-  if (kind == SiteKind::vertex) return write_labeled_ply(path, mesh, labels, binary);
-  if (mesh.has_garbage()) throw Error(path + ": cannot write a mesh with removed elements");
-  const std::size_t n = site_count(mesh, kind);
-  if (labels.size() != n)
-    throw Error(path + ": " + std::to_string(labels.size()) + " labels for " + std::to_string(n) + " " +
-                std::string(to_string(kind)) + (n == 1 ? "" : "s"));
-  check_faces(path, mesh);
-  if (kind == SiteKind::face) return write_ply(path, mesh, {}, labels, {}, binary, "meshmrf face labels");
-  const std::vector<std::uint8_t> vertex_labels = vertex_labels_from_edges(mesh, labels);
-  write_ply(path, mesh, vertex_labels, {}, labels, binary,
-            "meshmrf edge labels (vertices: majority of incident edges)");
+  write_labelled(path, mesh, nullptr, kind, labels, MeshFormat::ply, binary);
 }
 
 }  // namespace mrf::mesh
