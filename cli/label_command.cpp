@@ -43,6 +43,7 @@ struct LabelArgs {
   std::string sites = "vertex";
   std::string attribute;  // empty: the kind's default
   std::string out, regions, render;
+  std::string out_format;  // empty: from the extension of out
   std::size_t min_region = 0;
   bool ascii = false;
 };
@@ -55,6 +56,32 @@ std::string default_attribute(mrf::mesh::SiteKind kind) {
     case mrf::mesh::SiteKind::edge: return "dihedral";
   }
   return "mean-curvature";
+}
+
+// The format of -o: --out-format, else the extension; refused before any work.
+mrf::mesh::MeshFormat out_format(const LabelArgs& a) {
+  if (!a.out_format.empty()) return mrf::mesh::parse_mesh_format(a.out_format);
+  if (const auto f = mrf::mesh::mesh_format_of(a.out)) return *f;
+  throw mrf::Error("-o " + a.out + ": not a mesh format meshmrf writes (.ply, .off, .obj; or --out-format ply|off|obj)");
+}
+
+// One line per input element (input_sites): its site's value, or -1 for an
+// element without a site.
+template <typename T>
+void write_per_input_element(const std::string& path, const std::vector<mrf::SiteIndex>& sites,
+                             const std::vector<T>& values) {
+  mrf::write_file_atomically(
+      path,
+      [&](std::ostream& os) {
+        std::string text;
+        text.reserve(sites.size() * 3);
+        for (const mrf::SiteIndex s : sites) {
+          text += s == mrf::mesh::no_site ? std::string("-1") : std::to_string(unsigned(values[s]));
+          text += '\n';
+        }
+        os.write(text.data(), static_cast<std::streamsize>(text.size()));
+      },
+      false);
 }
 
 // Region sizes binned by powers of two: [1], [2, 3], [4, 7], ...
@@ -78,6 +105,7 @@ int run_label(const LabelArgs& a) {
   const mrf::mesh::SiteKind kind = mrf::mesh::parse_site_kind(a.sites);
   const std::string attribute = a.attribute.empty() ? default_attribute(kind) : a.attribute;
   const std::vector<std::string> outputs = {a.out, a.model.labels_file, a.regions, a.render, a.model.report};
+  const mrf::mesh::MeshFormat format = a.out.empty() ? mrf::mesh::MeshFormat::ply : out_format(a);
   check_outputs(outputs, {a.mesh, attribute});
   mrf::LabelOptions o = make_label_options(a.model, progress);
 
@@ -130,22 +158,20 @@ int run_label(const LabelArgs& a) {
   }
 
   t = std::chrono::steady_clock::now();
+  // Faces and edges that the reader skipped have no site; the per-element
+  // outputs keep a line for them (-1), so that line j is input element j.
+  const std::vector<mrf::SiteIndex> sites = mrf::mesh::input_sites(input, kind);
   OutputSet written;
   if (!a.out.empty()) {
-    mrf::mesh::write_labeled_mesh(a.out, input.mesh, kind, result.labels, !a.ascii);
+    mrf::mesh::write_labeled_mesh(a.out, input, kind, result.labels, format, !a.ascii);
     written.add(a.out);
   }
   if (!a.model.labels_file.empty()) {
-    mrf::write_labels_file(a.model.labels_file, result.labels);
+    write_per_input_element(a.model.labels_file, sites, result.labels);
     written.add(a.model.labels_file);
   }
   if (!a.regions.empty()) {
-    mrf::write_file_atomically(
-        a.regions,
-        [&](std::ostream& os) {
-          for (std::uint32_t r : regions.region) os << r << '\n';
-        },
-        false);
+    write_per_input_element(a.regions, sites, regions.region);
     written.add(a.regions);
   }
   if (!a.render.empty()) {
@@ -168,6 +194,14 @@ int run_label(const LabelArgs& a) {
     r.selection = run.selection ? &*run.selection : nullptr;
     r.selection_options = run.selection_options ? &*run.selection_options : nullptr;
     r.warnings = input.warnings;
+    r.skipped_faces.reserve(input.skipped_faces.size());
+    for (const mrf::mesh::SkippedFace& f : input.skipped_faces) r.skipped_faces.push_back(f.index);
+    if (!input.skipped_faces.empty()) {
+      const std::vector<mrf::SiteIndex> edges =
+          kind == mrf::mesh::SiteKind::edge ? sites : mrf::mesh::input_sites(input, mrf::mesh::SiteKind::edge);
+      for (std::size_t j = 0; j < edges.size(); ++j)
+        if (edges[j] == mrf::mesh::no_site) r.skipped_edges.push_back(j);
+    }
     r.regions = regions_json;
     if (geometric) {
       r.attribute_settings = attribute_settings_json(attribute_report);
@@ -242,7 +276,7 @@ int run_batch(const LabelArgs& a) {
       LabelArgs b = a;
       b.mesh = meshes[i];
       const std::string base = (fs::path(a.output_dir) / fs::path(b.mesh).stem()).string();
-      b.out = base + ".ply";
+      b.out = base + "." + (a.out_format.empty() ? std::string("ply") : a.out_format);
       b.model.labels_file = base + ".labels.txt";
       b.regions = base + ".regions.txt";
       b.model.report = base + ".json";
@@ -316,8 +350,11 @@ std::function<int()> add_label_command(CLI::App& app) {
                   "ply:NAME (default vertex:mean-curvature); edge sites: dihedral (default), length, vertex:SPEC, "
                   "a file (default for vertices: mean-curvature)");
   cmd->add_option("-o,--out", args->out,
-                  "Write a PLY coloured by label with a 'label' property (per vertex, per face, or for edge sites "
-                  "per vertex by majority of its edges plus an edge element)");
+                  "Write the mesh coloured by label, every input face in file order; the format from the extension: "
+                  ".ply (with a 'label' property per vertex, per face, or for edge sites per vertex by majority of "
+                  "its edges plus an edge element), .off or .obj (colours only; see docs/cli.md)");
+  cmd->add_option("--out-format", args->out_format, "Format of -o whatever its extension (needed for -o -)")
+      ->check(CLI::IsMember({"ply", "off", "obj"}));
   cmd->add_option("--render", args->render,
                   "Write a PNG of the labelled mesh (meshmrf render's defaults: 1024x768, iso view)");
   cmd->add_option("--regions", args->regions,

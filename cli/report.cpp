@@ -104,6 +104,7 @@ nlohmann::json make_report(const ReportInput& in) {
         {"optimum", r.optimum ? json(*r.optimum) : json(nullptr)},
         {"gap", r.gap ? json(*r.gap) : json(nullptr)}}},
       {"label_counts", r.label_counts},
+      {"skipped", {{"faces", in.skipped_faces}, {"edges", in.skipped_edges}}},
       {"regions", in.regions},
       {"seconds", seconds},
       {"warnings", warnings},

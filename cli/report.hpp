@@ -29,6 +29,8 @@ struct ReportInput {
   const mrf::SelectLabelsResult* selection = nullptr;
   const mrf::SelectLabelsOptions* selection_options = nullptr;
   std::vector<std::string> warnings;      // reading and attribute warnings
+  std::vector<std::size_t> skipped_faces;  // input faces without a site, file order
+  std::vector<std::size_t> skipped_edges;  // input edges without a site (mrf::mesh::input_sites order)
   std::map<std::string, double> seconds;  // read, attribute, write, total (stages come from result)
 };
 
