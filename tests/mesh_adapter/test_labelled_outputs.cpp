@@ -110,7 +110,6 @@ TEST(LabelledOutputs, EveryFormatKeepsEveryInputFaceInFileOrder) {
       const std::vector<std::string> lines = lines_of(slurp(path));
       const std::vector<std::uint8_t> per_vertex =
           kind == SiteKind::vertex ? vertex_labels : vertex_labels_from_edges(in.mesh, edge_labels);
-      const std::size_t first_vertex = format == MeshFormat::ply ? lines.size() : 0;  // PLY: checked below
       if (format == MeshFormat::off) {
         EXPECT_EQ(lines[0], kind == SiteKind::face ? "OFF" : "COFF") << name;
         for (int f = 0; f < 5; ++f) {
@@ -154,7 +153,6 @@ TEST(LabelledOutputs, EveryFormatKeepsEveryInputFaceInFileOrder) {
           }
         }
       }
-      (void)first_vertex;
       if (format == MeshFormat::ply) {
         const std::string text = slurp(path);
         EXPECT_CONTAINS(text, "element face 5\n");
