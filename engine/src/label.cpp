@@ -275,7 +275,6 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
   auto energy = std::make_unique<Energy>(graph, r.model, y, threads);
   r.seconds.estimate = clock.lap();
 
-  stage("anneal");
   OptimizeOptions requested = o.optimizer;
   requested.schedule.seed = mix64(o.seed ^ 0x616e6e65616cULL);  // independent of the k-means stream
   // Resolves `auto` for the current model (β may change between ICE rounds).
@@ -289,6 +288,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
     return oo;
   };
   OptimizeOptions oo = resolved(*energy);
+  stage(to_string(oo.method));  // the optimizer that runs, `auto` resolved
   if (colouring.valid()) colouring.get();  // its error, if any, here
   OptimizeResult opt = optimize(*energy, r.filtered_labels, oo);
   r.estimation_iterations = 1;

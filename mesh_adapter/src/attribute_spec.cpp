@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mrf/error.hpp"
+#include "mrf/format.hpp"
 #include "mrf/mesh/jet_curvature.hpp"
 #include "mrf/mesh/mesh_scale.hpp"
 #include "mrf/mesh/normal_cycle_curvature.hpp"
@@ -35,12 +36,6 @@ bool parse_kind(std::string_view s, AttributeKind& kind) {
       return true;
     }
   return false;
-}
-
-std::string format_number(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
 }
 
 }  // namespace
@@ -84,7 +79,7 @@ AttributeSpec parse_attribute_spec(const std::string& text) {
     const auto [end, ec] = std::from_chars(r.data(), r.data() + r.size(), value);
     if (ec != std::errc() || end != r.data() + r.size() || !std::isfinite(value))
       fail("radius \"" + std::string(r) + "\" is not a number");
-    if (value <= 0.0) fail("radius " + std::string(r) + " must be > 0 (omit it for the ring neighbourhood)");
+    if (value < 0.0) fail("radius " + std::string(r) + " must be >= 0 (0 or none: the ring neighbourhood)");
     if (value > kMaxRadius)
       fail("radius " + std::string(r) + " is absurd: it is a fraction of the bounding box, at most 10");
     spec.radius = value;
@@ -109,12 +104,17 @@ Eigen::VectorXd compute_attribute(const SurfaceMesh& mesh, const AttributeSpec& 
   out.radius = spec.radius * out.bbox_max_side;
   out.threads = static_cast<unsigned>(mrf::detail::worker_count(spec.threads, mesh.number_of_vertices()));
   const bool ball = spec.radius > 0.0;
+  const auto stage = [&](const std::string& s) {
+    if (spec.on_stage) spec.on_stage(s);
+  };
+  const std::string where = ball ? "ball r = " + format_number(out.radius, 4) : std::string();
 
   switch (spec.kind) {
     case AttributeKind::curvature: {
       out.measure = std::string(to_string(spec.measure));
       out.estimator = "normal-cycle curvature tensor (Cohen-Steiner & Morvan 2003)";
       out.neighbourhood = ball ? "ball" : "1-ring";
+      stage("normal-cycle curvature, " + (ball ? where : out.neighbourhood));
       CurvatureResult c = normal_cycle_curvature(mesh, {.radius = spec.radius, .threads = spec.threads});
       out.warnings = std::move(c.warnings);
       return c.values(spec.measure);
@@ -123,18 +123,21 @@ Eigen::VectorXd compute_attribute(const SurfaceMesh& mesh, const AttributeSpec& 
       out.measure = std::string(to_string(spec.measure));
       out.estimator = "jet fitting, degree 2, Monge form (Cazals & Pouget 2005, CGAL)";
       out.neighbourhood = ball ? "ball" : "2-ring";
+      stage("jet-fitting curvature, " + (ball ? where : out.neighbourhood));
       CurvatureResult c = jet_curvature(mesh, {.rings = 2, .radius = spec.radius, .degree = 2, .threads = spec.threads});
       out.warnings = std::move(c.warnings);
       if (ball && out.radius < 2.0 * out.mean_edge_length)
         out.warnings.insert(out.warnings.begin(),
-                            "jet radius r = " + format_number(out.radius) + " is below 2 mean edge lengths (" +
-                                format_number(out.mean_edge_length) + "): the neighbourhood was grown by rings");
+                            "jet radius r = " + format_number(out.radius, 4) + " is below 2 mean edge lengths (" +
+                                format_number(2.0 * out.mean_edge_length, 4) + "; mean edge length " +
+                                format_number(out.mean_edge_length, 4) + "): the neighbourhood was grown by rings");
       return c.values(spec.measure);
     }
     case AttributeKind::roughness: {
       RoughnessOptions o;
       o.window = spec.radius;
       o.threads = spec.threads;
+      if (spec.on_stage) o.on_stage = [&](std::string_view s) { stage("roughness: " + std::string(s)); };
       out.estimator =
           "roughness after Lavoue 2007: window median of the relative change of the barycentric-cell "
           "normal-cycle tensor under Taubin smoothing";
@@ -146,8 +149,9 @@ Eigen::VectorXd compute_attribute(const SurfaceMesh& mesh, const AttributeSpec& 
       out.warnings = std::move(r.warnings);
       if (ball && out.radius < 2.0 * out.mean_edge_length)
         out.warnings.insert(out.warnings.begin(),
-                            "roughness window r = " + format_number(out.radius) + " is below 2 mean edge lengths (" +
-                                format_number(out.mean_edge_length) + "): the window is about the 1-ring");
+                            "roughness window r = " + format_number(out.radius, 4) + " is below 2 mean edge lengths (" +
+                                format_number(2.0 * out.mean_edge_length, 4) + "; mean edge length " +
+                                format_number(out.mean_edge_length, 4) + "): the window is about the 1-ring");
       return r.roughness;
     }
   }

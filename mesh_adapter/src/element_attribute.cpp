@@ -44,7 +44,7 @@ Vector unit(const Vector& v) {
   return length > 0 ? v / length : Vector(0, 0, 0);
 }
 
-Eigen::MatrixXd face_sdf(const MeshInput& input, const std::string& spec) {
+Eigen::MatrixXd face_sdf(const MeshInput& input, const std::string& spec, const AttributeOptions& options) {
   const SurfaceMesh& mesh = input.mesh;
   if (mesh.number_of_faces() == 0) throw Error("attribute '" + spec + "': " + input.path + " has no faces");
   for (const FI f : mesh.faces())
@@ -54,6 +54,7 @@ Eigen::MatrixXd face_sdf(const MeshInput& input, const std::string& spec) {
                   " vertices");
   std::vector<double> values(mesh.number_of_faces(), 0.0);
   const auto map = boost::make_iterator_property_map(values.begin(), get(boost::face_index, mesh));
+  if (options.on_stage) options.on_stage("shape diameter function (CGAL, 25 rays per face)");
   try {
     CGAL::sdf_values(mesh, map);  // 2π/3 cone, 25 rays, postprocessed: CGAL's defaults
   } catch (const CGAL::Failure_exception& e) {
@@ -70,12 +71,13 @@ Eigen::MatrixXd face_sdf(const MeshInput& input, const std::string& spec) {
   return out;
 }
 
-Eigen::MatrixXd face_attribute(const MeshInput& input, const std::string& spec) {
+Eigen::MatrixXd face_attribute(const MeshInput& input, const std::string& spec, AttributeReport* report,
+                               const AttributeOptions& options) {
   const SurfaceMesh& mesh = input.mesh;
   const auto n = static_cast<Eigen::Index>(mesh.number_of_faces());
 
   if (spec.starts_with("vertex:")) {
-    const Eigen::MatrixXd v = vertex_attribute(input, spec.substr(7));
+    const Eigen::MatrixXd v = vertex_attribute(input, spec.substr(7), report, options);
     Eigen::MatrixXd out = Eigen::MatrixXd::Zero(n, v.cols());
     for (const FI f : mesh.faces()) {
       int corners = 0;
@@ -99,7 +101,7 @@ Eigen::MatrixXd face_attribute(const MeshInput& input, const std::string& spec) 
     return out;
   }
 
-  if (spec == "sdf") return face_sdf(input, spec);
+  if (spec == "sdf") return face_sdf(input, spec, options);
   if (spec == "area") {
     Eigen::MatrixXd out(n, 1);
     for (const FI f : mesh.faces()) out(f.idx(), 0) = std::sqrt(newell(mesh, f).squared_length()) / 2;
@@ -113,13 +115,14 @@ Eigen::MatrixXd face_attribute(const MeshInput& input, const std::string& spec) 
   return read_matrix_file(spec, static_cast<std::size_t>(n), "face");
 }
 
-Eigen::MatrixXd edge_attribute(const MeshInput& input, const std::string& spec) {
+Eigen::MatrixXd edge_attribute(const MeshInput& input, const std::string& spec, AttributeReport* report,
+                               const AttributeOptions& options) {
   const SurfaceMesh& mesh = input.mesh;
   const std::vector<SurfaceMesh::Edge_index> edges = ordered_edges(mesh);
   const auto n = static_cast<Eigen::Index>(edges.size());
 
   if (spec.starts_with("vertex:")) {
-    const Eigen::MatrixXd v = vertex_attribute(input, spec.substr(7));
+    const Eigen::MatrixXd v = vertex_attribute(input, spec.substr(7), report, options);
     Eigen::MatrixXd out(n, v.cols());
     for (Eigen::Index i = 0; i < n; ++i)
       out.row(i) = (v.row(mesh.vertex(edges[i], 0).idx()) + v.row(mesh.vertex(edges[i], 1).idx())) / 2;
@@ -172,10 +175,12 @@ const std::vector<std::string>& builtin_element_attributes(SiteKind kind) {
   return builtin_vertex_attributes();
 }
 
-Eigen::MatrixXd element_attribute(const MeshInput& input, SiteKind kind, const std::string& spec) {
-  if (kind == SiteKind::vertex) return vertex_attribute(input, spec);
+Eigen::MatrixXd element_attribute(const MeshInput& input, SiteKind kind, const std::string& spec,
+                                  AttributeReport* report, const AttributeOptions& options) {
+  if (kind == SiteKind::vertex) return vertex_attribute(input, spec, report, options);
   if (input.mesh.has_garbage()) throw Error("attribute '" + spec + "': the mesh has removed elements");
-  return kind == SiteKind::face ? face_attribute(input, spec) : edge_attribute(input, spec);
+  return kind == SiteKind::face ? face_attribute(input, spec, report, options)
+                                 : edge_attribute(input, spec, report, options);
 }
 
 }  // namespace mrf::mesh

@@ -77,6 +77,10 @@ RoughnessResult roughness(const SurfaceMesh& mesh, const RoughnessOptions& o) {
     if (!std::isfinite(x) || x < 0.0)
       throw Error("roughness: window and curvature radius must be finite numbers >= 0, got " + std::to_string(x));
   detail::check_mesh(mesh, "roughness");
+  const auto stage = [&](std::string_view s) {
+    if (o.on_stage) o.on_stage(s);
+  };
+  stage("Taubin smoothing");
   const SurfaceMesh smooth = taubin_smooth(mesh, o.smoothing);
   const detail::MeshArrays m = detail::build_mesh_arrays(mesh);
   const std::size_t n = m.nv;
@@ -88,6 +92,7 @@ RoughnessResult roughness(const SurfaceMesh& mesh, const RoughnessOptions& o) {
     throw Error("roughness: the mesh bounding box is a single point");
 
   std::vector<Tensor> t, ts;
+  stage("curvature tensors");
   {
     const detail::MeshArrays ms = detail::build_mesh_arrays(smooth);
     if (o.curvature_radius > 0.0) {
@@ -107,6 +112,7 @@ RoughnessResult roughness(const SurfaceMesh& mesh, const RoughnessOptions& o) {
     res.difference(static_cast<Eigen::Index>(v)) = frobenius(d) / std::max(frobenius(ts[v]), eps);
   }
 
+  stage("window median");
   const std::vector<double> area = vertex_areas(m);
   std::vector<double> diff(n);  // D in internal order
   for (std::uint32_t i = 0; i < n; ++i) diff[i] = res.difference(m.original_vertex[i]);

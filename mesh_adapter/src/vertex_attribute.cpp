@@ -23,14 +23,18 @@ const std::vector<std::string>& builtin_vertex_attributes() {
   return names;
 }
 
-Eigen::MatrixXd vertex_attribute(const MeshInput& input, const std::string& spec, AttributeReport* report) {
+Eigen::MatrixXd vertex_attribute(const MeshInput& input, const std::string& spec, AttributeReport* report,
+                                 const AttributeOptions& options) {
   const SurfaceMesh& mesh = input.mesh;
   if (mesh.has_garbage()) throw Error("attribute '" + spec + "': the mesh has removed elements");
   const Eigen::Index n = static_cast<Eigen::Index>(mesh.number_of_vertices());
 
   if (is_geometric_attribute_spec(spec)) {
     AttributeReport local;
-    return compute_attribute(mesh, parse_attribute_spec(spec), report ? *report : local);
+    AttributeSpec parsed = parse_attribute_spec(spec);
+    parsed.threads = options.threads;
+    parsed.on_stage = options.on_stage;
+    return compute_attribute(mesh, parsed, report ? *report : local);
   }
 
   if (spec.starts_with("ply:")) {
@@ -58,8 +62,8 @@ Eigen::MatrixXd vertex_attribute(const MeshInput& input, const std::string& spec
 
   std::error_code ec;
   if (!std::filesystem::exists(spec, ec))
-    throw Error("attribute '" + spec + "': no such file or built-in (built-ins: " +
-                joined(builtin_vertex_attributes()) + ", ply:NAME)");
+    throw Error("attribute '" + spec + "': no such file or built-in (built-ins: curvature[:MEASURE[:P]], "
+                "curvature-jet[:MEASURE[:P]], roughness[::P], " + joined(builtin_vertex_attributes()) + ", ply:NAME)");
   return read_matrix_file(spec, static_cast<std::size_t>(n), "vertex");
 }
 

@@ -75,6 +75,11 @@ TEST(Label, SameSeedSameOutputAndOverridesApply) {
   EXPECT_DOUBLE_EQ(c.model.beta, 0.25);
   EXPECT_DOUBLE_EQ(c.model.alpha[1], 0.5);
   EXPECT_EQ(stages, (std::vector<std::string>{"kmeans", "filter", "estimate", "anneal"}));
+  // The optimizer's stage is named after the method that runs, `auto` resolved.
+  stages.clear();
+  o.optimizer.method = Optimizer::automatic;
+  label(g, y, o);
+  EXPECT_EQ(stages, (std::vector<std::string>{"kmeans", "filter", "estimate", "exact"}));
 }
 
 TEST(Label, RejectsBadInput) {

@@ -46,6 +46,9 @@ TEST(AttributeSpec, ParsesFieldsAndDefaults) {
   EXPECT_EQ(parse_attribute_spec("curvature:absmax").measure, CurvatureMeasure::absmax);
   EXPECT_EQ(parse_attribute_spec("curvature:min:1e-2").radius, 0.01);
   EXPECT_EQ(parse_attribute_spec("roughness").kind, AttributeKind::roughness);
+  // Radius 0 is the ring neighbourhood, as no radius.
+  EXPECT_EQ(parse_attribute_spec("curvature:max:0").radius, 0.0);
+  EXPECT_EQ(to_string(parse_attribute_spec("roughness::0")), "roughness");
 }
 
 TEST(AttributeSpec, CanonicalStrings) {
@@ -69,8 +72,7 @@ TEST(AttributeSpec, ErrorsNameTheSpecAndTheFault) {
                         Case{"curvature:max:0.05x", "is not a number"},
                         Case{"curvature:max:nan", "is not a number"},
                         Case{"curvature:max:inf", "is not a number"},
-                        Case{"curvature:max:0", "must be > 0"},
-                        Case{"curvature:max:-0.1", "must be > 0"},
+                        Case{"curvature:max:-0.1", "radius -0.1 must be >= 0"},
                         Case{"curvature:max:11", "absurd"},
                         Case{"curvature:max:0.1:2", "too many fields"},
                         Case{"roughness:max:0.01", "roughness takes no measure"},

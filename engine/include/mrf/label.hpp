@@ -119,7 +119,9 @@ struct LabelOptions {
   OptimizeOptions optimizer;
   /// Also compute the exact minimum of U (C ≤ 2, β ≥ 0) to certify the result.
   bool certify = false;
-  /// Called when a stage starts ("kmeans", "mixture" (em only), "filter", "estimate", "anneal", "certify").
+  /// Called when a stage starts: "kmeans", "mixture" (em only), "filter", "estimate", then the name of the
+  /// optimizer that runs (to_string of the resolved method: "exact", "expansion", "anneal", "gibbs", "icm"),
+  /// "certify".
   std::function<void(std::string_view stage)> on_stage;
 };
 

@@ -9,13 +9,16 @@
 ///            roughness      Lavoué 2007 roughness (roughness.hpp)
 ///   MEASURE  max | min | mean | gauss | absmax, default max; must be empty
 ///            for roughness
-///   RADIUS   p, fraction of the largest bounding-box side, 0 < p <= 10;
-///            absent = the ring neighbourhood of the kind: 1-ring tensor for
-///            curvature, 2-ring for curvature-jet, 1-ring window for roughness
+///   RADIUS   p, fraction of the largest bounding-box side, 0 <= p <= 10;
+///            0 or absent = the ring neighbourhood of the kind: 1-ring tensor
+///            for curvature, 2-ring for curvature-jet, 1-ring window for
+///            roughness
 /// Examples: "curvature" (= curvature:max, 1-ring), "curvature:max:0.06",
 /// "curvature-jet:mean", "roughness::0.01".
 
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -38,11 +41,24 @@ struct AttributeSpec {
   double radius = 0.0;
   /// Worker threads, 0 = all cores (not part of the spec string).
   unsigned threads = 0;
+  /// Called when a step of the computation starts, with a line naming the
+  /// estimator (and for roughness each of its steps), for progress; may be
+  /// empty (not part of the spec string).
+  std::function<void(std::string_view step)> on_stage;
+};
+
+/// How a spec is computed, beside the spec string: what vertex_attribute and
+/// element_attribute copy into the AttributeSpec they parse.
+struct AttributeOptions {
+  /// Worker threads, 0 = all cores; the values do not depend on it.
+  unsigned threads = 0;
+  /// AttributeSpec::on_stage (and the shape diameter function's step); may be empty.
+  std::function<void(std::string_view step)> on_stage;
 };
 
 /// Parses a spec string (grammar above).
 /// \throws mrf::Error naming the spec and the fault: unknown kind or measure,
-///         a measure given to roughness, a radius that is not a number, <= 0
+///         a measure given to roughness, a radius that is not a number, < 0
 ///         or > 10, or more than three fields
 AttributeSpec parse_attribute_spec(const std::string& text);
 

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include <mrf/mesh/attribute_spec.hpp>
 #include <mrf/mesh/element_sites.hpp>
 #include <mrf/mesh/read_mesh.hpp>
 
@@ -53,15 +54,22 @@ const std::vector<std::string>& builtin_element_attributes(SiteKind kind);
 ///   endpoints; #E by d;
 /// - anything else: a text file with one row per edge, in edge-site order.
 ///
-/// \param input  mesh as read by read_mesh (no removed elements)
-/// \param kind   which elements are the sites
-/// \param spec   attribute spec, as above
+/// \param input     mesh as read by read_mesh (no removed elements)
+/// \param kind      which elements are the sites
+/// \param spec      attribute spec, as above
+/// \param report    settings and warnings of a geometric vertex attribute
+///                  (vertex sites, or "vertex:SPEC"); untouched otherwise
+/// \param options   threads of a geometric vertex attribute, and a callback
+///                  called with the name of each long step (that attribute's,
+///                  the shape diameter function's), for progress
 /// \throws mrf::Error naming the spec for "sdf" on a mesh with a non-triangle
 ///         face or without faces, an absent PLY face property (listing the
 ///         available ones), "ply:" on edge sites, or a spec that is neither a
 ///         built-in nor an existing file (listing the built-ins); a wrong row
 ///         count names the file and the expected count ("... (one per face)");
 ///         errors of vertex_attribute for "vertex:SPEC"
-Eigen::MatrixXd element_attribute(const MeshInput& input, SiteKind kind, const std::string& spec);
+Eigen::MatrixXd element_attribute(const MeshInput& input, SiteKind kind, const std::string& spec,
+                                  AttributeReport* report = nullptr,
+                                  const AttributeOptions& options = {});
 
 }  // namespace mrf::mesh

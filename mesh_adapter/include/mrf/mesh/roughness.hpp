@@ -29,7 +29,9 @@
 /// R ≥ 0, about 0 where smoothing leaves the curvature in place, about 1 and
 /// more where noise dominates it (D is unbounded above).
 
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -49,6 +51,9 @@ struct RoughnessOptions {
   TaubinOptions smoothing = {};
   /// Worker threads; 0 = all cores. The result does not depend on it.
   unsigned threads = 0;
+  /// Called when a step starts ("Taubin smoothing", "curvature tensors",
+  /// "window median"), for progress; may be empty.
+  std::function<void(std::string_view step)> on_stage;
 };
 
 struct RoughnessResult {

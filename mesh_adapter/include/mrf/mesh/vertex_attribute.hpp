@@ -26,11 +26,15 @@ const std::vector<std::string>& builtin_vertex_attributes();
 /// - anything else: a text file read by mrf::read_matrix_file, which must have
 ///   one row per vertex (#V by d, d its column count).
 ///
-/// \param input  mesh as read by read_mesh
-/// \param spec   attribute spec, as above
+/// \param input     mesh as read by read_mesh
+/// \param spec      attribute spec, as above
+/// \param report    settings and warnings of a geometric attribute; untouched otherwise
+/// \param options   threads and progress callback of a geometric attribute
 /// \throws mrf::Error naming the spec for an absent PLY property (listing the
 ///         available ones) or a spec that is neither a built-in nor an existing
-///         file (listing the built-ins); errors of read_matrix_file otherwise
-Eigen::MatrixXd vertex_attribute(const MeshInput& input, const std::string& spec, AttributeReport* report = nullptr);
+///         file (listing the geometric kinds and the built-ins); errors of
+///         read_matrix_file otherwise
+Eigen::MatrixXd vertex_attribute(const MeshInput& input, const std::string& spec, AttributeReport* report = nullptr,
+                                 const AttributeOptions& options = {});
 
 }  // namespace mrf::mesh
