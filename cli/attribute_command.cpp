@@ -19,8 +19,7 @@ namespace meshmrf_cli {
 namespace {
 
 struct AttributeArgs {
-  std::string mesh, kind = "curvature", measure = "max", out, render;
-  double radius = 0.0;
+  std::string mesh, kind = "curvature", measure, radius, out, render;
   int threads = 0;
   bool quiet = false;
 };
@@ -29,22 +28,19 @@ int run_attribute(const AttributeArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   Progress progress(a.quiet);
   check_outputs({a.out, a.render}, {a.mesh});
-  std::string spec = a.kind + ":" + (a.kind == "roughness" ? "" : a.measure);
-  if (a.radius != 0.0) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, ":%.17g", a.radius);
-    spec += buf;
-  }
-  mrf::mesh::AttributeSpec parsed = mrf::mesh::parse_attribute_spec(spec);
+  // The options spell a spec KIND:MEASURE:RADIUS, parsed as `label -a` parses
+  // it: the same specs are accepted, with the same meaning and messages.
+  mrf::mesh::AttributeSpec parsed = mrf::mesh::parse_attribute_spec(a.kind + ":" + a.measure + ":" + a.radius);
   parsed.threads = static_cast<unsigned>(a.threads);
+  parsed.on_stage = [&progress](std::string_view s) { progress.line(std::string(s)); };
   progress.line("reading " + a.mesh);
   const mrf::mesh::MeshInput input = mrf::mesh::read_mesh(a.mesh);
-  for (const std::string& w : input.warnings) progress.line("warning: " + w);
+  for (const std::string& w : input.warnings) progress.warning(w);
   if (!a.render.empty() && input.mesh.number_of_faces() == 0) throw mrf::Error(a.mesh + ": no faces to draw for --render");
   progress.line("computing " + mrf::mesh::to_string(parsed));
   mrf::mesh::AttributeReport report;
   const Eigen::VectorXd values = mrf::mesh::compute_attribute(input.mesh, parsed, report);
-  for (const std::string& w : report.warnings) progress.line("warning: " + w);
+  for (const std::string& w : report.warnings) progress.warning(w);
   char line[256];
   std::snprintf(line, sizeof line, "%s: %s, radius %.6g (%.4g of %.6g), min %.6g, max %.6g, mean %.6g",
                 report.spec.c_str(), report.neighbourhood.c_str(), report.radius, report.radius_fraction,
@@ -88,19 +84,17 @@ std::function<int()> add_attribute_command(CLI::App& app) {
                   "curvature (normal cycle), curvature-jet (jet fitting), roughness (see docs/attributes.md)")
       ->capture_default_str()
       ->check(CLI::IsMember({"curvature", "curvature-jet", "roughness"}));
-  cmd->add_option("--measure", args->measure, "max, min, mean, gauss or absmax (curvature kinds only)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"max", "min", "mean", "gauss", "absmax"}));
+  cmd->add_option("--measure", args->measure,
+                  "max (default), min, mean, gauss or absmax; curvature kinds only (roughness has no measure)");
   cmd->add_option("--radius", args->radius,
-                  "Neighbourhood radius P as a fraction of the bounding box's largest side (0 = 1-ring; 2-ring "
-                  "for curvature-jet)")
-      ->capture_default_str();
+                  "Neighbourhood radius P as a fraction of the bounding box's largest side, 0 to 10 (default 0 = "
+                  "the ring neighbourhood: 1-ring; 2-ring for curvature-jet)");
   cmd->add_option("-o,--out", args->out, "Write the values, one per line in vertex order");
   cmd->add_option("--render", args->render,
                   "Write a PNG of the field (meshmrf render --scalar's defaults: 1024x768, iso view)");
   cmd->add_option("--threads", args->threads, "Threads, 0 = all cores (same result for any count)")
       ->capture_default_str()
-      ->check(CLI::Range(0, 1024));
+      ->check(integer_in(0, 1024));
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   return [args] { return run_attribute(*args); };
 }

@@ -1,5 +1,6 @@
 #include "common.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -7,6 +8,7 @@
 #include <utility>
 
 #include <mrf/error.hpp>
+#include <mrf/format.hpp>
 #include <mrf/optimize.hpp>
 #include <mrf/text_io.hpp>
 
@@ -41,12 +43,46 @@ int parse_labels_spec(const std::string& text) {
   return k;
 }
 
+// CLI11 check of a real option: `ok` on the whole text read as a double
+// (std::from_chars: no trailing characters), else "TEXT is not WHAT".
+CLI::Validator number_check(bool (*ok)(double), const std::string& what) {
+  return CLI::Validator(
+      [ok, what](std::string& v) {
+        double x = 0.0;
+        const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+        if (v.empty() || ec != std::errc() || end != v.data() + v.size() || !ok(x)) return v + " is not " + what;
+        return std::string();
+      },
+      what);
+}
+
 }  // namespace
 
-void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& site_noun) {
+CLI::Validator integer_in(std::uint64_t lo, std::uint64_t hi) {
+  const std::string range = "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
+  return CLI::Validator(
+      [lo, hi, range](std::string& v) {
+        std::uint64_t x = 0;
+        const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+        if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos || ec != std::errc() ||
+            end != v.data() + v.size() || x < lo || x > hi)
+          return v + " is not " + range;
+        return std::string();
+      },
+      "INT in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
+void check_clique_weights(const ModelArgs& a, const mrf::SiteGraph& graph) {
+  if (a.beta && graph.triples().empty())
+    throw mrf::Error("--beta has no effect: the site graph has no 3-site cliques (--beta2 weighs its 2-site ones)");
+  if (a.beta2 && graph.pairs().empty())
+    throw mrf::Error("--beta2 has no effect: the site graph has no 2-site cliques (--beta weighs its 3-site ones)");
+}
+
+void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& sites, const std::string& order) {
   cmd->add_option("-k", a.labels_spec,
-                  "Number of labels C (1 to 255, at most the number of " + site_noun +
-                      "s), or auto: label with every C of --k-range and keep the best by the ICL criterion "
+                  "Number of labels C (1 to 255, at most the number of " + sites +
+                      "), or auto: label with every C of --k-range and keep the best by the ICL criterion "
                       "(docs/algorithm.md)")
       ->required()
       ->check(CLI::Validator(
@@ -71,19 +107,25 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& site_noun
                                return std::string();
                              },
                              "A:B"));
-  cmd->add_option("--labels", a.labels_file, "Write the labels, one integer per line, in " + site_noun + " order");
+  cmd->add_option("--labels", a.labels_file, "Write the labels, one integer per line, in " + order);
   cmd->add_option("--report", a.report, "Write a JSON report (parameters, energies, timings)");
   cmd->add_option("--seed", a.seed, "Random seed (k-means and annealing); same seed, same output")
-      ->capture_default_str();
-  cmd->add_option("--iterations", a.iterations, "Annealing sweeps i_max")
       ->capture_default_str()
-      ->check(CLI::Range(0, 1000000));
-  cmd->add_option("--t1", a.t1, "Start temperature T(1)")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--cooling", a.cooling, "Cooling factor K in T(i) = T(1) K^(i-1)")
-      ->capture_default_str()
-      ->check(CLI::Range(1e-9, 1.0));
-  cmd->add_option("--beta", a.beta, "Fix beta, the 3-site (triangle) clique weight (default: estimated, see --estimation)");
-  cmd->add_option("--beta2", a.beta2, "Fix beta2, the 2-site clique weight (default: estimated, see --estimation)");
+      ->check(integer_in(0, UINT64_MAX));
+  a.iterations_option = cmd->add_option("--iterations", a.iterations, "Annealing sweeps i_max (anneal, gibbs)")
+                            ->capture_default_str()
+                            ->check(integer_in(0, 1000000));
+  a.t1_option = cmd->add_option("--t1", a.t1, "Start temperature T(1) (anneal, gibbs)")
+                    ->capture_default_str()
+                    ->check(number_check([](double x) { return x > 0.0 && std::isfinite(x); }, "a number > 0"));
+  a.cooling_option = cmd->add_option("--cooling", a.cooling, "Cooling factor K in T(i) = T(1) K^(i-1) (anneal, gibbs)")
+                         ->capture_default_str()
+                         ->check(number_check([](double x) { return x > 0.0 && x <= 1.0; }, "a number > 0 and <= 1"));
+  const auto finite = number_check([](double x) { return std::isfinite(x); }, "a finite number");
+  cmd->add_option("--beta", a.beta, "Fix beta, the 3-site (triangle) clique weight (default: estimated, see --estimation)")
+      ->check(finite);
+  cmd->add_option("--beta2", a.beta2, "Fix beta2, the 2-site clique weight (default: estimated, see --estimation)")
+      ->check(finite);
   cmd->add_option("--preset", a.preset,
                   "default: the best labelling the model allows (optimizer auto = exact for C <= 2, expansion for "
                   "C > 2; estimation auto = spatial; see docs/benchmarks.md); paper: the paper's exact settings (simulated annealing without "
@@ -117,10 +159,10 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& site_noun
                 "Also compute the exact minimum of the energy (C <= 2) and report energy.optimum and energy.gap");
   cmd->add_option("--filter-passes", a.filter_passes, "Median filter passes on the k-means labels")
       ->capture_default_str()
-      ->check(CLI::Range(0, 1000));
+      ->check(integer_in(0, 1000));
   cmd->add_option("--threads", a.threads, "Threads for the site graph, the estimation and the annealing sweeps, 0 = all cores (same result for any count)")
       ->capture_default_str()
-      ->check(CLI::Range(0, 1024));
+      ->check(integer_in(0, 1024));
   cmd->add_flag("-q,--quiet", a.quiet, "No progress on stderr");
 }
 
@@ -151,6 +193,16 @@ mrf::LabelOptions make_label_options(const ModelArgs& a, Progress& progress) {
     if (!a.estimation_option || a.estimation_option->count() == 0) m.estimation = "paper";
     if (!a.polish_option || a.polish_option->count() == 0) m.polish = false;
   }
+  // Options of anneal and gibbs given to an optimizer that has none (auto may
+  // anneal, so it is checked after the run, in run_labelling).
+  if (m.optimizer == "icm" || m.optimizer == "exact" || m.optimizer == "expansion") {
+    if (m.polish)
+      throw mrf::Error("--polish has no effect with --optimizer " + m.optimizer + " (it polishes anneal and gibbs)");
+    for (const CLI::Option* option : {a.iterations_option, a.t1_option, a.cooling_option})
+      if (option && option->count() > 0)
+        throw mrf::Error(option->get_name() + " has no effect with --optimizer " + m.optimizer +
+                         " (it sets the schedule of anneal and gibbs)");
+  }
   return make_options(m, progress);
 }
 
@@ -172,7 +224,7 @@ mrf::LabelOptions make_options(const ModelArgs& a, Progress& progress) {
   o.optimizer.schedule.threads = a.threads;
   o.certify = a.certify;
   o.estimation = mrf::parse_estimation(a.estimation);
-  o.on_stage = [&progress](std::string_view s) { progress.line(std::string(s)); };
+  o.on_stage = [&progress](std::string_view s) { progress.stage(std::string(s)); };
   o.optimizer.schedule.on_sweep = [&progress](const mrf::SweepInfo& i) {
     progress.sweep(i.sweep, i.sweeps, i.temperature, i.energy);
     return true;
@@ -184,6 +236,7 @@ mrf::LabelOptions make_options(const ModelArgs& a, Progress& progress) {
 
 Labelling run_labelling(const ModelArgs& a, const mrf::LabelOptions& options, const mrf::SiteGraph& graph,
                         const Eigen::MatrixXd& y, Progress& progress) {
+  check_clique_weights(a, graph);
   Labelling out;
   out.options = options;
   out.selection_options = label_selection(a);
@@ -201,9 +254,18 @@ Labelling run_labelling(const ModelArgs& a, const mrf::LabelOptions& options, co
     out.selection->result = {};
     out.options.labels = out.selection->chosen;
     progress.line("chose C = " + std::to_string(out.selection->chosen));
-    for (const std::string& w : out.selection->warnings) progress.line("warning: " + w);
+    for (const std::string& w : out.selection->warnings) progress.warning(w);
   }
-  for (const std::string& w : out.result.warnings) progress.line("warning: " + w);
+  // `auto` ran a minimum cut (or ICM): the schedule and --polish were void.
+  const mrf::Optimizer ran = out.result.optimizer;
+  if (options.optimizer.method == mrf::Optimizer::automatic && ran != mrf::Optimizer::anneal &&
+      ran != mrf::Optimizer::gibbs) {
+    const std::string why = " had no effect: the optimizer auto ran " + std::string(mrf::to_string(ran));
+    if (a.polish && a.polish_option && a.polish_option->count() > 0) out.result.warnings.push_back("--polish" + why);
+    for (const CLI::Option* option : {a.iterations_option, a.t1_option, a.cooling_option})
+      if (option && option->count() > 0) out.result.warnings.push_back(option->get_name() + why);
+  }
+  for (const std::string& w : out.result.warnings) progress.warning(w);
   return out;
 }
 
@@ -228,13 +290,17 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-void print_summary(Progress& progress, const mrf::LabelResult& r, double seconds,
+void print_summary(Progress& progress, const mrf::LabelResult& r, const mrf::SiteGraph& graph, double seconds,
                    const std::vector<std::string>& outputs) {
   std::string counts;
   for (std::size_t l = 0; l < r.label_counts.size(); ++l) counts += (l ? ", " : "") + std::to_string(r.label_counts[l]);
+  // The weight of each kind of clique the graph has (a weight without cliques means nothing).
+  std::string weights;
+  if (!graph.triples().empty()) weights += "beta " + mrf::format_number(r.model.beta, 4) + ", ";
+  if (!graph.pairs().empty()) weights += "beta2 " + mrf::format_number(r.model.beta2, 4) + ", ";
   char summary[320];
-  std::snprintf(summary, sizeof summary, "done in %.3f s: beta %.4g, energy %.6g -> %.6g, label counts [%s]", seconds,
-                r.model.beta != 0.0 ? r.model.beta : r.model.beta2, r.kmeans_energy, r.final_energy, counts.c_str());
+  std::snprintf(summary, sizeof summary, "done in %.3f s: %senergy %.6g -> %.6g, label counts [%s]", seconds,
+                weights.c_str(), r.kmeans_energy, r.final_energy, counts.c_str());
   progress.line(summary);
   if (r.optimum) {
     std::snprintf(summary, sizeof summary, "exact minimum %.6g, gap %.4g%%", *r.optimum, 100.0 * *r.gap);

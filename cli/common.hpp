@@ -38,11 +38,24 @@ struct ModelArgs {
   // Options given explicitly on the command line win over the preset.
   CLI::Option *optimizer_option = nullptr, *observation_option = nullptr, *polish_option = nullptr,
               *estimation_option = nullptr;
+  // The schedule of anneal and gibbs, and the clique weights: refused where they have no effect.
+  CLI::Option *iterations_option = nullptr, *t1_option = nullptr, *cooling_option = nullptr;
 };
 
+/// CLI11 check of an integer option: only digits (no sign, no fraction), at
+/// most `hi`, at least `lo`; the message names the range ("-1 is not an
+/// integer from 0 to 1024"). Unsigned options need it: CLI11 wraps -1 around.
+CLI::Validator integer_in(std::uint64_t lo, std::uint64_t hi);
+
 /// Registers -k, --seed, the schedule, the model and optimizer options,
-/// --labels, --report and --quiet on a subcommand.
-void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& site_noun);
+/// --labels, --report and --quiet on a subcommand. `sites` names the sites in
+/// the plural ("pixels"), `order` the order of the labels file ("pixel order,
+/// row by row").
+void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& sites, const std::string& order);
+
+/// Throws mrf::Error when --beta or --beta2 is given for a graph without the
+/// cliques it weighs (no 3-site or no 2-site cliques): it would have no effect.
+void check_clique_weights(const ModelArgs& a, const mrf::SiteGraph& graph);
 
 /// The pipeline options for these arguments, with progress callbacks. With
 /// -k auto, labels is 0. Throws mrf::Error on inconsistent options (--k-range
@@ -62,7 +75,9 @@ struct Labelling {
 };
 
 /// Runs mrf::label with options (from make_label_options), or mrf::select_labels
-/// for -k auto (progress: one line per C tried), and prints the warnings.
+/// for -k auto (progress: one line per C tried), and prints the warnings. Options
+/// that `--optimizer auto` made void (the schedule and --polish when it ran a
+/// minimum cut or ICM) add a warning to the result's.
 Labelling run_labelling(const ModelArgs& a, const mrf::LabelOptions& options, const mrf::SiteGraph& graph,
                         const Eigen::MatrixXd& observations, Progress& progress);
 
@@ -84,8 +99,9 @@ class OutputSet {
 
 double seconds_since(std::chrono::steady_clock::time_point t);
 
-/// "done in … s: …" and "wrote …" lines.
-void print_summary(Progress& progress, const mrf::LabelResult& r, double seconds,
+/// "done in … s: …" (with the β of the graph's 3-site cliques and the β₂ of
+/// its 2-site ones, each named) and "wrote …" lines.
+void print_summary(Progress& progress, const mrf::LabelResult& r, const mrf::SiteGraph& graph, double seconds,
                    const std::vector<std::string>& outputs);
 
 }  // namespace meshmrf_cli

@@ -67,7 +67,7 @@ int label_and_report(const ModelArgs& m, const mrf::SiteGraph& graph, const Eige
     written.add(m.report);
   }
   written.commit();
-  print_summary(progress, result, seconds_since(start), outputs);
+  print_summary(progress, result, graph, seconds_since(start), outputs);
   return 0;
 }
 
@@ -118,11 +118,11 @@ int run_image(const ImageArgs& a) {
 std::function<int()> add_graph_command(CLI::App& app) {
   auto args = std::make_shared<GraphArgs>();
   CLI::App* cmd = app.add_subcommand("graph", "Label the sites of any graph given by its cliques and observations");
-  cmd->add_option("--sites", args->sites, "Number of sites N")->required()->check(CLI::Range(1, 1 << 30));
+  cmd->add_option("--sites", args->sites, "Number of sites N")->required()->check(integer_in(1, 1 << 30));
   cmd->add_option("--cliques", args->cliques, "Clique file: one clique per line, 2 or 3 site indices in [0, N)")
       ->required();
   cmd->add_option("--observations", args->observations, "Observations: N rows of d numbers")->required();
-  add_model_options(cmd, args->model, "site");
+  add_model_options(cmd, args->model, "sites", "site order");
   return [args] { return run_graph(*args); };
 }
 
@@ -132,7 +132,7 @@ std::function<int()> add_image_command(CLI::App& app) {
       app.add_subcommand("image", "Segment a grey-level PGM image on its 4-neighbour grid (2-site cliques)");
   cmd->add_option("input", args->input, "Input PGM (P2 or P5)")->required();
   cmd->add_option("-o,--out", args->out, "Write the labels as a PGM: label l drawn as grey 255 l / (C - 1)");
-  add_model_options(cmd, args->model, "pixel");
+  add_model_options(cmd, args->model, "pixels", "pixel order (row by row from the top left)");
   return [args] { return run_image(*args); };
 }
 

@@ -45,6 +45,8 @@ struct LabelArgs {
   std::string out, regions, render;
   std::size_t min_region = 0;
   bool ascii = false;
+  bool batch = false;  // one mesh of a batch: its warnings and errors name it
+  CLI::Option* jobs_option = nullptr;
 };
 
 // Default attribute of each site kind: cheap and always defined.
@@ -74,7 +76,7 @@ nlohmann::json size_histogram(const std::vector<std::size_t>& sizes) {
 
 int run_label(const LabelArgs& a) {
   const auto start = std::chrono::steady_clock::now();
-  Progress progress(a.model.quiet);
+  Progress progress(a.model.quiet, a.batch ? a.mesh + ": " : std::string());
   const mrf::mesh::SiteKind kind = mrf::mesh::parse_site_kind(a.sites);
   const std::string attribute = a.attribute.empty() ? default_attribute(kind) : a.attribute;
   const std::vector<std::string> outputs = {a.out, a.model.labels_file, a.regions, a.render, a.model.report};
@@ -86,6 +88,7 @@ int run_label(const LabelArgs& a) {
   const mrf::mesh::MeshInput input = mrf::mesh::read_mesh(a.mesh);
   const mrf::SiteGraph graph = mrf::mesh::site_graph(input.mesh, kind, a.model.threads);
   if (graph.size() == 0) throw mrf::Error(a.mesh + ": no faces, so no " + a.sites + " sites");
+  check_clique_weights(a.model, graph);
   if (!a.render.empty() && input.mesh.number_of_faces() == 0)
     throw mrf::Error(a.mesh + ": no faces to draw for --render");
   const double read_s = seconds_since(t);
@@ -93,18 +96,18 @@ int run_label(const LabelArgs& a) {
                 std::to_string(input.mesh.number_of_faces()) + " faces; " + std::to_string(graph.size()) + " " +
                 a.sites + " sites, " + std::to_string(graph.triples().size()) + " 3-site and " +
                 std::to_string(graph.pairs().size()) + " 2-site cliques");
-  for (const std::string& w : input.warnings) progress.line("warning: " + w);
+  for (const std::string& w : input.warnings) progress.warning(w);
 
   t = std::chrono::steady_clock::now();
   progress.line("attribute " + attribute);
   mrf::mesh::AttributeReport attribute_report;
-  const bool geometric = kind == mrf::mesh::SiteKind::vertex && mrf::mesh::is_geometric_attribute_spec(attribute);
-  const Eigen::MatrixXd y = kind == mrf::mesh::SiteKind::vertex
-                                ? mrf::mesh::vertex_attribute(input, attribute, &attribute_report)
-                                : mrf::mesh::element_attribute(input, kind, attribute);
+  const mrf::mesh::AttributeOptions attribute_options{
+      static_cast<unsigned>(a.model.threads), [&progress](std::string_view s) { progress.line(std::string(s)); }};
+  const Eigen::MatrixXd y = mrf::mesh::element_attribute(input, kind, attribute, &attribute_report, attribute_options);
   const double attribute_s = seconds_since(t);
-  if (geometric)
-    for (const std::string& w : attribute_report.warnings) progress.line("warning: " + w);
+  // A geometric vertex attribute (directly or as vertex:SPEC) reports its settings.
+  const bool geometric = !attribute_report.spec.empty();
+  for (const std::string& w : attribute_report.warnings) progress.warning(w);
 
   Labelling run = run_labelling(a.model, o, graph, y, progress);
   mrf::LabelResult& result = run.result;
@@ -148,11 +151,13 @@ int run_label(const LabelArgs& a) {
         false);
     written.add(a.regions);
   }
+  const double write_s = seconds_since(t);
+  t = std::chrono::steady_clock::now();
   if (!a.render.empty()) {
     mrf::mesh::write_png(a.render, mrf::mesh::render_labels(input.mesh, kind, result.labels, {}));
     written.add(a.render);
   }
-  const double write_s = seconds_since(t);
+  const double render_s = seconds_since(t);
 
   if (!a.model.report.empty()) {
     ReportInput r;
@@ -173,13 +178,14 @@ int run_label(const LabelArgs& a) {
       r.attribute_settings = attribute_settings_json(attribute_report);
       r.warnings.insert(r.warnings.end(), attribute_report.warnings.begin(), attribute_report.warnings.end());
     }
-    // "total" is read to write; the report's own writing is not in it.
+    // "total" is read to render; the report's own writing is not in it.
     r.seconds = {{"read", read_s}, {"attribute", attribute_s}, {"write", write_s}, {"total", seconds_since(start)}};
+    if (!a.render.empty()) r.seconds["render"] = render_s;
     write_report(a.model.report, make_report(r));
     written.add(a.model.report);
   }
   written.commit();
-  print_summary(progress, result, seconds_since(start), outputs);
+  print_summary(progress, result, graph, seconds_since(start), outputs);
   return 0;
 }
 
@@ -247,6 +253,7 @@ int run_batch(const LabelArgs& a) {
       b.regions = base + ".regions.txt";
       b.model.report = base + ".json";
       b.model.quiet = true;
+      b.batch = true;
       // Jobs share the cores: "all cores" for each would oversubscribe them.
       if (a.jobs > 1 && b.model.threads == 0) b.model.threads = 1;
       const auto start = std::chrono::steady_clock::now();
@@ -256,7 +263,9 @@ int run_batch(const LabelArgs& a) {
       } catch (const std::bad_alloc&) {
         error = b.mesh + ": out of memory";
       } catch (const std::exception& e) {
+        // Every line names the mesh; most messages already start with it.
         error = e.what();
+        if (!error.starts_with(b.mesh + ":")) error = b.mesh + ": " + error;
       }
       const std::lock_guard<std::mutex> lock(mutex);
       ++done;
@@ -295,10 +304,11 @@ std::function<int()> add_label_command(CLI::App& app) {
   cmd->add_option("--output-dir", args->output_dir,
                   "Batch mode: write each mesh's NAME.ply, NAME.labels.txt, NAME.regions.txt and NAME.json here "
                   "(created if missing); a failing mesh is reported and the others go on");
-  cmd->add_option("--jobs", args->jobs, "Batch mode: meshes labelled at the same time (each on one thread unless "
-                                        "--threads is given)")
-      ->capture_default_str()
-      ->check(CLI::Range(1u, 1024u));
+  args->jobs_option = cmd->add_option("--jobs", args->jobs,
+                                     "Batch mode (needs --output-dir): meshes labelled at the same time (each on "
+                                     "one thread unless --threads is given)")
+                          ->capture_default_str()
+                          ->check(integer_in(1, 1024));
   cmd->add_option("--sites", args->sites,
                   "Mesh element carrying the labels: vertex (neighbours along edges, triangles as 3-site cliques), "
                   "edge (edges of a triangle as a 3-site clique; order by (smaller, larger) vertex index) or face "
@@ -309,8 +319,8 @@ std::function<int()> add_label_command(CLI::App& app) {
   for (const std::string& b : mrf::mesh::builtin_vertex_attributes()) builtins += (builtins.empty() ? "" : ", ") + b;
   cmd->add_option("-a,--attribute", args->attribute,
                   "Per-vertex attribute: KIND[:MEASURE[:P]] with KIND curvature (normal cycle), curvature-jet or "
-                  "roughness, MEASURE max|min|mean|gauss|absmax, P the neighbourhood radius as a fraction of the "
-                  "bounding box's largest side (e.g. curvature:max:0.06; no P = 1-ring); a text file (one row per "
+                  "roughness, MEASURE max|min|mean|gauss|absmax (none for roughness: roughness::P), P the neighbourhood radius as a fraction of the "
+                  "bounding box's largest side (e.g. curvature:max:0.06; no P or 0 = the ring neighbourhood); a text file (one row per "
                   "vertex, d columns); ply:NAME (a vertex property of a PLY mesh); or a built-in: " + builtins +
                   ". Face sites: sdf, area, vertex:SPEC (a vertex attribute averaged over the corners), a file or "
                   "ply:NAME (default vertex:mean-curvature); edge sites: dihedral (default), length, vertex:SPEC, "
@@ -324,10 +334,15 @@ std::function<int()> add_label_command(CLI::App& app) {
                   "Write the region of each site (connected sites of equal label), one integer per line");
   cmd->add_option("--min-region", args->min_region,
                   "Merge regions of fewer sites into their largest neighbouring region (changes the labels written)")
-      ->capture_default_str();
-  add_model_options(cmd, args->model, "vertex");
+      ->capture_default_str()
+      ->check(integer_in(0, SIZE_MAX));
+  add_model_options(cmd, args->model, "sites",
+                    "site order (vertex or face index, or edge order, per --sites)");
   cmd->add_flag("--ascii", args->ascii, "Write the PLY as ASCII instead of binary");
   return [args] {
+    if (args->output_dir.empty() && args->jobs_option->count() > 0)
+      throw mrf::Error("--jobs needs --output-dir: it sets how many meshes of a batch run at once (one mesh runs "
+                       "on --threads)");
     if (args->inputs.size() == 1 && args->output_dir.empty()) {
       args->mesh = args->inputs[0];
       return run_label(*args);

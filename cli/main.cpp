@@ -1,9 +1,12 @@
 // meshmrf: label mesh elements by MRF clustering of an attribute field.
 
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <functional>
 #include <new>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -27,8 +30,35 @@ int main(int argc, char** argv) {
   std::function<int()> run_graph = meshmrf_cli::add_graph_command(app);
   std::function<int()> run_image = meshmrf_cli::add_image_command(app);
   std::function<int()> run_render = meshmrf_cli::add_render_command(app);
+  // The first word is the command: name a wrong one (CLI11 would only say
+  // that a command is required), and take `help [COMMAND]` for --help.
+  std::string commands;
+  const auto is_command = [&app](const std::string& word) {
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+      if (sub->check_name(word)) return true;
+    return false;
+  };
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    commands += (commands.empty() ? "" : ", ") + sub->get_name();
+  std::vector<const char*> args(argv, argv + argc);
+  if (argc > 1) {
+    const std::string first = argv[1];
+    if (first == "help") {
+      if (argc > 2 && !is_command(argv[2])) {
+        std::fprintf(stderr, "meshmrf: error: unknown command '%s' (commands: %s; see --help)\n", argv[2],
+                     commands.c_str());
+        return 2;
+      }
+      args = argc > 2 ? std::vector<const char*>{argv[0], argv[2], "--help"}
+                      : std::vector<const char*>{argv[0], "--help"};
+    } else if (first != "--help" && first != "-h" && first != "--version" && !is_command(first)) {
+      std::fprintf(stderr, "meshmrf: error: unknown %s '%s' (expected a command: %s; see --help)\n",
+                   first.starts_with("-") ? "option" : "command", first.c_str(), commands.c_str());
+      return 2;
+    }
+  }
   try {
-    app.parse(argc, argv);
+    app.parse(static_cast<int>(args.size()), args.data());
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }

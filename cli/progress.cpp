@@ -1,12 +1,14 @@
 #include "progress.hpp"
 
 #include <cstdio>
+#include <utility>
 
 #include <unistd.h>
 
 namespace meshmrf_cli {
 
-Progress::Progress(bool quiet) : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0) {}
+Progress::Progress(bool quiet, std::string prefix)
+    : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0), prefix_(std::move(prefix)) {}
 
 void Progress::end_counter() {
   if (counter_open_) std::fputc('\n', stderr);
@@ -19,14 +21,34 @@ void Progress::line(const std::string& text) {
   std::fprintf(stderr, "meshmrf: %s\n", text.c_str());
 }
 
+void Progress::stage(const std::string& name) {
+  stage_ = name;
+  line(name);
+}
+
+void Progress::warning(const std::string& text) {
+  if (!warned_.insert(text).second) return;
+  end_counter();
+  std::fprintf(stderr, "meshmrf: warning: %s%s\n", prefix_.c_str(), text.c_str());
+}
+
 void Progress::sweep(int sweep, int sweeps, double temperature, double energy) {
   if (quiet_) return;
+  const bool cycles = stage_ == "expansion";
+  char text[160];
+  if (cycles)
+    std::snprintf(text, sizeof text, "expansion cycle %d/%d  U = %.6g", sweep, sweeps, energy);
+  else if (stage_ == "icm")
+    std::snprintf(text, sizeof text, "icm sweep %d/%d  U = %.6g", sweep, sweeps, energy);
+  else
+    std::snprintf(text, sizeof text, "%s sweep %d/%d  T = %.4f  U = %.6g", stage_.c_str(), sweep, sweeps, temperature,
+                  energy);
   if (tty_) {
-    std::fprintf(stderr, "\rmeshmrf: anneal sweep %d/%d  T = %.4f  U = %.6g   ", sweep, sweeps, temperature, energy);
+    std::fprintf(stderr, "\rmeshmrf: %s   ", text);
     counter_open_ = true;
     if (sweep == sweeps) end_counter();
-  } else if (sweep % 10 == 0 || sweep == sweeps) {
-    std::fprintf(stderr, "meshmrf: anneal sweep %d/%d  T = %.4f  U = %.6g\n", sweep, sweeps, temperature, energy);
+  } else if (cycles || sweep % 10 == 0 || sweep == sweeps) {
+    std::fprintf(stderr, "meshmrf: %s\n", text);
   }
   std::fflush(stderr);
 }

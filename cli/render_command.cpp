@@ -77,7 +77,7 @@ int run_render(const RenderArgs& a) {
   check_outputs({a.out}, {a.mesh, a.scalar});
   progress.line("reading " + a.mesh);
   const mrf::mesh::MeshInput input = mrf::mesh::read_mesh(a.mesh);
-  for (const std::string& w : input.warnings) progress.line("warning: " + w);
+  for (const std::string& w : input.warnings) progress.warning(w);
   if (input.mesh.number_of_faces() == 0) throw mrf::Error(a.mesh + ": no faces to draw");
   mrf::mesh::Image image;
   if (!a.scalar.empty()) {

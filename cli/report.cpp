@@ -2,6 +2,7 @@
 
 #include <ostream>
 
+#include <mrf/detail/parallel.hpp>
 #include <mrf/text_io.hpp>
 
 namespace meshmrf_cli {
@@ -95,7 +96,8 @@ nlohmann::json make_report(const ReportInput& in) {
        {{"t1", o.optimizer.schedule.t1},
         {"cooling", o.optimizer.schedule.cooling},
         {"iterations", o.optimizer.schedule.iterations},
-        {"threads", o.optimizer.schedule.threads},
+        // As used: 0 (all cores) resolved, at most one per site.
+        {"threads", mrf::detail::worker_count(o.optimizer.schedule.threads, in.sites)},
         {"sweeps", static_cast<int>(r.trace.size())}}},
       {"energy",
        {{"kmeans", r.kmeans_energy},

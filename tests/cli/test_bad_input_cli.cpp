@@ -415,9 +415,9 @@ TEST(BadInputCli, RadiusOutOfRange) {
   const std::string mesh = dir.write("m.off", grid(3, 3).off());
   for (const std::string radius : {"-0.1", "-1e300", "11", "1e300", "nan", "inf"})
     expect_clean_failure(dir, "attribute " + q(mesh) + " --radius " + radius + " -o " + q(dir / "o.txt"), "radius");
-  for (const std::string spec : {"curvature:max:0", "curvature:max:-1", "roughness::1e300", "curvature-jet:max:nan"})
+  for (const std::string spec : {"curvature:max:-0.5", "curvature:max:-1", "roughness::1e300", "curvature-jet:max:nan"})
     expect_clean_failure(dir, "label " + q(mesh) + " -k 2 -a " + spec + " --labels " + q(dir / "o.txt"), spec);
-  // --radius 0 is the 1-ring, and the largest radius, 10 bounding boxes, is allowed.
+  // Radius 0 is the 1-ring (--radius 0 as KIND:MEASURE:0), and the largest radius, 10 bounding boxes, is allowed.
   for (const std::string radius : {"0", "10"}) {
     const test::Run r = run_cli(dir, "attribute " + q(mesh) + " -q --radius " + radius + " -o " + q(dir / "k.txt"));
     EXPECT_EQ(r.exit_code, 0) << radius << ": " << r.err;

@@ -21,7 +21,7 @@ TEST(LabelCli, DinoEndToEnd) {
   const test::Run r = run_cli(dir, "label '" + mesh + "' -k 2 --seed 3 --out '" + (dir / "out.ply") + "' --labels '" +
                                        (dir / "labels.txt") + "' --report '" + (dir / "report.json") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("anneal"), std::string::npos);
+  EXPECT_NE(r.err.find("meshmrf: exact\n"), std::string::npos) << r.err;  // the optimizer -k 2 runs
 
   // Labels: one integer per line, one line per vertex, each in [0, 2).
   const Eigen::MatrixXd labels = read_matrix_file(dir / "labels.txt");
