@@ -1,4 +1,6 @@
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -123,4 +125,22 @@ TEST(AttributeSpec, ComputeReportsSettingsAndMatchesTheEstimator) {
   compute_attribute(m, parse_attribute_spec("curvature::0.001"), rep);
   ASSERT_FALSE(rep.warnings.empty());
   EXPECT_NE(rep.warnings[0].find("mean edge lengths"), std::string::npos);
+}
+
+TEST(AttributeSpec, OnStageNamesEachStep) {
+  const SurfaceMesh m = icosphere(3, 2.0);
+  std::vector<std::string> steps;
+  AttributeSpec spec = parse_attribute_spec("roughness");
+  spec.on_stage = [&](std::string_view s) { steps.emplace_back(s); };
+  AttributeReport rep;
+  const Eigen::VectorXd with = compute_attribute(m, spec, rep);
+  EXPECT_EQ(steps, (std::vector<std::string>{"roughness: Taubin smoothing", "roughness: curvature tensors",
+                                             "roughness: window median"}));
+  EXPECT_EQ(with, compute_attribute(m, parse_attribute_spec("roughness"), rep));  // progress changes nothing
+  steps.clear();
+  spec = parse_attribute_spec("curvature:max:0.05");
+  spec.on_stage = [&](std::string_view s) { steps.emplace_back(s); };
+  compute_attribute(m, spec, rep);
+  ASSERT_EQ(steps.size(), 1u);
+  EXPECT_EQ(steps[0].rfind("normal-cycle curvature, ball r = ", 0), 0u) << steps[0];
 }

@@ -81,7 +81,8 @@ TEST(VertexAttribute, TextFileWithCommasTabsAndComments) {
 TEST(VertexAttribute, UnknownSpecListsBuiltins) {
   const MeshInput in = triangle_with_isolated_vertex();
   const std::string msg = error_of([&] { vertex_attribute(in, "foo"); });
-  EXPECT_CONTAINS(msg, "attribute 'foo': no such file or built-in (built-ins: mean-curvature, x, y, z, xyz");
+  EXPECT_CONTAINS(msg, "attribute 'foo': no such file or built-in (built-ins: curvature[:MEASURE[:P]], "
+                       "curvature-jet[:MEASURE[:P]], roughness[::P], mean-curvature, x, y, z, xyz, ply:NAME)");
 }
 
 std::string quality_ply(bool binary, const char* type) {
