@@ -213,9 +213,10 @@ CurvatureResult normal_cycle_curvature(const SurfaceMesh& mesh, const NormalCycl
   if (r > 0.0 && r < options.small_radius_edges * m.mean_edge_length) {
     char buf[256];
     std::snprintf(buf, sizeof buf,
-                  "curvature radius r = %.6g (p = %.6g) is below %.3g mean edge lengths (%.6g): "
-                  "the neighbourhood is barely larger than the 1-ring",
-                  r, options.radius, options.small_radius_edges, m.mean_edge_length);
+                  "curvature radius r = %.4g (p = %.6g) is below %.3g mean edge lengths (%.4g; mean edge length "
+                  "%.4g): the neighbourhood is barely larger than the 1-ring",
+                  r, options.radius, options.small_radius_edges, options.small_radius_edges * m.mean_edge_length,
+                  m.mean_edge_length);
     res.warnings.insert(res.warnings.begin(), buf);
   }
   return res;

@@ -240,15 +240,17 @@ TEST(MessagesCli, StagesAreNamedAfterWhatRuns) {
   EXPECT_NE(r.err.find("meshmrf: normal-cycle curvature"), std::string::npos) << r.err;
 }
 
-TEST(MessagesCli, JetWarningPrintsTwiceTheMeanEdgeLength) {
+TEST(MessagesCli, SmallRadiusWarningsPrintTwiceTheMeanEdgeLength) {
   const TempDir dir;
   const std::string mesh = sample_mesh("fandisk.off");
-  const auto r = run_cli(dir, "label " + q(mesh) + " -k 2 -a curvature-jet:max:0.001 --report " + q(dir / "r.json"));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const double edge = report(dir / "r.json")["attribute"]["settings"]["mean_edge_length"];
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.err, m, std::regex("below 2 mean edge lengths \\(([0-9.e+-]+)"))) << r.err;
-  EXPECT_NEAR(std::stod(m[1]), 2 * edge, 1e-4 * edge) << r.err;
+  for (const std::string spec : {"curvature-jet:max:0.001", "curvature:max:0.001", "roughness::0.001"}) {
+    const auto r = run_cli(dir, "label " + q(mesh) + " -k 2 -a " + spec + " --report " + q(dir / "r.json"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const double edge = report(dir / "r.json")["attribute"]["settings"]["mean_edge_length"];
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.err, m, std::regex("below 2 mean edge lengths \\(([0-9.e+-]+)"))) << r.err;
+    EXPECT_NEAR(std::stod(m[1]), 2 * edge, 1e-3 * edge) << spec << "\n" << r.err;
+  }
 }
 
 TEST(MessagesCli, HelpNamesEachCommandsSites) {
