@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <memory>
 #include <ostream>
 #include <system_error>
@@ -228,15 +229,68 @@ mode_t new_file_mode(const std::string& path) {
 
 }  // namespace
 
-void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write,
-                           bool binary) {
-  const fs::path target(path);
+OutputTarget resolve_output(const std::string& path) {
+  if (path == "-") return {OutputTarget::Kind::standard_output, path};
+  // stat follows every link, also the kernel's own (/dev/stdout ->
+  // /proc/self/fd/1 -> "pipe:[N]", which is no path a program could follow).
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) throw Error(path + ": is a folder, not a file");
+    if (!S_ISREG(st.st_mode)) return {OutputTarget::Kind::in_place, path};
+    struct stat own {};
+    if (::lstat(path.c_str(), &own) == 0 && S_ISREG(own.st_mode)) return {OutputTarget::Kind::regular, path};
+    std::error_code ec;
+    const fs::path real = fs::canonical(path, ec);
+    return {OutputTarget::Kind::regular, ec ? path : real.string()};
+  }
+  if (errno == ELOOP) throw Error(path + ": too many levels of symbolic links");
+  // No file, or a dangling link: a new file at the end of the chain of links
+  // (relative targets from the link's folder), whose folder the callers check.
+  fs::path p(path);
+  for (int links = 0; links <= 40; ++links) {
+    struct stat own {};
+    if (::lstat(p.c_str(), &own) != 0 || !S_ISLNK(own.st_mode)) return {OutputTarget::Kind::regular, p.string()};
+    std::error_code ec;
+    const fs::path target = fs::read_symlink(p, ec);
+    if (ec) return {OutputTarget::Kind::regular, p.string()};
+    p = target.is_absolute() ? target : p.parent_path() / target;
+  }
+  throw Error(path + ": too many levels of symbolic links");
+}
+
+namespace {
+
+// Runs write on os, then flushes and checks it; the messages name path.
+void fill_stream(const std::string& path, std::ostream& os, const std::function<void(std::ostream&)>& write) {
+  try {
+    write(os);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(path + ": write failed: " + e.what());
+  }
+  os.flush();
+  if (!os) throw Error(path + ": write failed (" + errno_text(errno) + ")");
+}
+
+void write_in_place(const std::string& path, const std::string& file,
+                    const std::function<void(std::ostream&)>& write, bool binary) {
+  errno = 0;
+  std::ofstream os(file, binary ? std::ios::out | std::ios::binary : std::ios::out);
+  if (!os) throw Error(path + ": cannot open for writing (" + errno_text(errno) + ")");
+  fill_stream(path, os, write);
+  os.close();
+  if (os.fail()) throw Error(path + ": write failed on close (" + errno_text(errno) + ")");
+}
+
+void write_replacing(const std::string& path, const std::string& file,
+                     const std::function<void(std::ostream&)>& write, bool binary) {
+  const fs::path target(file);
   if (target.filename().empty()) throw Error(path + ": not a file name");
-  std::string temp = (folder_of(path) / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
+  std::string temp = (folder_of(file) / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
   const int fd = ::mkstemp(temp.data());
   if (fd < 0)
-    throw Error(path + ": cannot create a file in '" + folder_of(path).string() + "' (" +
-                errno_text(errno) + ")");
+    throw Error(path + ": cannot create a file in '" + folder_of(file).string() + "' (" + errno_text(errno) + ")");
 
   // Owns the temporary file until the rename succeeds.
   struct TempGuard {
@@ -249,20 +303,12 @@ void write_file_atomically(const std::string& path, const std::function<void(std
     }
   } guard{temp, fd};
 
-  ::fchmod(fd, new_file_mode(path));  // mkstemp creates 0600; a failure here is harmless
+  ::fchmod(fd, new_file_mode(file));  // mkstemp creates 0600; a failure here is harmless
   {
     std::ofstream os(temp, binary ? std::ios::out | std::ios::trunc | std::ios::binary
                                   : std::ios::out | std::ios::trunc);
     if (!os) throw Error(path + ": cannot open temporary file '" + temp + "' for writing");
-    try {
-      write(os);
-    } catch (const Error&) {
-      throw;
-    } catch (const std::exception& e) {
-      throw Error(path + ": write failed: " + e.what());
-    }
-    os.flush();
-    if (!os) throw Error(path + ": write failed (" + errno_text(errno) + ")");
+    fill_stream(path, os, write);
     os.close();
     if (os.fail()) throw Error(path + ": write failed on close (" + errno_text(errno) + ")");
   }
@@ -270,24 +316,43 @@ void write_file_atomically(const std::string& path, const std::function<void(std
   if (::fsync(fd) != 0) throw Error(path + ": cannot sync (" + errno_text(errno) + ")");
   ::close(guard.fd);
   guard.fd = -1;
-  if (std::rename(temp.c_str(), path.c_str()) != 0)
+  if (std::rename(temp.c_str(), file.c_str()) != 0)
     throw Error(path + ": cannot replace (" + errno_text(errno) + ")");
   guard.armed = false;
 }
 
-void check_writable(const std::string& path) {
-  std::error_code ec;
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write,
+                           bool binary) {
   if (fs::path(path).filename().empty()) throw Error(path + ": not a file name");
-  if (fs::is_directory(path, ec)) throw Error(path + ": is a folder, not a file");
-  const fs::path folder = folder_of(path);
+  const OutputTarget target = resolve_output(path);
+  switch (target.kind) {
+    case OutputTarget::Kind::standard_output:
+      fill_stream("standard output", std::cout, write);
+      return;
+    case OutputTarget::Kind::in_place: write_in_place(path, target.path, write, binary); return;
+    case OutputTarget::Kind::regular: write_replacing(path, target.path, write, binary); return;
+  }
+}
+
+void check_writable(const std::string& path) {
+  if (path == "-") return;
+  if (fs::path(path).filename().empty()) throw Error(path + ": not a file name");
+  const OutputTarget target = resolve_output(path);
+  if (target.kind == OutputTarget::Kind::in_place) {
+    if (::access(target.path.c_str(), W_OK) != 0) throw Error(path + ": not writable (" + errno_text(errno) + ")");
+    return;
+  }
+  std::error_code ec;
+  const fs::path folder = folder_of(target.path);
   if (!fs::exists(folder, ec)) throw Error(path + ": folder '" + folder.string() + "' does not exist");
   if (!fs::is_directory(folder, ec)) throw Error(path + ": '" + folder.string() + "' is not a folder");
   if (::access(folder.c_str(), W_OK | X_OK) != 0)
-    throw Error(path + ": folder '" + folder.string() + "' is not writable (" + errno_text(errno) +
-                ")");
+    throw Error(path + ": folder '" + folder.string() + "' is not writable (" + errno_text(errno) + ")");
   // access() says yes to root everywhere, and knows nothing of read-only mounts
   // or file systems that take no new files (/proc): create a file and remove it.
-  std::string probe = (folder / ("." + fs::path(path).filename().string() + ".check.XXXXXX")).string();
+  std::string probe = (folder / ("." + fs::path(target.path).filename().string() + ".check.XXXXXX")).string();
   const int fd = ::mkstemp(probe.data());
   if (fd < 0)
     throw Error(path + ": folder '" + folder.string() + "' is not writable (" + errno_text(errno) + ")");
@@ -296,6 +361,7 @@ void check_writable(const std::string& path) {
 }
 
 void check_distinct(const std::string& output, const std::string& input) {
+  if (output == "-") return;  // standard output is no file of ours, even beside a file named '-'
   std::error_code ec;
   bool same = fs::equivalent(output, input, ec);  // hard links, symbolic links; false if one is missing
   if (ec) {

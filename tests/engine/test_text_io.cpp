@@ -5,6 +5,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <fcntl.h>
+#include <sys/sysmacros.h>
+
 #include <ctime>
 #include <cstdlib>
 #include <filesystem>
@@ -18,6 +21,7 @@
 
 #include <mrf/error.hpp>
 
+#include "fifo_reader.hpp"
 #include "temp_dir.hpp"
 
 namespace {
@@ -26,6 +30,7 @@ namespace fs = std::filesystem;
 
 using mrf::test::error_of;
 using mrf::test::TempDir;
+using mrf::test::write_text;
 std::string slurp(const std::string& path) { return mrf::test::read_text(path); }
 
 TEST(TextIo, ReadsSpaceTabCommaSeparatedRowsWithComments) {
@@ -279,6 +284,132 @@ TEST(TextIo, AtomicWriteOntoFolderFailsAndCleansUp) {
   const std::string path = dir.file("sub");
   EXPECT_THROW(mrf::write_file_atomically(path, [](std::ostream& os) { os << 1; }, false), mrf::Error);
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"sub"});
+}
+
+// Writes "new\n" to path through write_file_atomically.
+void write_new(const std::string& path) {
+  mrf::write_file_atomically(path, [](std::ostream& os) { os << "new\n"; }, false);
+}
+
+TEST(TextIo, SymlinkToRegularFileIsWrittenThroughAndKept) {
+  TempDir dir;
+  const std::string target = dir.write("target.txt", "old\n");
+  fs::create_symlink("target.txt", dir.file("link.txt"));  // relative to the link's folder
+  write_new(dir.file("link.txt"));
+  EXPECT_TRUE(fs::is_symlink(dir.file("link.txt")));
+  EXPECT_EQ(fs::read_symlink(dir.file("link.txt")), fs::path("target.txt"));
+  EXPECT_EQ(slurp(target), "new\n");
+  EXPECT_EQ(dir.count(), 2u);  // no temporary file left
+}
+
+TEST(TextIo, ChainOfSymlinksIsFollowedToItsEnd) {
+  TempDir dir;
+  fs::create_directory(dir.path() / "sub");
+  const std::string target = dir.write("sub/target.txt", "old\n");
+  fs::create_symlink(target, dir.file("sub/first"));
+  fs::create_symlink("sub/first", dir.file("second"));
+  write_new(dir.file("second"));
+  EXPECT_TRUE(fs::is_symlink(dir.file("second")));
+  EXPECT_TRUE(fs::is_symlink(dir.file("sub/first")));
+  EXPECT_EQ(slurp(target), "new\n");
+  EXPECT_EQ(mrf::resolve_output(dir.file("second")).path, target);
+}
+
+TEST(TextIo, DanglingSymlinkCreatesItsTarget) {
+  TempDir dir;
+  fs::create_directory(dir.path() / "sub");
+  fs::create_symlink("sub/made.txt", dir.file("link.txt"));
+  EXPECT_NO_THROW(mrf::check_writable(dir.file("link.txt")));
+  write_new(dir.file("link.txt"));
+  EXPECT_TRUE(fs::is_symlink(dir.file("link.txt")));
+  EXPECT_EQ(slurp(dir.file("sub/made.txt")), "new\n");
+  EXPECT_EQ(dir.count(), 2u);
+  // A link into a folder that does not exist is refused, naming that folder.
+  fs::create_symlink("nowhere/x.txt", dir.file("bad.txt"));
+  const std::string msg = error_of([&] { mrf::check_writable(dir.file("bad.txt")); });
+  EXPECT_CONTAINS(msg, dir.file("bad.txt") + ": folder '");
+  EXPECT_CONTAINS(msg, "nowhere' does not exist");
+}
+
+TEST(TextIo, SymlinkLoopIsAnError) {
+  TempDir dir;
+  fs::create_symlink("b", dir.file("a"));
+  fs::create_symlink("a", dir.file("b"));
+  const std::string msg = error_of([&] { mrf::check_writable(dir.file("a")); });
+  EXPECT_CONTAINS(msg, dir.file("a") + ": too many levels of symbolic links");
+  EXPECT_THROW(write_new(dir.file("a")), mrf::Error);
+  EXPECT_TRUE(fs::is_symlink(dir.file("a")));
+  EXPECT_TRUE(fs::is_symlink(dir.file("b")));
+}
+
+TEST(TextIo, NamedPipeIsWrittenInPlace) {
+  TempDir dir;
+  const std::string fifo = dir.file("pipe");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NO_THROW(mrf::check_writable(fifo));
+  EXPECT_EQ(mrf::resolve_output(fifo).kind, mrf::OutputTarget::Kind::in_place);
+  mrf::test::FifoReader reader(fifo);
+  std::string big(1 << 20, 'x');  // more than a pipe buffer: the reader must drain while we write
+  mrf::write_file_atomically(fifo, [&](std::ostream& os) { os << big; }, true);
+  EXPECT_EQ(reader.finish(), big);
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_EQ(dir.count(), 1u);
+  // Through a link too: the link and the pipe both stay.
+  fs::create_symlink("pipe", dir.file("to-pipe"));
+  mrf::test::FifoReader again(fifo);
+  write_new(dir.file("to-pipe"));
+  EXPECT_EQ(again.finish(), "new\n");
+  EXPECT_TRUE(fs::is_symlink(dir.file("to-pipe")));
+  EXPECT_TRUE(fs::is_fifo(fifo));
+}
+
+TEST(TextIo, ReadOnlySpecialFileIsRefused) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root may write any special file";
+  TempDir dir;
+  const std::string fifo = dir.file("pipe");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0400), 0);
+  const std::string msg = error_of([&] { mrf::check_writable(fifo); });
+  EXPECT_CONTAINS(msg, fifo + ": not writable");
+}
+
+TEST(TextIo, CharacterDeviceIsWrittenInPlaceAndStaysADevice) {
+  if (::geteuid() != 0) GTEST_SKIP() << "mknod of a character device needs root";
+  TempDir dir;
+  const std::string null = dir.file("null"), full = dir.file("full");
+  if (::mknod(null.c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0 ||
+      ::mknod(full.c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0)
+    GTEST_SKIP() << "this file system takes no device nodes";
+  EXPECT_NO_THROW(mrf::check_writable(null));
+  write_new(null);
+  EXPECT_TRUE(fs::is_character_file(null));
+  // A device that refuses the bytes (a copy of /dev/full): an error naming it,
+  // and the device node is still there.
+  const std::string msg = error_of([&] {
+    mrf::write_file_atomically(full, [](std::ostream& os) { os << std::string(1 << 16, 'x'); }, true);
+  });
+  EXPECT_CONTAINS(msg, full + ": write failed");
+  EXPECT_TRUE(fs::is_character_file(full));
+  EXPECT_EQ(dir.count(), 2u);
+}
+
+TEST(TextIo, DashIsStandardOutput) {
+  EXPECT_NO_THROW(mrf::check_writable("-"));
+  EXPECT_EQ(mrf::resolve_output("-").kind, mrf::OutputTarget::Kind::standard_output);
+  // In a folder holding a file named '-': that file is neither written nor
+  // taken for the output.
+  TempDir dir;
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir.path());
+  write_text("-", "file\n");
+  testing::internal::CaptureStdout();
+  const std::vector<std::uint8_t> labels{2, 0, 1};
+  mrf::write_labels_file("-", labels);
+  const std::string out = testing::internal::GetCapturedStdout();
+  EXPECT_NO_THROW(mrf::check_distinct("-", "-"));
+  fs::current_path(cwd);
+  EXPECT_EQ(out, "2\n0\n1\n");
+  EXPECT_EQ(slurp(dir.file("-")), "file\n");
+  EXPECT_EQ(dir.count(), 1u);
 }
 
 TEST(TextIo, CheckWritable) {

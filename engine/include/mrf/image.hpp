@@ -30,7 +30,8 @@ GreyImage read_pgm(const std::string& path);
 /// content; messages name `name` instead of a path.
 GreyImage read_pgm_data(std::string_view data, const std::string& name);
 
-/// Writes a binary PGM atomically.
+/// Writes a binary PGM, as write_file_atomically writes (a regular file
+/// atomically, a pipe or device in place, "-" to standard output).
 void write_pgm(const std::string& path, const GreyImage& image);
 
 /// The 4-neighbour grid: one site per pixel (index y * width + x), one 2-site

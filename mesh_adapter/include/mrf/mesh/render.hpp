@@ -98,8 +98,9 @@ Image render_labels(const SurfaceMesh& mesh, SiteKind kind, std::span<const std:
 ///         the vertex of a non-finite value
 Image render_scalar(const SurfaceMesh& mesh, const Eigen::VectorXd& vertex_values, const RenderOptions& options);
 
-/// Writes image as an 8-bit RGB PNG (libpng), atomically
-/// (mrf::write_file_atomically: a temporary file in the same folder, renamed).
+/// Writes image as an 8-bit RGB PNG (libpng), as mrf::write_file_atomically
+/// writes: a regular file atomically, a pipe or device in place, "-" to
+/// standard output.
 /// \throws mrf::Error naming path if the image is malformed (size out of
 ///         1..16384 or rgb not width * height * 3 bytes) or cannot be written
 void write_png(const std::string& path, const Image& image);
