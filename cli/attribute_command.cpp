@@ -29,6 +29,7 @@ int run_attribute(const AttributeArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   Progress progress(a.quiet);
   check_outputs({a.out, a.render}, {a.mesh});
+  if (!a.render.empty()) picture_format("--render", a.render, {"png"});
   std::string spec = a.kind + ":" + (a.kind == "roughness" ? "" : a.measure);
   if (a.radius != 0.0) {
     char buf[64];

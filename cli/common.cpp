@@ -1,5 +1,7 @@
 #include "common.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -208,14 +210,45 @@ Labelling run_labelling(const ModelArgs& a, const mrf::LabelOptions& options, co
 }
 
 void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs) {
+  if (std::count(outputs.begin(), outputs.end(), "-") > 1)
+    throw mrf::Error("'-' (standard output) is given for two outputs: at most one output can be '-'");
+  // The file an output ends up in: links followed, also a dangling one's target.
+  const auto target = [](const std::string& path) {
+    return std::filesystem::weakly_canonical(mrf::resolve_output(path).path);
+  };
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     if (outputs[i].empty()) continue;
     mrf::check_writable(outputs[i]);
+    if (outputs[i] == "-") continue;
     for (const std::string& in : inputs)
       if (!in.empty() && std::filesystem::exists(in)) mrf::check_distinct(outputs[i], in);
     for (std::size_t j = 0; j < i; ++j)
-      if (!outputs[j].empty() && std::filesystem::weakly_canonical(outputs[i]) == std::filesystem::weakly_canonical(outputs[j]))
+      if (!outputs[j].empty() && outputs[j] != "-" && target(outputs[i]) == target(outputs[j]))
         throw mrf::Error(outputs[i] + ": given for two outputs");
+  }
+}
+
+std::string picture_format(const std::string& option, const std::string& path,
+                           const std::vector<std::string>& formats) {
+  if (path == "-") return formats.front();
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  for (const std::string& f : formats)
+    if (ext == "." + f) return f;
+  std::string accepted;
+  for (std::size_t i = 0; i < formats.size(); ++i)
+    accepted += (i == 0 ? "." : i + 1 == formats.size() ? " or ." : ", .") + formats[i];
+  throw mrf::Error(option + " " + path + ": cannot write a picture " +
+                   (ext.empty() ? std::string("without an extension") : "as '" + ext + "'") + "; formats accepted: " +
+                   accepted + " (or - for standard output, as ." + formats.front() + ")");
+}
+
+void OutputSet::add(const std::string& path) {
+  try {
+    const mrf::OutputTarget t = mrf::resolve_output(path);
+    if (t.kind == mrf::OutputTarget::Kind::regular) written_.push_back(t.path);
+  } catch (const mrf::Error&) {
+    // Not a file of ours any more: nothing to remove.
   }
 }
 

@@ -66,15 +66,28 @@ struct Labelling {
 Labelling run_labelling(const ModelArgs& a, const mrf::LabelOptions& options, const mrf::SiteGraph& graph,
                         const Eigen::MatrixXd& observations, Progress& progress);
 
-/// Throws mrf::Error before any computation when an output cannot be written,
-/// would overwrite an input, or is given twice. Empty paths are ignored.
+/// Throws mrf::Error before any computation when an output cannot be written
+/// (mrf::check_writable), would overwrite an input, is given twice (also as a
+/// symbolic link and its target), or when more than one output is "-"
+/// (standard output). Empty paths are ignored.
 void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);
 
+/// The picture format of the output `path` of `option`, by its extension
+/// (case-insensitive, without the dot) among `formats` (as "png"); "-"
+/// (standard output) takes formats.front(), the command's default.
+/// \throws mrf::Error "OPTION PATH: ..." naming the formats accepted, for any
+///         other extension or none
+std::string picture_format(const std::string& option, const std::string& path,
+                           const std::vector<std::string>& formats);
+
 /// Outputs written so far in this run; removed again unless commit() is
-/// reached, so a failed run leaves no output behind.
+/// reached, so a failed run leaves no output behind. Only regular files (the
+/// target, for a symbolic link) are removed, the ones this run created or
+/// replaced: never a link, a pipe, a device or standard output, which a run
+/// writes into and cannot take back.
 class OutputSet {
  public:
-  void add(const std::string& path) { written_.push_back(path); }
+  void add(const std::string& path);
   void commit() { written_.clear(); }
   ~OutputSet();
 

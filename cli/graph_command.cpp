@@ -11,6 +11,7 @@
 #include <mrf/error.hpp>
 #include <mrf/image.hpp>
 #include <mrf/label.hpp>
+#include <mrf/mesh/render.hpp>
 #include <mrf/text_io.hpp>
 
 #include "commands.hpp"
@@ -30,6 +31,14 @@ struct ImageArgs {
   ModelArgs model;
   std::string input, out;
 };
+
+// A grey image as RGB (r = g = b), for mrf::mesh::write_png; pixels of at most 255.
+mrf::mesh::Image grey_to_rgb(const mrf::GreyImage& grey) {
+  mrf::mesh::Image rgb{static_cast<int>(grey.width), static_cast<int>(grey.height), {}};
+  rgb.rgb.reserve(grey.pixels.size() * 3);
+  for (std::uint16_t v : grey.pixels) rgb.rgb.insert(rgb.rgb.end(), 3, static_cast<std::uint8_t>(v));
+  return rgb;
+}
 
 // Runs the pipeline and writes labels and report; `extra` writes the
 // command's own outputs first.
@@ -91,8 +100,12 @@ int run_image(const ImageArgs& a) {
   Progress progress(a.model.quiet);
   const std::vector<std::string> outputs = {a.out, a.model.labels_file, a.model.report};
   check_outputs(outputs, {a.input});
+  const std::string format = a.out.empty() ? "" : picture_format("-o", a.out, {"pgm", "png"});
   progress.line("reading " + a.input);
   const mrf::GreyImage img = mrf::read_pgm(a.input);
+  if (format == "png" && std::max(img.width, img.height) > 16384)
+    throw mrf::Error("-o " + a.out + ": a PNG is at most 16384 pixels a side, " + a.input + " is " +
+                     std::to_string(img.width) + "x" + std::to_string(img.height) + " (write .pgm)");
   const mrf::SiteGraph graph = mrf::grid_site_graph(img.width, img.height);
   Eigen::MatrixXd y(static_cast<Eigen::Index>(img.pixels.size()), 1);
   for (std::size_t i = 0; i < img.pixels.size(); ++i) y(static_cast<Eigen::Index>(i), 0) = img.pixels[i];
@@ -108,7 +121,8 @@ int run_image(const ImageArgs& a) {
                             for (std::size_t i = 0; i < r.labels.size(); ++i)
                               out.pixels[i] = static_cast<std::uint16_t>(
                                   C > 1 ? std::lround(255.0 * r.labels[i] / (C - 1)) : 0);
-                            mrf::write_pgm(a.out, out);
+                            if (format == "pgm") mrf::write_pgm(a.out, out);
+                            else mrf::mesh::write_png(a.out, grey_to_rgb(out));
                             written.add(a.out);
                           });
 }
@@ -131,7 +145,9 @@ std::function<int()> add_image_command(CLI::App& app) {
   CLI::App* cmd =
       app.add_subcommand("image", "Segment a grey-level PGM image on its 4-neighbour grid (2-site cliques)");
   cmd->add_option("input", args->input, "Input PGM (P2 or P5)")->required();
-  cmd->add_option("-o,--out", args->out, "Write the labels as a PGM: label l drawn as grey 255 l / (C - 1)");
+  cmd->add_option("-o,--out", args->out,
+                  "Write the labels as a picture, label l drawn as grey 255 l / (C - 1): PGM (.pgm, or - for "
+                  "standard output) or PNG (.png)");
   add_model_options(cmd, args->model, "pixel");
   return [args] { return run_image(*args); };
 }

@@ -79,6 +79,7 @@ int run_label(const LabelArgs& a) {
   const std::string attribute = a.attribute.empty() ? default_attribute(kind) : a.attribute;
   const std::vector<std::string> outputs = {a.out, a.model.labels_file, a.regions, a.render, a.model.report};
   check_outputs(outputs, {a.mesh, attribute});
+  if (!a.render.empty()) picture_format("--render", a.render, {"png"});
   mrf::LabelOptions o = make_label_options(a.model, progress);
 
   auto t = std::chrono::steady_clock::now();

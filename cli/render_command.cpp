@@ -75,6 +75,7 @@ int run_render(const RenderArgs& a) {
   o.gouraud = !a.flat;
   o.label_edges = !a.no_edges;
   check_outputs({a.out}, {a.mesh, a.scalar});
+  picture_format("-o", a.out, {"png"});
   progress.line("reading " + a.mesh);
   const mrf::mesh::MeshInput input = mrf::mesh::read_mesh(a.mesh);
   for (const std::string& w : input.warnings) progress.line("warning: " + w);
@@ -105,7 +106,7 @@ std::function<int()> add_render_command(CLI::App& app) {
                 "labels), or of a per-vertex scalar field (--scalar)");
   cmd->add_option("mesh", args->mesh, "Labelled PLY (or, with --scalar, any mesh: .off, .ply, .obj, .stl)")
       ->required();
-  cmd->add_option("-o,--out", args->out, "Output PNG")->required();
+  cmd->add_option("-o,--out", args->out, "Output PNG (.png, or - for standard output)")->required();
   cmd->add_option("--size", args->size, "Picture size WIDTHxHEIGHT in pixels, each 1..16384")->capture_default_str();
   cmd->add_option("--view", args->view,
                   "Seen from -y (front), +x (side), +z (top) or (1,-1,1) (iso); orthographic, z up")

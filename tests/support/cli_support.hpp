@@ -19,6 +19,7 @@ namespace mrf::test {
 struct Run {
   int exit_code = -1;
   std::string err;  // stderr
+  std::string out;  // stdout, for run_cli_capturing_stdout
 };
 
 // Runs `meshmrf ARGS` (ARGS already shell-quoted), capturing stderr.
@@ -30,6 +31,20 @@ inline Run run_cli(const TempDir& dir, const std::string& args) {
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   r.err = read_text(err_file);
   std::filesystem::remove(err_file);
+  return r;
+}
+
+// Runs `meshmrf ARGS` as run_cli does, also capturing stdout (in a file).
+inline Run run_cli_capturing_stdout(const TempDir& dir, const std::string& args) {
+  const std::string err_file = dir / ".stderr", out_file = dir / ".stdout";
+  const std::string cmd = std::string("'") + cli_path() + "' " + args + " 2>'" + err_file + "' >'" + out_file + "'";
+  const int status = std::system(cmd.c_str());
+  Run r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  r.err = read_text(err_file);
+  r.out = read_text(out_file);
+  std::filesystem::remove(err_file);
+  std::filesystem::remove(out_file);
   return r;
 }
 
