@@ -30,6 +30,7 @@ int run_attribute(const AttributeArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   Progress progress(a.quiet);
   check_outputs({a.out, a.render}, {a.mesh});
+  if (!a.render.empty()) picture_format("--render", a.render, {"png"});
   const mrf::mesh::RenderOptions picture = render_options(a.picture, "render-");
   // The options spell a spec KIND:MEASURE:RADIUS, parsed as `label -a` parses
   // it: the same specs are accepted, with the same meaning and messages.

@@ -112,6 +112,7 @@ int run_label(const LabelArgs& a) {
   const std::vector<std::string> outputs = {a.out, a.model.labels_file, a.regions, a.render, a.model.report};
   const mrf::mesh::MeshFormat format = a.out.empty() ? mrf::mesh::MeshFormat::ply : out_format(a);
   check_outputs(outputs, {a.mesh, attribute});
+  if (!a.render.empty()) picture_format("--render", a.render, {"png"});
   const mrf::mesh::RenderOptions picture = render_options(a.picture, "render-");
   mrf::LabelOptions o = make_label_options(a.model, progress);
 

@@ -59,6 +59,7 @@ int run_render(const RenderArgs& a) {
   o.label_edges = !a.no_edges;
   o.legend = !a.no_legend;
   check_outputs({a.out}, {a.mesh, a.scalar});
+  picture_format("-o", a.out, {"png"});
   progress.line("reading " + a.mesh);
   const mrf::mesh::MeshInput input = mrf::mesh::read_mesh(a.mesh);
   for (const std::string& w : input.warnings) progress.warning(w);
@@ -89,7 +90,7 @@ std::function<int()> add_render_command(CLI::App& app) {
                 "labels), or of a per-vertex scalar field (--scalar)");
   cmd->add_option("mesh", args->mesh, "Labelled PLY (or, with --scalar, any mesh: .off, .ply, .obj, .stl)")
       ->required();
-  cmd->add_option("-o,--out", args->out, "Output PNG")->required();
+  cmd->add_option("-o,--out", args->out, "Output PNG (.png, or - for standard output)")->required();
   add_picture_options(cmd, args->picture, "", true);
   cmd->add_flag("--no-edges", args->no_edges, "No black lines where labels change");
   cmd->add_flag("--no-legend", args->no_legend, "With --scalar: no colour bar with the numbers at its ends");
