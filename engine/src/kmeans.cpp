@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <utility>
 #include <string>
@@ -165,17 +166,27 @@ detail::HugeVector<ValueRow> sort_values(const double* y, std::size_t n) {
   return out;
 }
 
+// The values of a scalar field in increasing order with their prefix sums:
+// what the sorted iterations read, computed once for every restart.
+struct SortedValues {
+  detail::HugeVector<ValueRow> v;  // (value, row)
+  detail::HugeVector<double> prefix;
+
+  SortedValues(const double* y, std::size_t n) : v(sort_values(y, n)), prefix(n + 1, 0.0) {
+    for (std::size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + v[k].first;
+  }
+};
+
 // Lloyd's iterations on scalar observations, on the sorted values: with the
 // centres in increasing order the clusters are intervals of the sorted
 // values, split where a value becomes closer to the next centre, so an
 // iteration costs C binary searches and prefix-sum differences instead of a
 // pass over all n values. centre: C values, updated in place; returns the
 // iterations made and fills assign (n cluster indices into centre).
-int lloyd_1d(const double* y, std::size_t n, int C, double* centre, int max_iterations, detail::HugeVector<int>& assign) {
-  const detail::HugeVector<ValueRow> v = sort_values(y, n);  // (value, row)
-  detail::HugeVector<double> prefix(n + 1, 0.0);
-  for (std::size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + v[k].first;
-
+int lloyd_1d(const SortedValues& sorted, std::size_t n, int C, double* centre, int max_iterations,
+             detail::HugeVector<int>& assign) {
+  const detail::HugeVector<ValueRow>& v = sorted.v;
+  const detail::HugeVector<double>& prefix = sorted.prefix;
   const std::size_t K = static_cast<std::size_t>(C);
   std::vector<int> by_centre(K), last_order(K, -1);  // cluster indices by increasing centre
   std::vector<std::size_t> begin(K + 1), last(K + 1, n + 1);  // range of by_centre[j] in v
@@ -230,31 +241,19 @@ int lloyd_1d(const double* y, std::size_t n, int C, double* centre, int max_iter
   return iterations;
 }
 
-}  // namespace
+// One k-means++ seeding from `seed` and Lloyd's iterations from it. sorted:
+// the sorted values of a scalar field, made on first use and kept for the
+// other restarts.
+struct Run {
+  detail::HugeVector<int> assign;  // n cluster indices
+  Eigen::MatrixXd centres;         // C by d
+  int iterations = 0;
+};
 
-std::size_t count_distinct_rows(const Eigen::MatrixXd& y, std::size_t enough) {
-  std::set<std::vector<double>> seen;
-  std::vector<double> row(static_cast<std::size_t>(y.cols()));
-  for (Eigen::Index i = 0; i < y.rows() && seen.size() < enough; ++i) {
-    for (Eigen::Index j = 0; j < y.cols(); ++j) row[j] = y(i, j);
-    seen.insert(row);
-  }
-  return seen.size();
-}
-
-KMeansResult kmeans(const Eigen::MatrixXd& y, int C, const KMeansOptions& options) {
+Run kmeans_run(const Eigen::MatrixXd& y, int C, const KMeansOptions& options, std::uint64_t seed,
+               std::optional<SortedValues>& sorted) {
   const Eigen::Index n = y.rows(), d = y.cols();
-  if (C < 1 || C > max_labels)
-    throw Error("number of labels must be in [1, " + std::to_string(max_labels) + "], got " + std::to_string(C));
-  if (n < C) throw Error("number of labels " + std::to_string(C) + " exceeds the " + std::to_string(n) + " sites");
-  if (d < 1) throw Error("observations have no columns");
-  if (!y.allFinite()) throw Error("observations contain NaN or infinite values");
-  const std::size_t distinct = count_distinct_rows(y, static_cast<std::size_t>(C));
-  if (distinct < static_cast<std::size_t>(C))
-    throw Error("number of labels " + std::to_string(C) + " exceeds the " + std::to_string(distinct) +
-                " distinct attribute values");
-
-  SplitMix64 rng(options.seed);
+  SplitMix64 rng(seed);
   Eigen::MatrixXd centres(C, d);
   // k-means++: each next centre drawn with probability ∝ squared distance.
   // Work arrays of n entries get huge pages (detail::HugeVector): fresh 4 KiB
@@ -290,9 +289,9 @@ KMeansResult kmeans(const Eigen::MatrixXd& y, int C, const KMeansOptions& option
     centres.row(c) = y.row(pick);
   }
 
-  KMeansResult result;
-  result.labels.assign(static_cast<std::size_t>(n), 0);
-  detail::HugeVector<int> assign(static_cast<std::size_t>(n), -1);
+  Run result;
+  detail::HugeVector<int>& assign = result.assign;
+  assign.assign(static_cast<std::size_t>(n), -1);
   if (y1) {
     // Sorted iterations from the start while the bucket sort's 24 n bytes of
     // work arrays stay in cache (n <= 2^17): measured on one core, values in
@@ -328,9 +327,11 @@ KMeansResult kmeans(const Eigen::MatrixXd& y, int C, const KMeansOptions& option
         changed = true;
       }
     }
-    if (changed && result.iterations < options.max_iterations)
-      result.iterations += lloyd_1d(y1, static_cast<std::size_t>(n), C, centre.data(),
+    if (changed && result.iterations < options.max_iterations) {
+      if (!sorted) sorted.emplace(y1, static_cast<std::size_t>(n));
+      result.iterations += lloyd_1d(*sorted, static_cast<std::size_t>(n), C, centre.data(),
                                     options.max_iterations - result.iterations, assign);
+    }
     for (int c = 0; c < C; ++c) centres(c, 0) = centre[c];
   }
   for (int it = 0; !y1 && it < options.max_iterations; ++it) {
@@ -365,6 +366,107 @@ KMeansResult kmeans(const Eigen::MatrixXd& y, int C, const KMeansOptions& option
     }
     if (!changed) break;
   }
+
+  result.centres = std::move(centres);
+  return result;
+}
+
+// Lloyd's loop can stop (at max_iterations) just after restarting an empty
+// cluster, before any value moved to it. Each empty cluster then takes the
+// value farthest from its centre among clusters of two or more values, which
+// exists while fewer clusters than distinct rows are non-empty.
+void fill_empty_clusters(const Eigen::MatrixXd& y, int C, Run& run) {
+  const Eigen::Index n = y.rows();
+  std::vector<std::size_t> count(static_cast<std::size_t>(C), 0);
+  for (Eigen::Index i = 0; i < n; ++i) ++count[run.assign[i]];
+  for (int c = 0; c < C; ++c) {
+    if (count[c] > 0) continue;
+    Eigen::Index far = -1;
+    double far_d = -1.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (count[run.assign[i]] < 2) continue;
+      const double dd = (y.row(i) - run.centres.row(run.assign[i])).squaredNorm();
+      if (dd > far_d) far_d = dd, far = i;
+    }
+    if (far < 0) break;  // fewer distinct rows than C: excluded by kmeans
+    --count[run.assign[far]];
+    run.assign[far] = c;
+    count[c] = 1;
+    run.centres.row(c) = y.row(far);
+  }
+}
+
+// Σ_i |y_i − m_{a_i}|², m_c the mean of cluster c's rows: the within-cluster
+// sum of squares that ranks the restarts. Column by column in row order, so
+// that a zero column adds exactly nothing.
+double within_sum_of_squares(const Eigen::MatrixXd& y, int C, const detail::HugeVector<int>& assign) {
+  const Eigen::Index n = y.rows();
+  std::vector<std::size_t> count(static_cast<std::size_t>(C), 0);
+  for (Eigen::Index i = 0; i < n; ++i) ++count[assign[i]];
+  double total = 0.0;
+  std::vector<double> mean(static_cast<std::size_t>(C));
+  for (Eigen::Index j = 0; j < y.cols(); ++j) {
+    const double* col = y.col(j).data();
+    std::fill(mean.begin(), mean.end(), 0.0);
+    for (Eigen::Index i = 0; i < n; ++i) mean[assign[i]] += col[i];
+    for (int c = 0; c < C; ++c) mean[c] = count[c] > 0 ? mean[c] / static_cast<double>(count[c]) : 0.0;
+    double sum = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double r = col[i] - mean[assign[i]];
+      sum += r * r;
+    }
+    total += sum;
+  }
+  return total;
+}
+
+}  // namespace
+
+std::size_t count_distinct_rows(const Eigen::MatrixXd& y, std::size_t enough) {
+  std::set<std::vector<double>> seen;
+  std::vector<double> row(static_cast<std::size_t>(y.cols()));
+  for (Eigen::Index i = 0; i < y.rows() && seen.size() < enough; ++i) {
+    for (Eigen::Index j = 0; j < y.cols(); ++j) row[j] = y(i, j);
+    seen.insert(row);
+  }
+  return seen.size();
+}
+
+KMeansResult kmeans(const Eigen::MatrixXd& y, int C, const KMeansOptions& options) {
+  const Eigen::Index n = y.rows(), d = y.cols();
+  if (C < 1 || C > max_labels)
+    throw Error("number of labels must be in [1, " + std::to_string(max_labels) + "], got " + std::to_string(C));
+  if (n < C) throw Error("number of labels " + std::to_string(C) + " exceeds the " + std::to_string(n) + " sites");
+  if (d < 1) throw Error("observations have no columns");
+  if (!y.allFinite()) throw Error("observations contain NaN or infinite values");
+  const std::size_t distinct = count_distinct_rows(y, static_cast<std::size_t>(C));
+  if (distinct < static_cast<std::size_t>(C))
+    throw Error("number of labels " + std::to_string(C) + " exceeds the " + std::to_string(distinct) +
+                " distinct attribute values");
+  if (options.restarts < 1) throw Error("k-means restarts must be >= 1, got " + std::to_string(options.restarts));
+
+  // Restart r seeds from `seed` for r = 0 (so one restart is the plain
+  // k-means++ run), from mix64(seed + r) after; the lowest within-cluster sum
+  // of squares wins, ties to the earlier restart.
+  std::optional<SortedValues> sorted;
+  Run best;
+  KMeansResult result;
+  result.restarts = options.restarts;
+  for (int restart = 0; restart < options.restarts; ++restart) {
+    const std::uint64_t seed = restart == 0 ? options.seed : mix64(options.seed + static_cast<std::uint64_t>(restart));
+    Run run = kmeans_run(y, C, options, seed, sorted);
+    fill_empty_clusters(y, C, run);
+    const double wss = within_sum_of_squares(y, C, run.assign);
+    if (restart == 0 || wss < result.sum_of_squares) {
+      result.sum_of_squares = wss;
+      result.restart = restart;
+      best = std::move(run);
+    }
+  }
+  const Eigen::MatrixXd& centres = best.centres;
+  const detail::HugeVector<int>& assign = best.assign;
+  result.iterations = best.iterations;
+  result.labels.assign(static_cast<std::size_t>(n), 0);
 
   // Renumber by increasing centre, lexicographically over components.
   std::vector<int> order(static_cast<std::size_t>(C));
