@@ -36,14 +36,29 @@ OptimizeOptions resolve_optimizer(const Energy& energy, OptimizeOptions o) {
   return o;
 }
 
-OptimizeResult optimize(const Energy& energy, Labeling labels, const OptimizeOptions& options) {
-  const OptimizeOptions o = resolve_optimizer(energy, options);
+namespace {
+
+OptimizeResult run(const Energy& energy, Labeling labels, const OptimizeOptions& o, double start_energy) {
   switch (o.method) {
     case Optimizer::anneal:
     case Optimizer::gibbs: {
+      // A hot or short schedule can end above an energy it passed through:
+      // the lowest labelling seen after a sweep is kept (copied when it
+      // improves, n bytes against a sweep's n site updates).
       AnnealOptions a = o.schedule;
       a.update = o.method == Optimizer::anneal ? SiteUpdate::metropolis : SiteUpdate::heat_bath;
+      Labeling best;
+      double best_energy = start_energy;
+      int best_sweep = 0;
+      a.on_sweep = [&, user = o.schedule.on_sweep](const SweepInfo& info) {
+        if (info.energy <= best_energy) best = *info.labels, best_energy = info.energy, best_sweep = info.sweep;
+        return !user || user(info);
+      };
       OptimizeResult r = anneal(energy, std::move(labels), a);
+      if (best_sweep > 0 && best_sweep < r.sweeps) {
+        const double e = energy.total(best, o.schedule.threads);
+        if (e < r.energy) r.labels = std::move(best), r.energy = e;
+      }
       if (!o.polish || r.stopped) return r;
       OptimizeResult p = icm(energy, std::move(r.labels), IcmOptions{o.max_icm_sweeps, {}});
       r.trace.insert(r.trace.end(), p.trace.begin(), p.trace.end());
@@ -56,9 +71,25 @@ OptimizeResult optimize(const Energy& energy, Labeling labels, const OptimizeOpt
     case Optimizer::exact: return minimize_exact(energy);
     case Optimizer::expansion:
       return alpha_expansion(energy, std::move(labels), ExpansionOptions{o.max_expansion_cycles, o.schedule.on_sweep});
-    case Optimizer::automatic: break;  // resolved above
+    case Optimizer::automatic: break;  // resolved before
   }
   throw Error("unknown optimizer");
+}
+
+}  // namespace
+
+OptimizeResult optimize(const Energy& energy, Labeling labels, const OptimizeOptions& options) {
+  const OptimizeOptions o = resolve_optimizer(energy, options);
+  const double start_energy = energy.total(labels, o.schedule.threads);
+  Labeling start = labels;
+  OptimizeResult r = run(energy, std::move(labels), o, start_energy);
+  r.start_energy = start_energy;
+  if (r.energy > start_energy) {
+    r.labels = std::move(start);
+    r.energy = start_energy;
+    r.start_kept = true;
+  }
+  return r;
 }
 
 }  // namespace mrf

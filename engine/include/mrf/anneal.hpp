@@ -66,6 +66,10 @@ struct OptimizeResult {
   /// Sweeps done (fewer than requested if the callback stopped the run).
   int sweeps = 0;
   bool stopped = false;
+  /// optimize: U of the start (recomputed; exact does not use the start), and
+  /// whether every labelling the run reached was above it, so that the start is returned.
+  double start_energy = 0.0;
+  bool start_kept = false;
 };
 
 /// Anneals from `labels`.

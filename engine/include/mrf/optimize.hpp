@@ -46,8 +46,12 @@ struct OptimizeOptions {
 /// methods are returned unchanged.
 OptimizeOptions resolve_optimizer(const Energy& energy, OptimizeOptions options);
 
-/// Runs the chosen optimizer from `labels` (n entries, each < C; ignored by
-/// exact). The result's energy is always recomputed from scratch.
+/// Runs the chosen optimizer from `labels` (n entries, each < C; exact does
+/// not start from them, but they are its start_energy). The result's energy
+/// is always recomputed from scratch and is never above that of `labels`:
+/// anneal and gibbs return the lowest labelling seen after a sweep (then
+/// polished), and a result above the start is replaced by the start
+/// (OptimizeResult::start_kept). The trace is that of the run.
 /// \throws mrf::Error when the method cannot represent the model
 OptimizeResult optimize(const Energy& energy, Labeling labels, const OptimizeOptions& options = {});
 
