@@ -117,6 +117,21 @@ PriorEstimate reestimate_prior(const SiteGraph& graph, const Labeling& labels, i
 
 }  // namespace
 
+std::string empty_labels(const std::vector<std::size_t>& counts) {
+  std::string list;
+  std::size_t empty = 0;
+  for (std::size_t l = 0; l < counts.size(); ++l) {
+    if (counts[l] > 0 || (l > 0 && counts[l - 1] == 0)) continue;  // a run of empty labels starts at l
+    std::size_t end = l;
+    while (end + 1 < counts.size() && counts[end + 1] == 0) ++end;
+    empty += end - l + 1;
+    list += (list.empty() ? "" : ", ") + std::to_string(l) + (end > l ? "-" + std::to_string(end) : "");
+  }
+  if (empty == 0) return {};
+  return std::to_string(empty) + " of " + std::to_string(counts.size()) + (empty == 1 ? " labels is" : " labels are") +
+         " empty (" + list + ")";
+}
+
 LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelOptions& o) {
   const std::size_t n = graph.size();
   const int C = o.labels;
@@ -151,12 +166,11 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
     colouring = std::async(std::launch::async, [&graph] { graph.colour_classes(); });
   Stopwatch clock;
   stage("kmeans");
-  const int smoothing_passes = o.smoothing_passes.value_or(strategy == Estimation::spatial ? 2 : 0);
+  int smoothing_passes = o.smoothing_passes.value_or(strategy == Estimation::spatial ? 2 : 0);
   if (smoothing_passes < 0) throw Error("smoothing passes must be >= 0");
-  r.smoothing_passes = smoothing_passes;
-  if (smoothing_passes == 0) {
-    r.kmeans_labels = kmeans(y, C, KMeansOptions{o.kmeans_iterations, o.seed, threads}).labels;
-  } else {
+  const KMeansOptions kmeans_options{o.kmeans_iterations, o.seed, threads, o.kmeans_restarts};
+  KMeansResult km;
+  if (smoothing_passes > 0) {
     // k-means on neighbour-averaged observations: on a spatially coherent
     // field the averaging divides the noise, not the contrast between regions.
     // C is still bounded by the distinct raw values (averaging creates new ones).
@@ -182,8 +196,22 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
       }
       smooth.swap(next);
     }
-    r.kmeans_labels = kmeans(smooth, C, KMeansOptions{o.kmeans_iterations, o.seed, threads}).labels;
+    // Averaging can also merge values (one pass makes a tetrahedron's four
+    // equal): then the raw values, which allow C, are clustered.
+    if (count_distinct_rows(smooth, static_cast<std::size_t>(C)) >= static_cast<std::size_t>(C)) {
+      km = kmeans(smooth, C, kmeans_options);
+    } else {
+      r.warnings.push_back("neighbour averaging leaves fewer than " + std::to_string(C) +
+                           " distinct values; k-means ran on the raw observations");
+      smoothing_passes = 0;
+    }
   }
+  if (smoothing_passes == 0) km = kmeans(y, C, kmeans_options);
+  r.smoothing_passes = smoothing_passes;
+  r.kmeans_labels = std::move(km.labels);
+  r.kmeans_restarts = km.restarts;
+  r.kmeans_restart = km.restart;
+  r.kmeans_sum_of_squares = km.sum_of_squares;
   r.seconds.kmeans = clock.lap();
 
   MixtureResult mixture;
@@ -356,6 +384,20 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
   r.optimizer = oo.method;
   r.polished = oo.polish && (oo.method == Optimizer::anneal || oo.method == Optimizer::gibbs);
   r.kmeans_energy = energy->total(r.kmeans_labels, threads);
+  // The k-means labels are a start too, and the filter can raise U above
+  // theirs: the result is the lowest of the optimizer's result, its start
+  // (kept by optimize) and the k-means labels.
+  r.start_energy = opt.start_energy;
+  if (opt.start_kept) r.kept_start = "start";
+  if (r.kmeans_energy < opt.energy) {
+    opt.labels = r.kmeans_labels;
+    opt.energy = r.kmeans_energy;
+    r.kept_start = "kmeans";
+  }
+  if (!r.kept_start.empty())
+    r.warnings.push_back("the optimizer reached no labelling below the " +
+                         std::string(r.kept_start == "kmeans" ? "k-means labels" : "labels it started from") +
+                         "; they are the result");
   r.seconds.anneal = clock.lap();
 
   if (o.certify) {
@@ -370,6 +412,8 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
   r.trace = std::move(opt.trace);
   r.completed = !opt.stopped;
   r.label_counts = label_counts(r.labels, C);
+  if (const std::string empty = empty_labels(r.label_counts); !empty.empty())
+    r.warnings.push_back("final labelling: " + empty);
   return r;
 }
 

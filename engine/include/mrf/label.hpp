@@ -77,11 +77,16 @@ struct LabelOptions {
   std::optional<FilterRule> filter;
   /// Lloyd iterations of the initial k-means at most.
   int kmeans_iterations = 100;
+  /// k-means++ runs of the initial k-means (KMeansOptions::restarts): the one
+  /// of lowest within-cluster sum of squares starts the labelling.
+  int kmeans_restarts = 8;
   /// Passes of neighbour averaging of the observations before k-means
   /// (y_s ← (y_s + Σ_t y_t) / (1 + deg s), synchronous; 0 = k-means on the raw
   /// observations, as the paper). Only the initial clustering sees the averaged
   /// values; every estimate and the labelling use the raw observations.
   /// Unset: 0 for paper, ice and em (the paper's k-means on the raw values), 2 for spatial.
+  /// When the averaged values have fewer than C distinct rows (a tiny or
+  /// nearly constant graph), k-means runs on the raw observations (warning).
   std::optional<int> smoothing_passes;
   /// spatial: labellings made at most (the first included); each later one
   /// re-estimates the Gaussians from the previous labelling (α, β kept) and stops
@@ -138,9 +143,18 @@ struct LabelResult {
   /// Details of the estimation of α, β that produced `model` (Derin–Elliott or
   /// pseudo-likelihood; for ICE, that of the last re-estimation used).
   PriorEstimate prior;
-  /// U at T = 1 with `model`: of the k-means labels, the final labels, and after each sweep.
-  double kmeans_energy = 0, final_energy = 0;
+  /// U at T = 1 with `model`: of the k-means labels, of the labels the
+  /// optimizer that gave the result started from, of the final labels, and after each sweep.
+  double kmeans_energy = 0, start_energy = 0, final_energy = 0;
   std::vector<double> trace;
+  /// Empty when the optimizer's labelling is the result; "start" when it reached
+  /// nothing below the labels it started from, which are the result; "kmeans"
+  /// when the k-means labels are below both, and the result.
+  std::string kept_start;
+  /// The initial k-means: runs made, the one kept (0-based) and its
+  /// within-cluster sum of squares (KMeansResult).
+  int kmeans_restarts = 1, kmeans_restart = 0;
+  double kmeans_sum_of_squares = 0.0;
   /// With certify: the exact minimum of U, and (final − optimum) / |optimum|.
   std::optional<double> optimum, gap;
   /// C entries: sites per final label.
@@ -153,7 +167,8 @@ struct LabelResult {
   bool polished = false;
   /// Labellings made (1 for Estimation::paper and em; spatial: up to spatial_iterations).
   int estimation_iterations = 1;
-  /// Neighbour-averaging passes before k-means (LabelOptions::smoothing_passes resolved).
+  /// Neighbour-averaging passes before k-means (LabelOptions::smoothing_passes
+  /// resolved; 0 when the averaged values had fewer than C distinct rows).
   int smoothing_passes = 0;
   /// The factor applied to the estimated β, β₂: for spatial, spatial_beta_scale
   /// times the island bound's factor (≥ 1); 1 for the other strategies.
@@ -165,14 +180,21 @@ struct LabelResult {
   bool mixture_converged = false;
   double mixture_log_likelihood = 0.0;
   std::vector<double> mixture_weights;
-  /// Estimation fallbacks and other things a user should know.
+  /// Estimation fallbacks, labels left empty, and other things a user should know.
   std::vector<std::string> warnings;
   /// False if the sweep callback stopped the annealing.
   bool completed = true;
 };
 
+/// "K of C labels are empty (a, b-c, …)" for the C per-label site counts
+/// `counts`, naming the empty labels in runs; empty if every label has a site.
+std::string empty_labels(const std::vector<std::size_t>& counts);
+
 /// Runs Algorithm 1.
 /// \param graph        n sites and their cliques
+/// Every label of the k-means start has a site (mrf::kmeans); the result never
+/// has a higher energy than the optimizer's start or the k-means labels
+/// (LabelResult::kept_start); labels the result leaves empty are named in its warnings.
 /// \param observations n by d attribute matrix (d ≥ 1), finite
 /// \throws mrf::Error on bad sizes, C out of range, non-finite observations
 LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& observations, const LabelOptions& options = {});
