@@ -1,6 +1,7 @@
 #include <mrf/select_labels.hpp>
 
 #include <cmath>
+#include <exception>
 #include <string>
 
 #include <mrf/error.hpp>
@@ -70,12 +71,22 @@ SelectLabelsResult select_labels(const SiteGraph& graph, const Eigen::MatrixXd& 
                            " not tried: only " + std::to_string(usable) + " sites or distinct observations");
   double best = 0.0;
   bool chosen_complete = false;
+  std::vector<std::string> empty;  // per scored C: its empty labels, if any
+  std::exception_ptr first_error;
   for (int C = sel.min_labels; C <= top; ++C) {
     LabelOptions o = options;
     o.labels = C;
-    LabelResult r = label(graph, y, o);
+    LabelResult r;
+    try {
+      r = label(graph, y, o);
+    } catch (const Error& e) {  // a C the data do not allow: the others may still
+      if (!first_error) first_error = std::current_exception();
+      out.warnings.push_back("labels " + std::to_string(C) + " skipped: " + e.what());
+      continue;
+    }
     const LabelScore sc = score_labelling(graph, y, r.labels, C, sel.criterion, o.gaussian);
     out.scores.push_back(sc);
+    empty.push_back(empty_labels(label_counts(r.labels, C)));
     if (sel.on_candidate) sel.on_candidate(C, sc.score);
     // A labelling that leaves labels empty is a labelling with fewer labels,
     // already scored at its own C: it competes only if no C uses all its labels.
@@ -88,8 +99,12 @@ SelectLabelsResult select_labels(const SiteGraph& graph, const Eigen::MatrixXd& 
       out.result = std::move(r);
     }
   }
-  if (!chosen_complete)
+  if (out.scores.empty()) std::rethrow_exception(first_error);  // no C of the range could be labelled
+  if (chosen_complete) {
+    for (std::size_t i = 0; i < out.scores.size(); ++i) out.scores[i].excluded = empty[i];
+  } else {
     out.warnings.push_back("no C of the range used all its labels; chose the best score regardless");
+  }
   return out;
 }
 

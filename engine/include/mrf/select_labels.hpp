@@ -4,6 +4,7 @@
 /// a range and keep the one of best information criterion.
 
 #include <functional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -35,7 +36,8 @@ LabelCriterion parse_label_criterion(std::string_view name);
 
 struct SelectLabelsOptions {
   /// The range of C tried, min_labels ≤ C ≤ max_labels (1 ≤ min ≤ max ≤ 255).
-  /// C above the number of sites or of distinct observation rows is skipped.
+  /// C above the number of sites or of distinct observation rows is skipped, and
+  /// so is a C whose labelling fails (mrf::Error; warning with its message).
   int min_labels = 2, max_labels = 8;
   /// The score minimised (icl: the one that finds C on the planted suite, docs/benchmarks.md §3).
   LabelCriterion criterion = LabelCriterion::icl;
@@ -57,14 +59,18 @@ struct LabelScore {
   int parameters = 0;
   /// The criterion's value (lower is better).
   double score = 0.0;
+  /// select_labels: why this C could not be chosen ("1 of 4 labels is empty (3)"),
+  /// or empty when it competed.
+  std::string excluded;
 };
 
 struct SelectLabelsResult {
-  /// One entry per C tried, in increasing C.
+  /// One entry per C labelled, in increasing C.
   std::vector<LabelScore> scores;
   /// The C of lowest score among those whose labelling uses all C labels (ties: the
   /// smaller C); a labelling with empty labels is one with fewer labels, already
-  /// tried at its own C. Only if no C uses all its labels, the lowest score overall.
+  /// tried at its own C (LabelScore::excluded says so). Only if no C uses all its
+  /// labels, the lowest score overall.
   int chosen = 0;
   /// The labelling made with the chosen C.
   LabelResult result;
@@ -86,7 +92,8 @@ LabelScore score_labelling(const SiteGraph& graph, const Eigen::MatrixXd& observ
 /// range, scores each final labelling (score_labelling) and returns the best
 /// (SelectLabelsResult::chosen).
 /// options.labels is ignored; options.alpha, if set, must be empty (it depends on C).
-/// \throws mrf::Error on a bad range, a given alpha, or when no C of the range can be tried
+/// \throws mrf::Error on a bad range, a given alpha, or when no C of the range can
+///         be labelled (the error of the first C tried)
 SelectLabelsResult select_labels(const SiteGraph& graph, const Eigen::MatrixXd& observations,
                                  const LabelOptions& options, const SelectLabelsOptions& selection = {});
 
