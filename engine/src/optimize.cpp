@@ -43,11 +43,12 @@ OptimizeResult run(const Energy& energy, Labeling labels, const OptimizeOptions&
     case Optimizer::anneal:
     case Optimizer::gibbs: {
       // A hot or short schedule can end above an energy it passed through:
-      // the lowest labelling seen after a sweep is kept (copied when it
-      // improves, n bytes against a sweep's n site updates).
+      // the lowest labelling seen, the start or one after a sweep, is kept
+      // (copied when it improves, n bytes against a sweep's n site updates)
+      // and is the one polished.
       AnnealOptions a = o.schedule;
       a.update = o.method == Optimizer::anneal ? SiteUpdate::metropolis : SiteUpdate::heat_bath;
-      Labeling best;
+      Labeling best = labels;
       double best_energy = start_energy;
       int best_sweep = 0;
       a.on_sweep = [&, user = o.schedule.on_sweep](const SweepInfo& info) {
@@ -55,12 +56,13 @@ OptimizeResult run(const Energy& energy, Labeling labels, const OptimizeOptions&
         return !user || user(info);
       };
       OptimizeResult r = anneal(energy, std::move(labels), a);
-      if (best_sweep > 0 && best_sweep < r.sweeps) {
+      if (best_sweep < r.sweeps) {
         const double e = energy.total(best, o.schedule.threads);
-        if (e < r.energy) r.labels = std::move(best), r.energy = e;
+        if (e < r.energy) r.labels = std::move(best), r.energy = e, r.start_kept = best_sweep == 0;
       }
       if (!o.polish || r.stopped) return r;
       OptimizeResult p = icm(energy, std::move(r.labels), IcmOptions{o.max_icm_sweeps, {}});
+      r.start_kept = r.start_kept && p.energy >= r.energy;  // the polish changed nothing
       r.trace.insert(r.trace.end(), p.trace.begin(), p.trace.end());
       r.labels = std::move(p.labels);
       r.energy = p.energy;

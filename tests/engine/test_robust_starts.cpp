@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <mrf/energy.hpp>
+#include <mrf/error.hpp>
 #include <mrf/image.hpp>
 #include <mrf/kmeans.hpp>
 #include <mrf/label.hpp>
@@ -106,10 +107,10 @@ TEST(RobustStarts, KMeansKeepsTheRestartOfLowestSumOfSquares) {
 // C far above what a small graph supports: the labels the result leaves
 // empty are named in the warnings.
 TEST(RobustStarts, EmptyLabelsOfTheResultAreNamedInWarnings) {
-  const SiteGraph g = test::torus_grid(8, 8);
+  const SiteGraph g = test::torus_grid(16, 16);
   Labeling truth(g.size());
-  for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 8) / 4);
-  const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 3.0}, 1.0, 5);
+  for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 16) / 8);
+  const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 4.0}, 1.0, 5);
   LabelOptions o;
   o.labels = 40;
   o.estimation = Estimation::automatic;
@@ -120,7 +121,8 @@ TEST(RobustStarts, EmptyLabelsOfTheResultAreNamedInWarnings) {
   EXPECT_TRUE(contains(r.warnings, std::to_string(empty) + " of 40 labels are empty")) << ::testing::PrintToString(r.warnings);
   // Every label used: no such warning.
   o.labels = 2;
-  EXPECT_FALSE(contains(label(g, y, o).warnings, "empty"));
+  const LabelResult two = label(g, y, o);
+  EXPECT_FALSE(contains(two.warnings, "empty")) << ::testing::PrintToString(two.warnings);
   EXPECT_EQ(empty_labels({3, 0, 0, 0, 2, 0}), "4 of 6 labels are empty (1-3, 5)");
   EXPECT_EQ(empty_labels({0, 1}), "1 of 2 labels is empty (0)");
   EXPECT_EQ(empty_labels({1, 1}), "");
@@ -240,10 +242,10 @@ TEST(RobustStarts, SelectLabelsSkipsACThatCannotBeLabelled) {
 // A C whose labelling leaves labels empty is marked excluded with the labels
 // it left empty; the others are not.
 TEST(RobustStarts, SelectLabelsMarksExcludedC) {
-  const SiteGraph g = test::torus_grid(8, 8);
+  const SiteGraph g = test::torus_grid(16, 16);
   Labeling truth(g.size());
-  for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 8) / 4);
-  const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 3.0}, 1.0, 5);
+  for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 16) / 8);
+  const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 4.0}, 1.0, 5);
   LabelOptions o;
   o.estimation = Estimation::automatic;
   o.optimizer.method = Optimizer::automatic;
@@ -263,5 +265,6 @@ TEST(RobustStarts, SelectLabelsMarksExcludedC) {
     }
   }
   EXPECT_GT(excluded, 0);
+  EXPECT_FALSE(contains(r.warnings, "no C of the range used all its labels"));
   EXPECT_EQ(r.scores[static_cast<std::size_t>(r.chosen - sel.min_labels)].excluded, "");
 }
