@@ -63,10 +63,12 @@ std::string default_attribute(mrf::mesh::SiteKind kind) {
   return "mean-curvature";
 }
 
-// The format of -o: --out-format, else the extension; refused before any work.
+// The format of -o: --out-format, else the extension, else (`-`, a pipe or
+// any name without an extension) PLY; another extension is refused before any work.
 mrf::mesh::MeshFormat out_format(const LabelArgs& a) {
   if (!a.out_format.empty()) return mrf::mesh::parse_mesh_format(a.out_format);
   if (const auto f = mrf::mesh::mesh_format_of(a.out)) return *f;
+  if (a.out == "-" || std::filesystem::path(a.out).extension().empty()) return mrf::mesh::MeshFormat::ply;
   throw mrf::Error("-o " + a.out + ": not a mesh format meshmrf writes (.ply, .off, .obj; or --out-format ply|off|obj)");
 }
 
@@ -369,7 +371,7 @@ std::function<int()> add_label_command(CLI::App& app) {
                   "Write the mesh coloured by label, every input face in file order; the format from the extension: "
                   ".ply (with a 'label' property per vertex, per face, or for edge sites per vertex by majority of "
                   "its edges plus an edge element), .off or .obj (colours only; see docs/cli.md)");
-  cmd->add_option("--out-format", args->out_format, "Format of -o whatever its extension (needed for -o -)")
+  cmd->add_option("--out-format", args->out_format, "Format of -o whatever its extension (default: from the extension; PLY for - and names without one)")
       ->check(CLI::IsMember({"ply", "off", "obj"}));
   cmd->add_option("--render", args->render,
                   "Write a PNG of the labelled mesh as meshmrf render draws it (size, view and up from "
