@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Shared set-up of the README's two commands (sourced by .ci/demo and .ci/test):
 # installs the Debian packages that are missing, extracts CGAL's sample meshes
 # into _data/, configures and builds into build/ (only MESHMRF_BUILD_TARGETS

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Benchmarks: each bench/*.cpp is one executable linked against the adapter.
 file(GLOB MESHMRF_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${MESHMRF_BENCH_SOURCES})

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Benchmark of the normal-cycle curvature (issue #3 speed targets):
 //   bench_curvature [mesh.off] [repeats]
 // default mesh MESHMRF_DATA_DIR/bunny00.off. Prints the best-of-N wall time

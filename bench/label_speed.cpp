@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Speed of `label` on one mesh, stage by stage, in-process and on one core:
 // the annealing's site updates per second, and read-to-write seconds.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Planted-partition energy quality of every optimizer (GitHub issue #5).
 //
 //   bench_optimizer_quality [SEEDS] [MESH...]     (default: 10 seeds, elephant.off bunny00.off)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Table 1 of Lavoué & Wolf 2008 re-run: the MRF clustering time of each model
 // of the paper's figures, with the attribute of that figure, on one core.
 //

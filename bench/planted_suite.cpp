@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Planted-partition accuracy suite (GitHub issue #6).
 //
 //   bench_planted_suite [--cases] [--only SUBSTRING] [--no-auto] [--oracle] [--subdivide L]

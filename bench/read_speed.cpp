@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Parsing speed of the text inputs: a million-row attribute file and a mesh.
 //
 //   bench_read_speed [MESH] [REPEATS]     (default: bunny00.off, 5)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Million-vertex scale: a Loop-subdivided sample mesh, the whole label
 // pipeline without the attribute (site graph, k-means, filter, estimation,
 // 50 annealing sweeps) on 1 and 2 threads, and the memory it adds.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // meshmrf against CGAL's own SDF segmentation, on the same shape diameter
 // function values of the faces of one mesh:
 //

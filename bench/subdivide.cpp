@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Loop subdivision of a sample mesh, written as OFF: the finer meshes of the
 // gallery (docs/gallery/make_gallery.sh) and of experiments at the paper's
 // vertex counts.

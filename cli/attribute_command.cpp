@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // `meshmrf attribute`: compute a geometric vertex attribute and write it.
 
 #include <chrono>

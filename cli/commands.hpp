@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Subcommands of the meshmrf tool. Each registers its options on the app and
 // returns the function that runs it; no algorithm lives here.

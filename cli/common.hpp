@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // What every labelling command shares: the model and optimizer options, the
 // run of the one label pipeline, output checks and all-or-nothing outputs.

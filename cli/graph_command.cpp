@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // `meshmrf graph` and `meshmrf image`: the same label pipeline on a graph read
 // from text files, and on the 4-neighbour grid of a grey-level image.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // `meshmrf label`: read a mesh and an attribute, run Algorithm 1, write outputs.
 
 #include <algorithm>

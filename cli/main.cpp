@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // meshmrf: label mesh elements by MRF clustering of an attribute field.
 
 #include <cstdio>

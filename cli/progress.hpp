@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Progress and warnings on stderr. Progress is one line per stage and a
 // counter of the optimizer's sweeps or cycles that rewrites itself on a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // `meshmrf render`: a PNG picture of a labelled mesh or of a vertex scalar field.
 
 #include <cmath>

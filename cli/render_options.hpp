@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Picture options shared by `render` (--size, --view, --up, --flat, --smooth,
 // --crease) and by `label`/`attribute` (--render-size, --render-view, --render-up).

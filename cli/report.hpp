@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The JSON report shared by every labelling command (keys documented in docs/cli.md).
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 find_package(CGAL 5.5 REQUIRED)
 find_package(PNG REQUIRED)
 

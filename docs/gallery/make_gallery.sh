@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Regenerates docs/gallery.md and its pictures (docs/gallery/*.png): the paper's
 # experiments on the libcgal-demo meshes, each as attribute | k-means | MRF.
 #

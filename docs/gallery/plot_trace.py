@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Energy-per-sweep plot of a meshmrf report, as a PNG, with the standard library only.
 
     plot_trace.py REPORT.json OUT.png [WIDTH HEIGHT]

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Internal: flat, cache-friendly copies of the connectivity and geometry of a
 // SurfaceMesh that the per-vertex estimators read from many threads.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Internal: the adapter's chunk size. Its loops run on the engine's
 // mrf::detail::for_chunks, its thread counts come from mrf::detail::worker_count.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // `meshmrf attribute`, geometric specs in `label`, and the roughness
 // localisation experiment (noise on one half of a real mesh).
 

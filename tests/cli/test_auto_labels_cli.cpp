@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // `-k auto`, `--k-range`, `--estimation em` and the collapse guard, end to end.
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The "Bad input" table of docs/cli.md, row by row, for every command that
 // reads the input: each case gives either a correct result (with a warning in
 // the report where something was skipped) or exit 1 with one line naming the

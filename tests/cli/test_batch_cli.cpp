@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // `meshmrf label` batch mode: several meshes or a folder, --output-dir, --jobs.
 
 #include <filesystem>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // End-to-end runs of `meshmrf label` on a real mesh, and its failures.
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // `label` outputs of a mesh with skipped faces (one line per input element,
 // -1 where there is no site, the indices in the report) and the format of -o
 // (by extension or --out-format; anything else refused before any work).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Where outputs go: regular files atomically, symbolic links followed,
 // pipes and devices written in place, '-' to standard output (at most one),
 // and pictures in the format their extension names.

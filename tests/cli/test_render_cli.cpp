@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // `meshmrf render`, `label --render` and `attribute --render`.
 
 #include <png.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Robust starts end to end: k-means restarts on an image, empty labels and a
 // winning start in the report's warnings, inputs the default estimation must
 // accept, and the exclusion markers of `-k auto`.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // `label --sites edge|face`, `--regions` and `--min-region` end to end.
 
 #include <map>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // What the command line says back: unknown words named, numbers refused with
 // their range, options without effect refused or warned about, warnings shown
 // once even with -q, progress named after what runs, one attribute-spec parser

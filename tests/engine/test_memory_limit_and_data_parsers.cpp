@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // mrf/memory_limit.hpp, and the in-memory twins of the file parsers
 // (read_matrix_data, read_clique_data, read_pgm_data) that the fuzz targets use.
 

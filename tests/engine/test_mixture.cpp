@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Gaussian-mixture EM (mrf::fit_mixture): recovery of known mixtures.
 
 #include <mrf/mixture.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Conformance suite: every optimizer on tiny random models against the
 // brute-force optimum.
 

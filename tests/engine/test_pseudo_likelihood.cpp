@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Maximum pseudo-likelihood estimation of α, β (mrf::estimate_prior_mpl).
 
 #include <mrf/estimate.hpp>

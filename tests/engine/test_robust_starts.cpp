@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Robust starts: k-means restarts, no empty label unsaid, no optimizer result
 // above its start, impossible C skipped by the automatic choice of C.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Automatic number of labels (mrf::select_labels) and the em / ice strategies of mrf::label.
 
 #include <mrf/select_labels.hpp>

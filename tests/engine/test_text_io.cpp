@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tests of mrf/text_io.hpp: matrix files, label files, atomic writes.
 
 #include <mrf/text_io.hpp>

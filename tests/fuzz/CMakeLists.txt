@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # libFuzzer targets, one per parser (see run.sh). Configured only with
 # -DMESHMRF_BUILD_FUZZERS=ON and clang; the top-level CMakeLists.txt then
 # instruments every library with -fsanitize=fuzzer-no-link,address,undefined.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // libFuzzer target: mrf::read_clique_data, the parser of `meshmrf graph
 // --cliques` files (read_clique_file), and the SiteGraph it builds. The first
 // byte picks the number of sites (1..256) so that indices are in and out of

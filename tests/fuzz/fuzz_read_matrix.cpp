@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // libFuzzer target: mrf::read_matrix_data, the parser of attribute,
 // observation and scalar files (read_matrix_file).
 

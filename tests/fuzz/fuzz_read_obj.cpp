@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // libFuzzer target: mrf::mesh::read_mesh_data on OBJ input (the bytes of a
 // .obj file), through the whole reader: parsing and the halfedge mesh build.
 

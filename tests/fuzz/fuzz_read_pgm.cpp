@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // libFuzzer target: mrf::read_pgm_data, the PGM (P2, P5) reader of `meshmrf
 // image` (read_pgm).
 

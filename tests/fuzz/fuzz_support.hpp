@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Shared by the libFuzzer targets: run one parser on the input and accept
 // exactly two outcomes, a result or an mrf::Error with a one-line, printable message.

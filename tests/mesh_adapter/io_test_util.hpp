@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Helpers shared by the mesh I/O tests: a temporary folder, byte builders for
 // binary files, a hand-built sphere, and error-message capture.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tests of mrf/mesh/element_attribute.hpp: face and edge attributes, and the
 // per-face PLY properties read_mesh keeps for them.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tests of mrf/mesh/element_sites.hpp: edge order, face and edge cliques,
 // regions of face sites, and planted partitions recovered by mrf::label.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include <cmath>
 
 #include <CGAL/Polygon_mesh_processing/compute_normal.h>

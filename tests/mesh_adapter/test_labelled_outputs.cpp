@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Labelled meshes of a file with skipped faces: input_sites (one entry per
 // input element), every input face kept by write_labeled_mesh in PLY, OFF and
 // OBJ, the PLY element order, and the PLY as python3-meshio reads it.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tests of mrf/mesh/read_mesh.hpp: every format, vertex order, skipped faces, errors.
 
 #include <mrf/mesh/read_mesh.hpp>

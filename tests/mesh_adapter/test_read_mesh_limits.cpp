@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // read_mesh_data (the in-memory reader behind read_mesh and the fuzz targets),
 // the OFF parser's variants and errors, and header counts too large for memory
 // or for the file.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Inputs that the fuzz targets (tests/fuzz/) found to crash a mesh reader or
 // hit undefined behaviour, kept byte for byte in tests/data/fuzz/TARGET/.
 // Each now gives the mrf::Error named here; in the sanitized run of the tests

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tests of mrf/mesh/render.hpp: the software rasteriser (labels, scalar
 // field, lines, depth test, views, errors) and PNG output.
 

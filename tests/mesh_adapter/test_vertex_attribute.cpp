@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tests of mrf/mesh/vertex_attribute.hpp and dihedral_mean_curvature.hpp.
 
 #include <mrf/mesh/vertex_attribute.hpp>

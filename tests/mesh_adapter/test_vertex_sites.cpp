@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tests of mrf/mesh/vertex_sites.hpp: sites, triangle cliques and neighbours of a mesh.
 
 #include <mrf/mesh/vertex_sites.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tests of mrf/mesh/write_labeled_elements.hpp: face and edge labels written
 // as PLY and read back through read_mesh.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tests of mrf/mesh/write_labeled_mesh.hpp and palette.hpp.
 
 #include <mrf/mesh/write_labeled_mesh.hpp>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # ctest driver: builds one consumer project and runs it on a sample mesh.
 #   -DMODE=find_package|subdirectory|engine -DSOURCE=<meshmrf src> -DBUILD=<meshmrf build>
 #   -DWORK=<scratch dir> -DMESH=<mesh file> -DGENERATOR=<generator>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Reads everything written into a named pipe, on a thread, without ever
 // hanging: the reader holds a write end of its own until finish(), so it sees

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Files for tests: a temporary folder, whole-file reads and writes, and
 // capture of mrf::Error messages. Shared by every test executable.

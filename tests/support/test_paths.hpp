@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Where the tests find the meshmrf executable and their data. Defined in a
 // source file that CMake generates per test executable (tests/CMakeLists.txt),

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file anneal.hpp
 /// Simulated annealing for the MAP labelling (Lavoué & Wolf 2008, §5, §7).

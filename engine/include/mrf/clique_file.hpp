@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file clique_file.hpp
 /// Reading the cliques of a non-mesh graph from a text file.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file energy.hpp
 /// The posterior energy U(x) of a Model on a SiteGraph, evaluated in full and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file estimate.hpp
 /// Parameter estimation on a given label field (Lavoué & Wolf 2008, §6).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file format.hpp
 /// Numbers in messages: the shortest text that reads back as the same double,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file graph_cut.hpp
 /// Minimum-cut optimizers: the exact two-label minimum and α-expansion.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file icm.hpp
 /// Iterated conditional modes (Besag 1986): zero-temperature sweeps.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file image.hpp
 /// Grey-level images as MRF sites: PGM input/output and the 4-neighbour grid.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file kmeans.hpp
 /// k-means clustering of the observations: the initial labelling of Algorithm 1.

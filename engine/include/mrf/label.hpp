@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file label.hpp
 /// Algorithm 1 of Lavoué & Wolf 2008, end to end on any site graph:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file label_filter.hpp
 /// "Median filtering of the labels" (Algorithm 1, step 2), on any site graph.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file memory_limit.hpp
 /// Refusing, before allocating, inputs whose declared size cannot fit in memory.

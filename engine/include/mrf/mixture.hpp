@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file mixture.hpp
 /// Gaussian-mixture EM on the observations alone (no spatial term): the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file model.hpp
 /// Parameters of the MRF of Lavoué & Wolf 2008: multi-level logistic prior,

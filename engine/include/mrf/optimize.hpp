@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file optimize.hpp
 /// One entry point for every optimizer of the MAP labelling.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file random.hpp
 /// Counter-based random numbers: the value drawn for (seed, sweep, site) does

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file regions.hpp
 /// Region growing: connected regions of equal label (Lavoué & Wolf 2008, §7).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file select_labels.hpp
 /// Automatic choice of the number of labels C: run the labelling for every C of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file site_graph.hpp
 /// The sites of a Markov random field and their cliques, with no mesh knowledge.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file text_io.hpp
 /// Plain-text matrix input, label output and the writing of every output

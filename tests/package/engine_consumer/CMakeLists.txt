@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Consumes only the engine component of an installed meshmrf: Boost and Eigen,
 # no CGAL and no libpng.
 cmake_minimum_required(VERSION 3.20)

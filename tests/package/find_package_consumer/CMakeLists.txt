@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Consumes an installed meshmrf through its CMake package.
 cmake_minimum_required(VERSION 3.20)
 project(meshmrf_find_package_consumer CXX)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Consumes meshmrf's source tree with add_subdirectory: EXCLUDE_FROM_ALL, so
 # that only what the program links (the engine) is built.
 cmake_minimum_required(VERSION 3.20)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Implementation detail (namespace mrf::detail, not part of the API):
 // transparent huge pages for large fresh buffers.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file parallel.hpp
 /// Fixed tasks over a few threads, for the stages before the annealing.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file attribute_spec.hpp
 /// The one entry point from a spec string to a per-vertex geometric attribute

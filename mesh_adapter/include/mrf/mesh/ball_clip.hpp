@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file ball_clip.hpp
 /// Exact clipping of segments and triangles to a ball, the measure of the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file curvature_result.hpp
 /// Per-vertex principal curvatures, shared by every curvature estimator.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file dihedral_mean_curvature.hpp
 /// Discrete mean curvature from the dihedral angles of a vertex's 1-ring.

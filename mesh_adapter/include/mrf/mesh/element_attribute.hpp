@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file element_attribute.hpp
 /// Per-element attributes (the observations of the MRF) for vertex, edge or

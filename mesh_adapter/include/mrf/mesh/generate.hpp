@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file generate.hpp
 /// Analytic test meshes with known curvature, for tests and benchmarks. All

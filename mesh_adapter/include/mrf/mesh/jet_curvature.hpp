@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file jet_curvature.hpp
 /// Principal curvatures by osculating-jet fitting (Cazals & Pouget 2005),

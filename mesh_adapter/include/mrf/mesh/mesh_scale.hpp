@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file mesh_scale.hpp
 /// Length scales of a mesh that relative radii refer to.

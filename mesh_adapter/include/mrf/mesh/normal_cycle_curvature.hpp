@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file normal_cycle_curvature.hpp
 /// Normal-cycle curvature tensor (Cohen-Steiner & Morvan 2003).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file read_mesh.hpp
 /// Reading a surface mesh from OFF, PLY, OBJ or STL, keeping the file's vertex order.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file render.hpp
 /// Off-screen pictures of a mesh coloured by labels or by a scalar field: a

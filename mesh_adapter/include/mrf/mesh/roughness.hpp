@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file roughness.hpp
 /// Roughness after Lavoué 2007 ("A roughness measure for 3D mesh visual

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file surface_mesh.hpp
 /// The CGAL mesh type every mesh_adapter function works on.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file taubin_smoothing.hpp
 /// Taubin λ|μ smoothing (Taubin 1995), a low-pass filter without shrinkage.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file vertex_attribute.hpp
 /// Per-vertex attributes (the observations of the MRF) named by a spec string.

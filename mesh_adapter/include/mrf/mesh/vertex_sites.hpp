@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file vertex_sites.hpp
 /// The Markov random field whose sites are the vertices of a mesh.

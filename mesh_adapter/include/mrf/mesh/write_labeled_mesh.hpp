@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file write_labeled_mesh.hpp
 /// Writing a mesh coloured by its vertex labels.
