@@ -66,12 +66,10 @@ row() {
 MD
 }
 
-# The blade (a thin strip, 10 x 129 x 0.65, long along y) Loop-subdivided once:
-# 33K vertices, near the paper's 40K, so that r = 0.5 % spans about one mean
-# edge instead of half of one on the 8K-vertex original. The default view faces
-# its largest side, in a tall picture.
-"$BUILD/bench/bench_subdivide" "$MESHES/blade.off" 1 "$WORK/blade-loop1.off" 2>/dev/null
-experiment blade "$WORK/blade-loop1.off" 3 curvature:max:0.005 "--size 200x1200"
+# Figure 4's experiment on armadillo.off (26K vertices, the sample mesh nearest the
+# paper's 40K-vertex Blade): libcgal-demo's blade.off is another, noise-free model
+# on which every labelling gives the same few regions (see the text of the row).
+experiment fig4 armadillo.off 3 curvature:max:0.005 "--size 640x480"
 # dino.off stands on z (CAD); lion-head.off faces +z with y up.
 experiment dino dino.off 2 curvature:max:0.06 "--size 640x480 --up z --view iso"
 experiment lion lion-head.off 2 roughness::0.05 "--size 640x480"
@@ -102,16 +100,16 @@ flat object), shaded flat across edges sharper than 30°; the attribute pictures
 the colour bar's end values.
 
 MD
-  row blade "Blade, Loop-subdivided once ($(json "$WORK/blade-default.json" "r['input']['sites']") vertices; the paper's has about 40K): maximum curvature, r = 0.5 %, 3 clusters (paper Figure 4)"
+  row fig4 "Armadillo: maximum curvature, r = 0.5 %, 3 clusters (the experiment of paper Figure 4)"
   cat <<MD
-The sample blade.off has 8K vertices, on which r = 0.5 % of the largest side is half
-a mean edge; one Loop subdivision (CGAL, \`bench_subdivide\`) brings it near the
-paper's vertex count, where r is $(json "$WORK/blade-default.json" "'%.1f' % (r['attribute']['settings']['radius'] / r['attribute']['settings']['mean_edge_length'])")
-mean edges. The blade is seen face-on (the default view picks its largest side). Its
-curvature lies in the rounded rims, which face-on are seen edge-on: the two
-high-curvature labels ($(json "$WORK/blade-default.json" "round(100 * (1 - max(r['label_counts']) / r['input']['sites']))") % of the vertices) are the thin lines along both
-sides, and all three labellings find 8 regions; the difference the MRF makes shows
-in the rows below.
+The paper's Figure 4 runs this experiment on its Blade (40K vertices). The blade.off
+of libcgal-demo is a different model: a thin strip with rounded rims, 8K vertices,
+whose curvature has no noise for k-means to pick up. On it k-means, the paper's
+pipeline and the default give the same 5 to 8 regions, at r = 0.5 % (also after one
+Loop subdivision to 33K vertices), at 1 % and on the 1-ring. So the row runs the
+same experiment on armadillo.off ($(json "$WORK/fig4-default.json" "r['input']['sites']") vertices; there r = 0.5 % is
+$(json "$WORK/fig4-default.json" "'%.1f' % (r['attribute']['settings']['radius'] / r['attribute']['settings']['mean_edge_length'])") mean edges, so the field is close to the 1-ring curvature), where k-means
+leaves $(regions fig4 kmeans) regions of speckle, as the paper's k-means picture does, and the MRF removes most of it.
 
 MD
   row dino "Dyno: maximum curvature, r = 6 %, 2 clusters, with region growing (paper Figure 5)"
