@@ -61,7 +61,7 @@ Mesh grid(int w, int h) {
   return m;
 }
 
-std::string q(const std::string& path) { return "'" + path + "'"; }
+using mrf::test::q;
 
 // Every file of the folder with its content.
 std::map<std::string, std::string> snapshot(const test::TempDir& dir) {

@@ -15,7 +15,7 @@ using mrf::test::run_cli;
 using mrf::test::sample_mesh;
 using mrf::test::TempDir;
 
-std::string q(const std::string& s) { return "'" + s + "'"; }
+using mrf::test::q;
 
 // Fills a folder with two sample meshes, one broken mesh and a text file.
 void fill_input_folder(const TempDir& in) {

@@ -19,7 +19,7 @@ using namespace mrf;
 
 namespace {
 
-std::string q(const std::string& path) { return "'" + path + "'"; }
+using mrf::test::q;
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;

@@ -32,7 +32,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string q(const std::string& path) { return "'" + path + "'"; }
+using mrf::test::q;
 
 // A 4 x 4 grid of unit squares, two triangles each, with a bump so that
 // `-a z` has several values.

@@ -25,7 +25,7 @@ using mrf::test::run_cli;
 using mrf::test::sample_mesh;
 using mrf::test::TempDir;
 
-std::string q(const std::string& s) { return "'" + s + "'"; }
+using mrf::test::q;
 
 std::size_t count(const std::string& text, const std::string& needle) {
   std::size_t n = 0;

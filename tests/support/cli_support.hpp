@@ -23,6 +23,9 @@ struct Run {
   std::string out;  // stdout, for run_cli_capturing_stdout
 };
 
+// A path or word in single quotes for the shell (test paths hold no quote).
+inline std::string q(const std::string& s) { return "'" + s + "'"; }
+
 // Runs `meshmrf ARGS` (ARGS already shell-quoted), capturing stderr.
 inline Run run_cli(const TempDir& dir, const std::string& args) {
   const std::string err_file = dir / ".stderr";
