@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Loop subdivision of a sample mesh, written as OFF: the finer meshes of the
-// gallery (docs/gallery/make_gallery.sh) and of experiments at the paper's
-// vertex counts.
+// Loop subdivision of a mesh (CGAL), written as OFF: finer meshes for
+// experiments at the paper's vertex counts and for scale runs.
 //
 //   bench_subdivide MESH LEVELS OUT.off
 
