@@ -46,9 +46,12 @@ fi
 
 # A compiler cache, where one is installed, makes rebuilds of other checkouts
 # and of the sanitized build (.ci/sanitize) cheap; nothing depends on it.
-# CMake reads the variable when it first configures a build folder.
+# CMake reads the variable when it first configures a build folder; with the
+# tree as ccache's base folder, the compile commands name relative paths, so
+# that another clone of the tree finds the same cache entries.
 if command -v ccache >/dev/null 2>&1 && [ -z "${CMAKE_CXX_COMPILER_LAUNCHER:-}" ]; then
   export CMAKE_CXX_COMPILER_LAUNCHER=ccache
+  export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$ROOT}"
 fi
 cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 # MESHMRF_BUILD_TARGETS: what the sourcing script needs (default: everything).
