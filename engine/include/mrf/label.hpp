@@ -44,8 +44,8 @@ enum class Estimation {
   /// fixed; then one MRF labelling from that field.
   em,
   /// spatial, for every C: the most accurate strategy on the planted suite,
-  /// with the fewest spurious regions (docs/benchmarks.md §3). It used to be em
-  /// for C ≤ 2 and paper above.
+  /// and among those with the fewest spurious regions (docs/benchmarks.md §3),
+  /// for every number of labels.
   automatic,
   /// Estimation from a spatially coherent start (docs/algorithm.md, "spatial"):
   /// k-means on neighbour-averaged observations (smoothing_passes, default 2)
