@@ -386,7 +386,7 @@ std::function<int()> add_label_command(CLI::App& app) {
       ->capture_default_str()
       ->check(integer_in(0, SIZE_MAX));
   add_model_options(cmd, args->model, "sites",
-                    "site order (vertex or face index, or edge order, per --sites)");
+                    "input order: one line per vertex, face or edge of the file, per --sites (-1 for a face skipped on reading, or an edge of skipped faces only)");
   cmd->add_flag("--ascii", args->ascii, "Write the PLY as ASCII instead of binary");
   return [args, cmd] {
     const bool batch = !(args->inputs.size() == 1 && args->output_dir.empty());
