@@ -342,7 +342,7 @@ void print_summary(Progress& progress, const mrf::LabelResult& r, const mrf::Sit
   }
   bool any = false;
   for (const std::string& p : outputs)
-    if (!p.empty()) progress.line("wrote " + p), any = true;
+    if (!p.empty()) progress.line("wrote " + (p == "-" ? std::string("standard output") : p)), any = true;
   if (!any) progress.line("no output requested");
 }
 

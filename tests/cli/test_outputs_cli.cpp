@@ -103,6 +103,7 @@ TEST(OutputsCli, DashWritesLabelsReportAndPlyToStandardOutput) {
   ASSERT_EQ(labels.exit_code, 0) << labels.err;
   EXPECT_EQ(labels.out, test::read_text(dir / "l.txt"));
   EXPECT_CONTAINS(labels.err, "meshmrf: reading");
+  EXPECT_CONTAINS(labels.err, "meshmrf: wrote standard output");
 
   const test::Run ply = run_cli_capturing_stdout(dir, label + "-o - --labels " + q(dir / "l2.txt"));
   ASSERT_EQ(ply.exit_code, 0) << ply.err;
