@@ -19,7 +19,7 @@
 #include <mrf/mesh/read_mesh.hpp>
 #include <mrf/mesh/vertex_attribute.hpp>
 #include <mrf/mesh/vertex_sites.hpp>
-#include <mrf/mesh/write_labeled_mesh.hpp>
+#include <mrf/mesh/write_labelled_mesh.hpp>
 #include <mrf/text_io.hpp>
 
 namespace {
@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
     o.seed = 1;
     const mrf::LabelResult r = mrf::label(graph, y, o);
     const double t3 = now();
-    mrf::mesh::write_labeled_ply(out_dir + "/meshmrf-bench.ply", in.mesh, r.labels, true);
+    mrf::mesh::write_labelled_ply(out_dir + "/meshmrf-bench.ply", in.mesh, r.labels, true);
     mrf::write_labels_file(out_dir + "/meshmrf-bench.txt", r.labels);
     const double t4 = now();
     n = graph.size();

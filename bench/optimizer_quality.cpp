@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
     std::vector<double> sorted = xs;
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(n / 2), sorted.end());
     const double x_median = sorted[n / 2];
-    mrf::Labeling truth(n);
+    mrf::Labelling truth(n);
     for (std::size_t s = 0; s < n; ++s) truth[s] = xs[s] > x_median ? 1 : 0;
     const std::size_t true_regions = mrf::find_regions(graph, truth).count();
 

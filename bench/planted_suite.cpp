@@ -80,7 +80,7 @@ double now() { return std::chrono::duration<double>(std::chrono::steady_clock::n
 
 /// Fraction of sites correctly labelled under the best one-to-one matching
 /// (labels may have up to C values, the truth too).
-double best_matching_accuracy(const mrf::Labeling& labels, const mrf::Labeling& truth, int C) {
+double best_matching_accuracy(const mrf::Labelling& labels, const mrf::Labelling& truth, int C) {
   std::vector<std::size_t> confusion(static_cast<std::size_t>(C * C), 0);
   for (std::size_t s = 0; s < labels.size(); ++s) ++confusion[static_cast<std::size_t>(labels[s] * C + truth[s])];
   std::vector<int> perm(static_cast<std::size_t>(C));
@@ -238,7 +238,7 @@ int main(int argc, char** argv) {
     if (cs.unbalanced)
       for (int l = 0; l < cs.C; ++l) w[static_cast<std::size_t>(l)] = 4.0 - 3.0 * l / (cs.C - 1);
     const double wsum = std::accumulate(w.begin(), w.end(), 0.0);
-    mrf::Labeling truth(n);
+    mrf::Labelling truth(n);
     double acc_w = 0;
     std::size_t start = 0;
     for (int l = 0; l < cs.C; ++l) {

@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
   double seconds[2] = {INFINITY, INFINITY};
   double peak_after[2] = {0, 0};
   double first[2] = {0, 0};  // the first run of each count: fresh pages, as in a process of its own
-  mrf::Labeling labels[2];
+  mrf::Labelling labels[2];
   std::vector<double> ceiling;
   for (int rep = 0; rep < repeats; ++rep) {
     ceiling.push_back(machine_speedup());

@@ -23,7 +23,7 @@
 #include <mrf/mesh/vertex_attribute.hpp>
 #include <mrf/mesh/element_attribute.hpp>
 #include <mrf/mesh/element_sites.hpp>
-#include <mrf/mesh/write_labeled_elements.hpp>
+#include <mrf/mesh/write_labelled_elements.hpp>
 #include <mrf/regions.hpp>
 #include <mrf/text_io.hpp>
 
@@ -174,7 +174,7 @@ int run_label(const LabelArgs& a) {
   const std::vector<mrf::SiteIndex> sites = mrf::mesh::input_sites(input, kind);
   OutputSet written;
   if (!a.out.empty()) {
-    mrf::mesh::write_labeled_mesh(a.out, input, kind, result.labels, format, !a.ascii);
+    mrf::mesh::write_labelled_mesh(a.out, input, kind, result.labels, format, !a.ascii);
     written.add(a.out);
   }
   if (!a.model.labels_file.empty()) {

@@ -153,7 +153,7 @@ class Sweeper {
  public:
   // threads: the threads that will run blocks at once (the counted kernel's
   // updates of other sites' words are then atomic).
-  Sweeper(const Energy& energy, Labeling& x, const AnnealOptions& o, std::size_t threads)
+  Sweeper(const Energy& energy, Labelling& x, const AnnealOptions& o, std::size_t threads)
       : energy_(energy), g_(energy.graph().neighbours()), x_(x), o_(o), C_(energy.labels()),
         two_beta_(2.0 * energy.beta()), two_beta2_(2.0 * energy.beta2()),
         // Raw CSR arrays (public members of Boost's CSR graph): the inner loop
@@ -450,7 +450,7 @@ class Sweeper {
 
   const Energy& energy_;
   const NeighbourGraph& g_;
-  Labeling& x_;
+  Labelling& x_;
   const AnnealOptions& o_;
   const int C_;
   const double two_beta_, two_beta2_;
@@ -474,7 +474,7 @@ class Sweeper {
 
 }  // namespace
 
-OptimizeResult anneal(const Energy& energy, Labeling x, const AnnealOptions& o) {
+OptimizeResult anneal(const Energy& energy, Labelling x, const AnnealOptions& o) {
   energy.check(x);
   if (!(o.t1 > 0.0) || !std::isfinite(o.t1)) throw Error("start temperature must be > 0");
   if (!(o.cooling > 0.0) || !std::isfinite(o.cooling)) throw Error("cooling factor must be > 0");

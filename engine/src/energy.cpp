@@ -23,7 +23,7 @@ ObservationEnergy parse_observation_energy(std::string_view name) {
   throw Error("unknown observation energy '" + std::string(name) + "' (expected nll or paper)");
 }
 
-std::vector<std::size_t> label_counts(const Labeling& labels, int C) {
+std::vector<std::size_t> label_counts(const Labelling& labels, int C) {
   std::vector<std::size_t> counts(static_cast<std::size_t>(C), 0);
   for (Label l : labels) {
     if (l >= C) throw Error("label " + std::to_string(l) + " out of range (C = " + std::to_string(C) + ")");
@@ -122,7 +122,7 @@ Energy::Energy(const SiteGraph& graph, const Model& model, const Eigen::MatrixXd
   });
 }
 
-void Energy::check(const Labeling& labels) const {
+void Energy::check(const Labelling& labels) const {
   if (labels.size() != graph_->size())
     throw Error("labelling has " + std::to_string(labels.size()) + " entries for " +
                 std::to_string(graph_->size()) + " sites");
@@ -132,13 +132,13 @@ void Energy::check(const Labeling& labels) const {
                   std::to_string(labels_) + ")");
 }
 
-double Energy::unary_total(const Labeling& labels) const {
+double Energy::unary_total(const Labelling& labels) const {
   double sum = 0.0;
   for (std::size_t s = 0; s < labels.size(); ++s) sum += unary_[s * labels_ + labels[s]];
   return sum;
 }
 
-double Energy::total(const Labeling& labels, int threads) const {
+double Energy::total(const Labelling& labels, int threads) const {
   check(labels);
   if (threads < 0) throw Error("threads must be >= 0");
   // Clique sums are integers: accumulate exactly (so in any order, on any
@@ -163,7 +163,7 @@ double Energy::total(const Labeling& labels, int threads) const {
          2.0 * beta2_ * static_cast<double>(equal2);
 }
 
-double Energy::local(const Labeling& labels, SiteIndex s, Label l) const {
+double Energy::local(const Labelling& labels, SiteIndex s, Label l) const {
   const NeighbourGraph& g = graph_->neighbours();
   long long agree3 = 0, agree2 = 0;
   for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) {

@@ -24,7 +24,7 @@ std::string_view to_string(PriorMethod m) {
   return m == PriorMethod::derin_elliott ? "derin-elliott" : "pseudo-likelihood";
 }
 
-std::vector<Gaussian> estimate_gaussians(const Eigen::MatrixXd& y, const Labeling& labels, int C,
+std::vector<Gaussian> estimate_gaussians(const Eigen::MatrixXd& y, const Labelling& labels, int C,
                                          const GaussianOptions& options, std::vector<std::string>& warnings) {
   const Eigen::Index n = y.rows(), d = y.cols();
   if (static_cast<std::size_t>(n) != labels.size())
@@ -75,7 +75,7 @@ std::vector<Gaussian> estimate_gaussians(const Eigen::MatrixXd& y, const Labelin
 namespace {
 
 // Per site s (row of 2C): A_t, then B_t, for every label t.
-std::vector<std::int32_t> agreement_counts(const SiteGraph& graph, const Labeling& labels, int C) {
+std::vector<std::int32_t> agreement_counts(const SiteGraph& graph, const Labelling& labels, int C) {
   const NeighbourGraph& g = graph.neighbours();
   std::vector<std::int32_t> agree;
   detail::reserve_huge(agree, graph.size() * 2 * static_cast<std::size_t>(C));
@@ -129,7 +129,7 @@ ConfigurationCounts sorted_configurations(std::vector<std::vector<std::int32_t>>
 // A_t and B_t are 16-bit fields of two words, hashed and compared as two
 // integers instead of a vector of 2C (a fifth of Derin–Elliott's time at 8K
 // sites). Returns nothing when the counts do not fit.
-std::optional<ConfigurationCounts> packed_configuration_counts(const SiteGraph& graph, const Labeling& labels,
+std::optional<ConfigurationCounts> packed_configuration_counts(const SiteGraph& graph, const Labelling& labels,
                                                                int C) {
   if (C > 4 || graph.max_clique_sums().triples > 0xffff || graph.max_clique_sums().pairs > 0xffff)
     return std::nullopt;
@@ -177,7 +177,7 @@ std::optional<ConfigurationCounts> packed_configuration_counts(const SiteGraph& 
   return sorted_configurations(std::move(configs), counts, K);
 }
 
-ConfigurationCounts configuration_counts(const SiteGraph& graph, const Labeling& labels, int C) {
+ConfigurationCounts configuration_counts(const SiteGraph& graph, const Labelling& labels, int C) {
   if (auto packed = packed_configuration_counts(graph, labels, C)) return std::move(*packed);
   const NeighbourGraph& g = graph.neighbours();
   const std::size_t K = static_cast<std::size_t>(C);
@@ -289,7 +289,7 @@ Attempt solve_attempt(const ConfigurationCounts& cc, int C, bool has3, bool has2
 
 }  // namespace
 
-PriorEstimate estimate_prior(const SiteGraph& graph, const Labeling& labels, int C,
+PriorEstimate estimate_prior(const SiteGraph& graph, const Labelling& labels, int C,
                              const DerinElliottOptions& options) {
   if (labels.size() != graph.size())
     throw Error("labelling has " + std::to_string(labels.size()) + " entries for " + std::to_string(graph.size()) +
@@ -338,7 +338,7 @@ PriorEstimate estimate_prior(const SiteGraph& graph, const Labeling& labels, int
   return est;
 }
 
-PriorEstimate estimate_prior_mpl(const SiteGraph& graph, const Labeling& labels, int C,
+PriorEstimate estimate_prior_mpl(const SiteGraph& graph, const Labelling& labels, int C,
                                  const PseudoLikelihoodOptions& options) {
   if (labels.size() != graph.size())
     throw Error("labelling has " + std::to_string(labels.size()) + " entries for " + std::to_string(graph.size()) +

@@ -202,7 +202,7 @@ OptimizeResult minimize_exact(const Energy& energy) {
   return result;
 }
 
-OptimizeResult alpha_expansion(const Energy& energy, Labeling x, const ExpansionOptions& o) {
+OptimizeResult alpha_expansion(const Energy& energy, Labelling x, const ExpansionOptions& o) {
   check_cut_representable(energy);
   energy.check(x);
   const std::size_t n = energy.graph().size();
@@ -229,7 +229,7 @@ OptimizeResult alpha_expansion(const Energy& energy, Labeling x, const Expansion
         cut.add_pair(s, k, t, -w * (a == b), -w * (a == alpha), -w * (alpha == b), -w);
       });
       const std::vector<bool> move = cut.solve();
-      Labeling y = x;
+      Labelling y = x;
       for (std::size_t s = 0; s < n; ++s)
         if (move[s]) y[s] = static_cast<Label>(alpha);
       const double e = energy.total(y);

@@ -5,7 +5,7 @@
 
 namespace mrf {
 
-OptimizeResult icm(const Energy& energy, Labeling x, const IcmOptions& o) {
+OptimizeResult icm(const Energy& energy, Labelling x, const IcmOptions& o) {
   energy.check(x);
   if (o.max_sweeps < 0) throw Error("ICM sweeps must be >= 0");
   const NeighbourGraph& g = energy.graph().neighbours();

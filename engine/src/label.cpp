@@ -108,7 +108,7 @@ double island_scale(const SiteGraph& graph, const std::vector<Gaussian>& gaussia
 
 // α, β re-estimated from a labelling for ICE: Derin–Elliott, or maximum
 // pseudo-likelihood when Derin–Elliott finds no usable set of equations.
-PriorEstimate reestimate_prior(const SiteGraph& graph, const Labeling& labels, int C, const LabelOptions& o,
+PriorEstimate reestimate_prior(const SiteGraph& graph, const Labelling& labels, int C, const LabelOptions& o,
                                bool& used_mpl) {
   PriorEstimate de = estimate_prior(graph, labels, C, o.derin_elliott);
   used_mpl = de.fallback;
@@ -245,7 +245,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
     const std::vector<double> alpha = o.alpha.value_or(std::vector<double>(static_cast<std::size_t>(C), po.alpha1));
     po.alpha = alpha;
     const Eigen::MatrixXd logd = gaussian_log_densities(y, gaussians);
-    Labeling cls(n);
+    Labelling cls(n);
     for (std::size_t s = 0; s < n; ++s) {
       int best = 0;
       for (int l = 1; l < C; ++l)

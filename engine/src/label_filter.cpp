@@ -11,7 +11,7 @@
 
 namespace mrf {
 
-Labeling filter_labels(const SiteGraph& graph, Labeling labels, int C, FilterRule rule, int passes, int threads) {
+Labelling filter_labels(const SiteGraph& graph, Labelling labels, int C, FilterRule rule, int passes, int threads) {
   if (labels.size() != graph.size())
     throw Error("labelling has " + std::to_string(labels.size()) + " entries for " + std::to_string(graph.size()) +
                 " sites");
@@ -31,7 +31,7 @@ Labeling filter_labels(const SiteGraph& graph, Labeling labels, int C, FilterRul
   // on any number of threads give the same labels.
   const std::size_t n = graph.size();
   const std::size_t workers = detail::worker_count(threads, n);
-  Labeling next(labels.size());
+  Labelling next(labels.size());
   for (int pass = 0; pass < passes; ++pass) {
     detail::for_chunks(n, std::size_t{1} << 15, workers, [&](std::size_t begin, std::size_t end, std::size_t, std::size_t) {
       std::vector<std::uint32_t> hist(static_cast<std::size_t>(C));

@@ -58,7 +58,7 @@ std::vector<int> mean_order(const std::vector<Gaussian>& g) {
 
 }  // namespace
 
-MixtureResult fit_mixture(const Eigen::MatrixXd& y, const Labeling& initial, int C, const MixtureOptions& o) {
+MixtureResult fit_mixture(const Eigen::MatrixXd& y, const Labelling& initial, int C, const MixtureOptions& o) {
   const Eigen::Index n = y.rows(), d = y.cols();
   if (n < 1 || d < 1) throw Error("mixture: no observations");
   if (static_cast<std::size_t>(n) != initial.size())

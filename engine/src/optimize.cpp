@@ -39,7 +39,7 @@ OptimizeOptions resolve_optimizer(const Energy& energy, OptimizeOptions o) {
 
 namespace {
 
-OptimizeResult run(const Energy& energy, Labeling labels, const OptimizeOptions& o, double start_energy) {
+OptimizeResult run(const Energy& energy, Labelling labels, const OptimizeOptions& o, double start_energy) {
   switch (o.method) {
     case Optimizer::anneal:
     case Optimizer::gibbs: {
@@ -49,7 +49,7 @@ OptimizeResult run(const Energy& energy, Labeling labels, const OptimizeOptions&
       // and is the one polished.
       AnnealOptions a = o.schedule;
       a.update = o.method == Optimizer::anneal ? SiteUpdate::metropolis : SiteUpdate::heat_bath;
-      Labeling best = labels;
+      Labelling best = labels;
       double best_energy = start_energy;
       int best_sweep = 0;
       a.on_sweep = [&, user = o.schedule.on_sweep](const SweepInfo& info) {
@@ -81,10 +81,10 @@ OptimizeResult run(const Energy& energy, Labeling labels, const OptimizeOptions&
 
 }  // namespace
 
-OptimizeResult optimize(const Energy& energy, Labeling labels, const OptimizeOptions& options) {
+OptimizeResult optimize(const Energy& energy, Labelling labels, const OptimizeOptions& options) {
   const OptimizeOptions o = resolve_optimizer(energy, options);
   const double start_energy = energy.total(labels, o.schedule.threads);
-  Labeling start = labels;
+  Labelling start = labels;
   OptimizeResult r = run(energy, std::move(labels), o, start_energy);
   r.start_energy = start_energy;
   if (r.energy > start_energy) {

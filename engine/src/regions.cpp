@@ -16,7 +16,7 @@ namespace mrf {
 namespace {
 
 struct SameLabel {
-  const Labeling* labels = nullptr;
+  const Labelling* labels = nullptr;
   const NeighbourGraph* graph = nullptr;
   template <class Edge>
   bool operator()(const Edge& e) const {
@@ -26,7 +26,7 @@ struct SameLabel {
 
 }  // namespace
 
-Regions find_regions(const SiteGraph& graph, const Labeling& labels) {
+Regions find_regions(const SiteGraph& graph, const Labelling& labels) {
   if (labels.size() != graph.size())
     throw Error("labelling has " + std::to_string(labels.size()) + " entries for " + std::to_string(graph.size()) +
                 " sites");
@@ -47,7 +47,7 @@ Regions find_regions(const SiteGraph& graph, const Labeling& labels) {
   return r;
 }
 
-Labeling merge_small_regions(const SiteGraph& graph, Labeling labels, std::size_t min_size) {
+Labelling merge_small_regions(const SiteGraph& graph, Labelling labels, std::size_t min_size) {
   if (min_size <= 1) return labels;
   const Regions reg = find_regions(graph, labels);
   const std::size_t R = reg.count();

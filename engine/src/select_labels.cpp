@@ -19,7 +19,7 @@ LabelCriterion parse_label_criterion(std::string_view name) {
   throw Error("unknown label criterion '" + std::string(name) + "' (expected bic or icl)");
 }
 
-LabelScore score_labelling(const SiteGraph& graph, const Eigen::MatrixXd& y, const Labeling& labels, int C,
+LabelScore score_labelling(const SiteGraph& graph, const Eigen::MatrixXd& y, const Labelling& labels, int C,
                            LabelCriterion criterion, const GaussianOptions& gaussian) {
   const std::size_t n = graph.size();
   if (labels.size() != n || static_cast<std::size_t>(y.rows()) != n)
@@ -33,7 +33,7 @@ LabelScore score_labelling(const SiteGraph& graph, const Eigen::MatrixXd& y, con
   std::vector<Label> compact(static_cast<std::size_t>(C), 0);
   for (int l = 0; l < C; ++l)
     if (counts[l] > 0) compact[l] = static_cast<Label>(sc.labels_used++);
-  Labeling x(n);
+  Labelling x(n);
   for (std::size_t s = 0; s < n; ++s) x[s] = compact[labels[s]];
   const int Cu = sc.labels_used;
 

@@ -24,7 +24,7 @@ namespace {
 // Slabs along the longest bounding-box axis with the given shares of the
 // vertices, and an attribute file y = mean[label] + N(0, 1).
 struct Planted {
-  Labeling truth;
+  Labelling truth;
   std::string attribute;
 };
 
@@ -45,7 +45,7 @@ Planted planted_slabs(const test::TempDir& dir, const std::string& mesh_path, co
   std::vector<std::size_t> order(p.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p[a][axis] < p[b][axis]; });
-  Planted out{Labeling(p.size()), dir / "planted.txt"};
+  Planted out{Labelling(p.size()), dir / "planted.txt"};
   double cumulative = 0.0;
   std::size_t start = 0;
   for (std::size_t l = 0; l < shares.size(); ++l) {
@@ -61,7 +61,7 @@ Planted planted_slabs(const test::TempDir& dir, const std::string& mesh_path, co
   return out;
 }
 
-double accuracy_two_labels(const Eigen::MatrixXd& labels, const Labeling& truth) {
+double accuracy_two_labels(const Eigen::MatrixXd& labels, const Labelling& truth) {
   std::size_t same = 0;
   for (std::size_t s = 0; s < truth.size(); ++s) same += labels(static_cast<Eigen::Index>(s), 0) == truth[s];
   const double a = static_cast<double>(same) / static_cast<double>(truth.size());

@@ -19,7 +19,7 @@ TEST(ImageCli, NoisyTwoToneImageIsRecovered) {
   test::TempDir dir;
   const std::size_t w = 96, h = 64;
   GreyImage img{w, h, 255, std::vector<std::uint16_t>(w * h)};
-  Labeling truth(w * h);
+  Labelling truth(w * h);
   test::Normal normal(77);
   for (std::size_t y = 0; y < h; ++y)
     for (std::size_t x = 0; x < w; ++x) {
@@ -61,7 +61,7 @@ TEST(GraphCli, RingOfCliquesEndToEndAndErrors) {
   // A ring of 400 sites with pair cliques to the next two sites; two arcs.
   const int n = 400;
   std::string cliques, obs;
-  Labeling truth(n);
+  Labelling truth(n);
   test::Normal normal(5);
   for (int s = 0; s < n; ++s) {
     cliques += std::to_string(s) + " " + std::to_string((s + 1) % n) + "\n";

@@ -27,7 +27,7 @@ struct Tiny {
 };
 
 double brute_force_minimum(const Energy& e) {
-  Labeling x(8);
+  Labelling x(8);
   double best = INFINITY;
   for (int code = 0; code < 6561; ++code) {
     int c = code;
@@ -54,7 +54,7 @@ Stripes stripes(int C, double beta, double beta2, std::size_t n, int w, std::uin
     out.model.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Constant(1, 1, 0.8)});
     means.push_back(l);
   }
-  Labeling truth(n);
+  Labelling truth(n);
   for (std::size_t s = 0; s < n; ++s) truth[s] = static_cast<Label>((s % static_cast<std::size_t>(w)) * C / w);
   out.y = test::planted_observations(truth, means, 1.0, seed);
   return out;
@@ -75,7 +75,7 @@ TEST(Anneal, SlowScheduleReachesTheBruteForceMinimum) {
     double best = INFINITY;
     for (std::uint64_t seed = 0; seed < 5; ++seed) {
       o.seed = seed;
-      best = std::min(best, anneal(e, Labeling(8, 0), o).energy);
+      best = std::min(best, anneal(e, Labelling(8, 0), o).energy);
     }
     EXPECT_NEAR(best, brute_force_minimum(e), 1e-9);
   }
@@ -83,7 +83,7 @@ TEST(Anneal, SlowScheduleReachesTheBruteForceMinimum) {
 
 TEST(Anneal, ReportedEnergiesAreTheRecomputedOnes) {
   const SiteGraph g = test::torus_grid(30, 30);
-  Labeling truth(g.size());
+  Labelling truth(g.size());
   for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 30) < 15);
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.0}, 1.0, 2);
   Model m;
@@ -92,7 +92,7 @@ TEST(Anneal, ReportedEnergiesAreTheRecomputedOnes) {
   m.gaussians = {{Eigen::VectorXd::Constant(1, 0.0), Eigen::MatrixXd::Ones(1, 1)},
                  {Eigen::VectorXd::Constant(1, 1.0), Eigen::MatrixXd::Ones(1, 1)}};
   const Energy e(g, m, y);
-  const OptimizeResult r = anneal(e, Labeling(g.size(), 0), {});
+  const OptimizeResult r = anneal(e, Labelling(g.size(), 0), {});
   ASSERT_EQ(r.trace.size(), 50u);
   EXPECT_DOUBLE_EQ(r.energy, e.total(r.labels));
   EXPECT_NEAR(r.trace.back(), r.energy, 1e-9 * std::abs(r.energy));
@@ -150,7 +150,7 @@ TEST(Anneal, EveryKernelKeepsTheEnergyOfItsLabels) {
           ++checked;
           return true;
         };
-        anneal(e, Labeling(n, 0), o);
+        anneal(e, Labelling(n, 0), o);
         EXPECT_EQ(checked, 30);
         // The run must have moved: a kernel that changes nothing keeps its energy trivially.
         EXPECT_GT(changes, n / 4) << kind << ", C = " << C;
@@ -174,7 +174,7 @@ TEST(Anneal, HubSiteOfManyCliquesKeepsTheEnergyOfItsLabels) {
       m.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Ones(1, 1)});
       means.push_back(l);
     }
-    Labeling truth(g.size(), static_cast<Label>(C - 1));
+    Labelling truth(g.size(), static_cast<Label>(C - 1));
     truth[0] = 0;  // the hub
     const Energy e(g, m, test::planted_observations(truth, means, 1.0, 5));
     AnnealOptions o;
@@ -192,7 +192,7 @@ TEST(Anneal, SameSeedSameLabelsAndCallbackCanStop) {
   const Energy e(t.graph, t.model, t.y);
   AnnealOptions o;
   o.seed = 99;
-  EXPECT_EQ(anneal(e, Labeling(8, 1), o).labels, anneal(e, Labeling(8, 1), o).labels);
+  EXPECT_EQ(anneal(e, Labelling(8, 1), o).labels, anneal(e, Labelling(8, 1), o).labels);
   int calls = 0;
   o.on_sweep = [&](const SweepInfo& info) {
     ++calls;
@@ -200,7 +200,7 @@ TEST(Anneal, SameSeedSameLabelsAndCallbackCanStop) {
     EXPECT_NEAR(info.temperature, 4.0 * std::pow(0.97, info.sweep - 1), 1e-12);
     return info.sweep < 5;
   };
-  const OptimizeResult r = anneal(e, Labeling(8, 1), o);
+  const OptimizeResult r = anneal(e, Labelling(8, 1), o);
   EXPECT_EQ(calls, 5);
   EXPECT_TRUE(r.stopped);
   EXPECT_EQ(r.sweeps, 5);
@@ -209,7 +209,7 @@ TEST(Anneal, SameSeedSameLabelsAndCallbackCanStop) {
 
 TEST(Anneal, SameResultForAnyThreadCount) {
   const SiteGraph g = test::torus_grid(300, 200);  // several blocks per colour class
-  Labeling truth(g.size());
+  Labelling truth(g.size());
   for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 300) / 100);
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.0, 2.0}, 1.0, 12);
   Model m;
@@ -222,10 +222,10 @@ TEST(Anneal, SameResultForAnyThreadCount) {
     o.update = update;
     o.seed = 4;
     o.threads = 1;
-    const OptimizeResult one = anneal(e, Labeling(g.size(), 0), o);
+    const OptimizeResult one = anneal(e, Labelling(g.size(), 0), o);
     for (int threads : {2, 3, 8}) {
       o.threads = threads;
-      const OptimizeResult many = anneal(e, Labeling(g.size(), 0), o);
+      const OptimizeResult many = anneal(e, Labelling(g.size(), 0), o);
       EXPECT_EQ(many.labels, one.labels) << threads;
       EXPECT_EQ(many.trace, one.trace) << threads;
     }
@@ -262,8 +262,8 @@ TEST(Anneal, CountedKernelMakesTheDecisionsOfTheComparingLoop) {
         o.threads = threads;
         std::size_t changes = 0;
         o.on_sweep = [&](const SweepInfo& info) { return changes += info.changes, true; };
-        const OptimizeResult x = anneal(a, Labeling(n, 0), o);
-        const OptimizeResult z = anneal(b, Labeling(n, 0), o);
+        const OptimizeResult x = anneal(a, Labelling(n, 0), o);
+        const OptimizeResult z = anneal(b, Labelling(n, 0), o);
         EXPECT_EQ(x.labels, z.labels) << name << ", C = " << C << ", threads " << threads;
         EXPECT_EQ(x.trace, z.trace) << name << ", C = " << C << ", threads " << threads;
         EXPECT_NEAR(x.energy, a.total(x.labels), 1e-9 * std::abs(x.energy)) << name << ", C = " << C;
@@ -278,9 +278,9 @@ TEST(Anneal, RejectsBadOptions) {
   const Energy e(t.graph, t.model, t.y);
   AnnealOptions o;
   o.t1 = 0.0;
-  EXPECT_THROW(anneal(e, Labeling(8, 0), o), Error);
+  EXPECT_THROW(anneal(e, Labelling(8, 0), o), Error);
   o = {};
   o.cooling = -1.0;
-  EXPECT_THROW(anneal(e, Labeling(8, 0), o), Error);
-  EXPECT_THROW(anneal(e, Labeling(7, 0), {}), Error);
+  EXPECT_THROW(anneal(e, Labelling(8, 0), o), Error);
+  EXPECT_THROW(anneal(e, Labelling(7, 0), {}), Error);
 }

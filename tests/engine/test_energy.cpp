@@ -18,7 +18,7 @@ namespace {
 
 // The energy written straight from the formula, independently of Energy:
 // γ summed over ordered pairs of every clique, Gaussian NLL written out.
-double reference_energy(const SiteGraph& g, const Model& m, const Eigen::MatrixXd& y, const Labeling& x) {
+double reference_energy(const SiteGraph& g, const Model& m, const Eigen::MatrixXd& y, const Labelling& x) {
   double u = 0.0;
   for (std::size_t s = 0; s < x.size(); ++s) {
     u += m.alpha[x[s]];
@@ -62,7 +62,7 @@ TEST_P(EnergyBruteForce, AllLabellingsMatchReferenceAndDelta) {
   Eigen::MatrixXd y(7, 1);
   y << -0.3, 0.2, 1.9, 2.5, 0.9, 3.1, -1.0;
   const Energy energy(g, m, y);
-  Labeling x(7, 0);
+  Labelling x(7, 0);
   std::size_t total = 1;
   for (int i = 0; i < 7; ++i) total *= static_cast<std::size_t>(C);
   double best = INFINITY;
@@ -74,7 +74,7 @@ TEST_P(EnergyBruteForce, AllLabellingsMatchReferenceAndDelta) {
     best = std::min(best, u);
     for (SiteIndex s = 0; s < 7; ++s)
       for (int l = 0; l < C; ++l) {
-        Labeling x2 = x;
+        Labelling x2 = x;
         x2[s] = static_cast<Label>(l);
         ASSERT_NEAR(energy.delta(x, s, static_cast<Label>(l)), energy.total(x2) - u, 1e-9);
       }
@@ -106,11 +106,11 @@ TEST(Energy, DeltaMatchesFullEnergyOnRandomLabellings) {
   const Energy energy(g, m, y);
   SplitMix64 rng(11);
   for (int trial = 0; trial < 200; ++trial) {
-    Labeling x(g.size());
+    Labelling x(g.size());
     for (auto& l : x) l = static_cast<Label>(rng.next() % 4);
     const auto s = static_cast<SiteIndex>(rng.next() % g.size());
     const auto l = static_cast<Label>(rng.next() % 4);
-    Labeling x2 = x;
+    Labelling x2 = x;
     x2[s] = l;
     ASSERT_NEAR(energy.delta(x, s, l), energy.total(x2) - energy.total(x), 1e-8);
   }
@@ -143,7 +143,7 @@ TEST(Energy, RejectsSingularCovarianceAndBadLabels) {
 TEST(Energy, SameTableAndTotalsOnAnyNumberOfThreads) {
   // More than one chunk of sites (32,768) and of triangles (65,536).
   const SiteGraph g = test::torus_grid(300, 200);
-  Labeling x(g.size());
+  Labelling x(g.size());
   for (std::size_t s = 0; s < g.size(); ++s) x[s] = static_cast<Label>((s * 7 / 1000) % 3);
   const Eigen::MatrixXd y = test::planted_observations(x, {0.0, 1.0, 2.5}, 1.0, 5);
   Model m;

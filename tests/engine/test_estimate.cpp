@@ -20,7 +20,7 @@ TEST(EstimateGaussians, MaximumLikelihoodOnGivenLabels) {
       10, 0,  //
       12, 1,  //
       11, 2;
-  const Labeling x = {0, 0, 0, 1, 1, 1};
+  const Labelling x = {0, 0, 0, 1, 1, 1};
   std::vector<std::string> warnings;
   const auto g = estimate_gaussians(y, x, 2, GaussianOptions{1e-9}, warnings);
   ASSERT_EQ(g.size(), 2u);
@@ -54,7 +54,7 @@ TEST_P(DerinElliottRecovery, RecoversBetaWithinTenPercent) {
   const SiteGraph g = test::torus_grid(240, 240);
   std::vector<double> alpha = {1.0, alpha2};
   if (C == 3) alpha.push_back(1.1);
-  const Labeling x = test::sample_prior(g, alpha, beta, 0.0, 17);
+  const Labelling x = test::sample_prior(g, alpha, beta, 0.0, 17);
   const PriorEstimate est = estimate_prior(g, x, C);
   std::printf("beta %.3f -> %.4f, alpha2 %.3f -> %.4f (%zu equations)\n", beta, est.beta, alpha2, est.alpha[1],
               est.equations);
@@ -70,7 +70,7 @@ INSTANTIATE_TEST_SUITE_P(Fields, DerinElliottRecovery,
 
 TEST(DerinElliott, UniformFieldFallsBackWithAWarning) {
   const SiteGraph g = test::torus_grid(10, 10);
-  const PriorEstimate est = estimate_prior(g, Labeling(100, 0), 2);
+  const PriorEstimate est = estimate_prior(g, Labelling(100, 0), 2);
   EXPECT_TRUE(est.fallback);
   ASSERT_FALSE(est.warnings.empty());
   EXPECT_TRUE(std::isfinite(est.beta));
@@ -95,7 +95,7 @@ TEST(DerinElliott, PairCliquesEstimateBeta2) {
   const Energy energy(g, m, Eigen::MatrixXd());
   AnnealOptions o;
   o.t1 = 1.0, o.cooling = 1.0, o.iterations = 300, o.seed = 3, o.update = SiteUpdate::heat_bath;
-  Labeling x(g.size());
+  Labelling x(g.size());
   for (std::size_t s = 0; s < x.size(); ++s) x[s] = static_cast<Label>(s % 2);
   const PriorEstimate est = estimate_prior(g, anneal(energy, x, o).labels, 2);
   EXPECT_DOUBLE_EQ(est.beta, 0.0);

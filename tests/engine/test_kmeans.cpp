@@ -16,7 +16,7 @@ using namespace mrf;
 TEST(KMeans, SeparatesWellSeparatedClustersAndOrdersByMean) {
   // Three clusters at 10, -5, 3 (listed out of order), spread 0.1.
   const std::vector<double> centres = {10.0, -5.0, 3.0};
-  Labeling truth;
+  Labelling truth;
   for (int i = 0; i < 300; ++i) truth.push_back(static_cast<Label>(i % 3));
   const Eigen::MatrixXd y = test::planted_observations(truth, centres, 0.1, 3);
   const KMeansResult r = kmeans(y, 3, {100, 42});
@@ -41,7 +41,7 @@ TEST(KMeans, VectorObservations) {
 }
 
 TEST(KMeans, SameSeedSameResult) {
-  Labeling truth(500);
+  Labelling truth(500);
   for (int i = 0; i < 500; ++i) truth[i] = static_cast<Label>(i % 4);
   const Eigen::MatrixXd y = test::planted_observations(truth, {0, 1, 2, 3}, 0.8, 4);
   EXPECT_EQ(kmeans(y, 4, {100, 7}).labels, kmeans(y, 4, {100, 7}).labels);

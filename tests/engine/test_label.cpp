@@ -24,7 +24,7 @@ class PlantedPartition : public ::testing::TestWithParam<int> {};
 TEST_P(PlantedPartition, MrfIsFarMoreAccurateThanKMeans) {
   const int C = GetParam(), w = 120;
   const SiteGraph g = test::torus_grid(w, w);
-  Labeling truth(g.size());
+  Labelling truth(g.size());
   for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % w) * C / w);
   std::vector<double> means;
   for (int l = 0; l < C; ++l) means.push_back(static_cast<double>(l));
@@ -59,7 +59,7 @@ INSTANTIATE_TEST_SUITE_P(Labels, PlantedPartition, ::testing::Values(2, 3));
 
 TEST(Label, SameSeedSameOutputAndOverridesApply) {
   const SiteGraph g = test::torus_grid(40, 40);
-  Labeling truth(g.size());
+  Labelling truth(g.size());
   for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s / 40) < 20);
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 2.0}, 1.0, 8);
   LabelOptions o;
@@ -101,7 +101,7 @@ TEST(Label, RejectsBadInput) {
 // classification, and the report must say so rather than look like an MRF run.
 TEST(Label, GraphWithoutCliquesWarns) {
   const SiteGraph none(40, {}, {});
-  Labeling truth(40);
+  Labelling truth(40);
   for (std::size_t s = 0; s < 40; ++s) truth[s] = static_cast<Label>(s % 2);
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 4.0}, 0.5, 3);
   for (const Estimation e : {Estimation::paper, Estimation::automatic}) {
@@ -117,7 +117,7 @@ TEST(Label, GraphWithoutCliquesWarns) {
   // A graph with cliques gets no such warning.
   LabelOptions o;
   o.labels = 2;
-  const Eigen::MatrixXd y64 = test::planted_observations(Labeling(64, 0), {0.0}, 1.0, 1);
+  const Eigen::MatrixXd y64 = test::planted_observations(Labelling(64, 0), {0.0}, 1.0, 1);
   for (const std::string& w : label(test::torus_grid(8, 8), y64, o).warnings)
     EXPECT_EQ(w.find("no cliques"), std::string::npos) << w;
 }
@@ -127,7 +127,7 @@ TEST(Label, SameResultOnAnyNumberOfThreads) {
   // classes computed beside k-means, the Gaussians beside Derin–Elliott, the
   // filter in chunks of sites.
   const SiteGraph g = test::torus_grid(320, 220);
-  Labeling truth(g.size());
+  Labelling truth(g.size());
   for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 320) / 110);
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.0, 2.0}, 0.8, 21);
   LabelOptions o;

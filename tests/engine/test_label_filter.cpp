@@ -14,7 +14,7 @@ TEST(LabelFilter, MedianOfSiteAndNeighbours) {
   // Star: centre 0 with neighbours 1..4 through pairs.
   const SiteGraph g(5, {{0, 1}, {0, 2}, {0, 3}, {0, 4}}, {});
   // Centre sees {0; 2, 2, 1, 0} -> sorted 0 0 1 2 2 -> median 1.
-  const Labeling out = filter_labels(g, {0, 2, 2, 1, 0}, 3, FilterRule::median, 1);
+  const Labelling out = filter_labels(g, {0, 2, 2, 1, 0}, 3, FilterRule::median, 1);
   EXPECT_EQ(out[0], 1);
   // Leaf 1 sees {2; 0}: even count, middle labels 0 and 2, keeps its own 2.
   EXPECT_EQ(out[1], 2);
@@ -30,11 +30,11 @@ TEST(LabelFilter, EvenCountClampsToMiddleLabels) {
 
 TEST(LabelFilter, RemovesIsolatedSpeckleOnGrid) {
   const SiteGraph g = test::torus_grid(10, 10);
-  Labeling x(100, 0);
+  Labelling x(100, 0);
   x[55] = 1;
-  const Labeling out = filter_labels(g, x, 2, FilterRule::median, 1);
-  EXPECT_EQ(out, Labeling(100, 0));
-  EXPECT_EQ(filter_labels(g, x, 2, FilterRule::majority, 1), Labeling(100, 0));
+  const Labelling out = filter_labels(g, x, 2, FilterRule::median, 1);
+  EXPECT_EQ(out, Labelling(100, 0));
+  EXPECT_EQ(filter_labels(g, x, 2, FilterRule::majority, 1), Labelling(100, 0));
   EXPECT_EQ(filter_labels(g, x, 2, FilterRule::median, 0), x);
 }
 
@@ -51,7 +51,7 @@ TEST(LabelFilter, SameRuleForEveryNumberOfLabels) {
   // C > 4 take different counting code, and must agree.
   const SiteGraph g(5, {{0, 1}, {0, 2}, {0, 3}, {0, 4}}, {});
   for (int C : {3, 4, 5, 9}) {
-    EXPECT_EQ(filter_labels(g, {0, 2, 2, 1, 0}, C, FilterRule::median, 1), (Labeling{1, 2, 2, 1, 0})) << C;
+    EXPECT_EQ(filter_labels(g, {0, 2, 2, 1, 0}, C, FilterRule::median, 1), (Labelling{1, 2, 2, 1, 0})) << C;
     EXPECT_EQ(filter_labels(g, {0, 2, 2, 1, 1}, C, FilterRule::majority, 1)[0], 1) << C;
     EXPECT_EQ(filter_labels(g, {2, 2, 1, 1, 0}, C, FilterRule::majority, 1)[0], 2) << C;
   }
@@ -64,10 +64,10 @@ TEST(LabelFilter, HubOfMoreThan65535Neighbours) {
   std::vector<Pair> star;
   for (SiteIndex i = 1; i <= leaves; ++i) star.push_back({0, i});
   const SiteGraph g(leaves + 1, star, {});
-  Labeling x(leaves + 1, 1);
+  Labelling x(leaves + 1, 1);
   x[0] = 0;
   for (FilterRule rule : {FilterRule::median, FilterRule::majority}) {
-    const Labeling out = filter_labels(g, x, 2, rule, 1);
+    const Labelling out = filter_labels(g, x, 2, rule, 1);
     EXPECT_EQ(out[0], 1);
     EXPECT_EQ(out[1], 1);
   }
@@ -76,11 +76,11 @@ TEST(LabelFilter, HubOfMoreThan65535Neighbours) {
 TEST(LabelFilter, SameLabelsOnAnyNumberOfThreads) {
   // More than one chunk of sites (32,768), both rules, two passes.
   const SiteGraph g = test::torus_grid(400, 250);
-  Labeling x(g.size());
+  Labelling x(g.size());
   SplitMix64 rng(3);
   for (Label& l : x) l = static_cast<Label>(rng.next() % 3);
   for (FilterRule rule : {FilterRule::median, FilterRule::majority}) {
-    const Labeling one = filter_labels(g, x, 3, rule, 2, 1);
+    const Labelling one = filter_labels(g, x, 3, rule, 2, 1);
     EXPECT_NE(one, x);
     for (int threads : {2, 3, 0}) EXPECT_EQ(filter_labels(g, x, 3, rule, 2, threads), one) << threads;
   }

@@ -19,7 +19,7 @@ namespace {
 
 struct Drawn {
   Eigen::MatrixXd y;
-  Labeling truth;
+  Labelling truth;
 };
 
 // n draws from Σ_l w_l N(mean_l, sd_l²), component chosen by a uniform draw.
@@ -27,7 +27,7 @@ Drawn draw_1d(std::size_t n, const std::vector<double>& w, const std::vector<dou
               const std::vector<double>& sd, std::uint64_t seed) {
   SplitMix64 pick(seed);
   test::Normal normal(seed + 1);
-  Drawn d{Eigen::MatrixXd(static_cast<Eigen::Index>(n), 1), Labeling(n)};
+  Drawn d{Eigen::MatrixXd(static_cast<Eigen::Index>(n), 1), Labelling(n)};
   for (std::size_t s = 0; s < n; ++s) {
     double u = pick.uniform();
     std::size_t l = 0;
@@ -66,7 +66,7 @@ TEST(Mixture, RecoversAnOverlappingThreeComponentMixture) {
   // The same estimates from the k-means labels (what `paper` does) are far off:
   // the test would fail on them.
   std::vector<std::string> warnings;
-  const Labeling km = kmeans(d.y, 3, KMeansOptions{100, 4}).labels;
+  const Labelling km = kmeans(d.y, 3, KMeansOptions{100, 4}).labels;
   const auto hard = estimate_gaussians(d.y, km, 3, GaussianOptions{}, warnings);
   const auto counts = label_counts(km, 3);
   double worst = 0.0;
@@ -119,6 +119,6 @@ TEST(Mixture, DeterministicAndValidatesInput) {
   EXPECT_EQ(a.labels, b.labels);
   EXPECT_EQ(a.weights, b.weights);
   EXPECT_EQ(a.iterations, b.iterations);
-  EXPECT_THROW(fit_mixture(d.y, Labeling(10, 0), 2, o), Error);
+  EXPECT_THROW(fit_mixture(d.y, Labelling(10, 0), 2, o), Error);
   EXPECT_THROW(fit_mixture(d.y, 0, o), Error);
 }

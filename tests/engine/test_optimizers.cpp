@@ -49,7 +49,7 @@ double brute_force_minimum(const Energy& e) {
   const int C = e.labels();
   std::size_t total = 1;
   for (std::size_t i = 0; i < n; ++i) total *= static_cast<std::size_t>(C);
-  Labeling x(n);
+  Labelling x(n);
   double best = INFINITY;
   for (std::size_t code = 0; code < total; ++code) {
     std::size_t c = code;
@@ -82,7 +82,7 @@ TEST_P(Conformance, OptimizersAgainstBruteForce) {
     const RandomModel m = random_model(seed * 7919 + n, n, C);
     const Energy e(m.graph, m.model, m.y);
     const double optimum = brute_force_minimum(e);
-    const Labeling start(static_cast<std::size_t>(n), 0);
+    const Labelling start(static_cast<std::size_t>(n), 0);
     for (Optimizer method : {Optimizer::anneal, Optimizer::gibbs, Optimizer::icm, Optimizer::exact,
                              Optimizer::expansion}) {
       if (method == Optimizer::exact && C > 2) {
@@ -122,14 +122,14 @@ TEST(GraphCut, ModelsTheCutsCannotRepresentAreRefused) {
   m.model.beta = -0.5;
   const Energy e(m.graph, m.model, m.y);
   EXPECT_THROW(minimize_exact(e), Error);
-  EXPECT_THROW(alpha_expansion(e, Labeling(6, 0)), Error);
+  EXPECT_THROW(alpha_expansion(e, Labelling(6, 0)), Error);
   EXPECT_THROW(parse_optimizer("simplex"), Error);
   EXPECT_EQ(parse_optimizer("expansion"), Optimizer::expansion);
 }
 
 TEST(GraphCut, ExactBeatsAnnealingOnAPlantedGrid) {
   const SiteGraph g = test::torus_grid(60, 60);
-  Labeling truth(g.size());
+  Labelling truth(g.size());
   for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 60) < 30);
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.0}, 1.0, 6);
   Model m;
@@ -139,9 +139,9 @@ TEST(GraphCut, ExactBeatsAnnealingOnAPlantedGrid) {
                  {Eigen::VectorXd::Constant(1, 1.0), Eigen::MatrixXd::Ones(1, 1)}};
   const Energy e(g, m, y);
   const OptimizeResult exact = minimize_exact(e);
-  const OptimizeResult annealed = anneal(e, Labeling(g.size(), 0), {});
+  const OptimizeResult annealed = anneal(e, Labelling(g.size(), 0), {});
   EXPECT_LE(exact.energy, annealed.energy);
-  const OptimizeResult expanded = alpha_expansion(e, Labeling(g.size(), 0));
+  const OptimizeResult expanded = alpha_expansion(e, Labelling(g.size(), 0));
   EXPECT_LE(exact.energy, expanded.energy + 1e-9);
   EXPECT_GT(test::agreement(exact.labels, truth), 0.97);
 }
@@ -153,7 +153,7 @@ TEST(GraphCut, ExactBeatsAnnealingOnAPlantedGrid) {
 TEST(GraphCut, LargeNetworksKeepTheirGuarantees) {
   const SiteGraph g = test::torus_grid(220, 220);
   for (const int C : {2, 3}) {
-    Labeling truth(g.size());
+    Labelling truth(g.size());
     for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 220) * C / 220);
     std::vector<double> means;
     for (int l = 0; l < C; ++l) means.push_back(l);
@@ -164,7 +164,7 @@ TEST(GraphCut, LargeNetworksKeepTheirGuarantees) {
     for (int l = 0; l < C; ++l)
       m.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Ones(1, 1)});
     const Energy e(g, m, y);
-    const OptimizeResult expanded = alpha_expansion(e, Labeling(g.size(), 0));
+    const OptimizeResult expanded = alpha_expansion(e, Labelling(g.size(), 0));
     EXPECT_NEAR(expanded.energy, e.total(expanded.labels), 1e-9 * std::abs(expanded.energy));
     if (C == 2) {
       const OptimizeResult exact = minimize_exact(e);

@@ -39,7 +39,7 @@ TEST_P(PseudoLikelihoodRecovery, RecoversBetaAndAlphaOnAGibbsField) {
   const SiteGraph g = test::torus_grid(200, 200);
   std::vector<double> alpha = {1.0, alpha2};
   if (C == 3) alpha.push_back(1.2);
-  const Labeling x = test::sample_prior(g, alpha, beta, 0.0, 23);
+  const Labelling x = test::sample_prior(g, alpha, beta, 0.0, 23);
   const PriorEstimate est = estimate_prior_mpl(g, x, C);
   std::printf("MPL: beta %.3f -> %.4f, alpha2 %.3f -> %.4f (%d Newton iterations, %zu configurations)\n", beta,
               est.beta, alpha2, est.alpha[1], est.iterations, est.groups);
@@ -56,7 +56,7 @@ TEST_P(PseudoLikelihoodRecovery, RecoversBetaAndAlphaOnAGibbsField) {
   held.alpha = alpha;
   EXPECT_NEAR(estimate_prior_mpl(g, x, C, held).beta, beta, 0.05 * beta);
   // A wrong β is not a maximum: the field of a stronger prior gives a larger estimate.
-  const Labeling stronger = test::sample_prior(g, alpha, 1.3 * beta, 0.0, 29);
+  const Labelling stronger = test::sample_prior(g, alpha, 1.3 * beta, 0.0, 29);
   EXPECT_GT(estimate_prior_mpl(g, stronger, C).beta, est.beta * 1.15);
 }
 
@@ -66,7 +66,7 @@ INSTANTIATE_TEST_SUITE_P(Fields, PseudoLikelihoodRecovery,
 
 TEST(PseudoLikelihood, PairCliquesEstimateBeta2) {
   const SiteGraph g = periodic_four_neighbour_grid(150);
-  const Labeling x = test::sample_prior(g, {1.0, 1.2}, 0.0, 0.3, 3);
+  const Labelling x = test::sample_prior(g, {1.0, 1.2}, 0.0, 0.3, 3);
   const PriorEstimate est = estimate_prior_mpl(g, x, 2);
   EXPECT_DOUBLE_EQ(est.beta, 0.0);
   EXPECT_NEAR(est.beta2, 0.3, 0.015);
@@ -78,7 +78,7 @@ TEST(PseudoLikelihood, SmoothFieldGivesAFiniteBetaWithAWarning) {
   // ln PL grows without bound in β; Derin–Elliott has no equation at all.
   const int w = 60;
   const SiteGraph g = test::torus_grid(w, w);
-  Labeling x(g.size());
+  Labelling x(g.size());
   for (std::size_t s = 0; s < x.size(); ++s) x[s] = static_cast<Label>((s % w) < static_cast<std::size_t>(w / 2));
   EXPECT_TRUE(estimate_prior(g, x, 2).fallback);
   const PriorEstimate est = estimate_prior_mpl(g, x, 2);
@@ -90,9 +90,9 @@ TEST(PseudoLikelihood, SmoothFieldGivesAFiniteBetaWithAWarning) {
 
 TEST(PseudoLikelihood, RejectsBadInput) {
   const SiteGraph g = test::torus_grid(4, 4);
-  EXPECT_THROW(estimate_prior_mpl(g, Labeling(15, 0), 2), Error);
-  EXPECT_THROW(estimate_prior_mpl(g, Labeling(16, 2), 2), Error);
+  EXPECT_THROW(estimate_prior_mpl(g, Labelling(15, 0), 2), Error);
+  EXPECT_THROW(estimate_prior_mpl(g, Labelling(16, 2), 2), Error);
   PseudoLikelihoodOptions o;
   o.alpha = std::vector<double>{1.0};
-  EXPECT_THROW(estimate_prior_mpl(g, Labeling(16, 0), 2, o), Error);
+  EXPECT_THROW(estimate_prior_mpl(g, Labelling(16, 0), 2, o), Error);
 }

@@ -21,7 +21,7 @@ TEST(Regions, StripesOnATorusGrid) {
   // Four vertical bands on a 40 x 20 torus: the wrap-around joins nothing,
   // bands alternate labels 0 1 0 1, so four regions.
   const SiteGraph g = test::torus_grid(40, 20);
-  Labeling x(g.size());
+  Labelling x(g.size());
   for (std::size_t s = 0; s < g.size(); ++s) x[s] = static_cast<Label>(((s % 40) / 10) % 2);
   const Regions r = find_regions(g, x);
   EXPECT_EQ(r.count(), 4u);
@@ -30,7 +30,7 @@ TEST(Regions, StripesOnATorusGrid) {
 
 TEST(Regions, SmallRegionsMergeIntoTheirLargestNeighbour) {
   const SiteGraph g = test::torus_grid(30, 30);
-  Labeling x(g.size(), 0);
+  Labelling x(g.size(), 0);
   for (std::size_t s = 0; s < g.size(); ++s) x[s] = static_cast<Label>((s % 30) < 15 ? 0 : 1);
   // Speckles: single sites of label 2 inside both halves, and a 2-site blob.
   x[5 * 30 + 3] = 2;
@@ -38,7 +38,7 @@ TEST(Regions, SmallRegionsMergeIntoTheirLargestNeighbour) {
   x[10 * 30 + 7] = 2;
   x[10 * 30 + 8] = 2;
   EXPECT_EQ(find_regions(g, x).count(), 5u);
-  const Labeling merged = merge_small_regions(g, x, 3);
+  const Labelling merged = merge_small_regions(g, x, 3);
   const Regions r = find_regions(g, merged);
   EXPECT_EQ(r.count(), 2u);
   EXPECT_EQ(merged[5 * 30 + 3], 0);
@@ -50,7 +50,7 @@ TEST(Regions, SmallRegionsMergeIntoTheirLargestNeighbour) {
 
 TEST(Regions, IsolatedComponentIsKept) {
   const SiteGraph g(3, {{0, 1}}, {});
-  const Labeling merged = merge_small_regions(g, {0, 1, 1}, 5);
+  const Labelling merged = merge_small_regions(g, {0, 1, 1}, 5);
   // 0 and 1 merge into one region; site 2 has no neighbour and stays.
   const Regions r = find_regions(g, merged);
   EXPECT_EQ(r.count(), 2u);

@@ -31,7 +31,7 @@ namespace {
 struct Quadrants {
   static constexpr int width = 64, height = 48;
   SiteGraph graph = grid_site_graph(width, height);
-  Labeling truth = Labeling(width * height);
+  Labelling truth = Labelling(width * height);
   Eigen::MatrixXd y = Eigen::MatrixXd(width * height, 1);
 
   Quadrants() {
@@ -109,7 +109,7 @@ TEST(RobustStarts, KMeansKeepsTheRestartOfLowestSumOfSquares) {
 // empty are named in the warnings.
 TEST(RobustStarts, EmptyLabelsOfTheResultAreNamedInWarnings) {
   const SiteGraph g = test::torus_grid(16, 16);
-  Labeling truth(g.size());
+  Labelling truth(g.size());
   for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 16) / 8);
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 4.0}, 1.0, 5);
   LabelOptions o;
@@ -135,7 +135,7 @@ namespace {
 // the true labels are a deep minimum that sweeps at high temperature leave.
 struct Bands {
   SiteGraph graph = test::torus_grid(30, 30);
-  Labeling truth = Labeling(900);
+  Labelling truth = Labelling(900);
   Model model;
   Eigen::MatrixXd y;
 
@@ -185,7 +185,7 @@ TEST(RobustStarts, NoOptimizerEndsAboveItsStart) {
 TEST(RobustStarts, AnnealingReturnsTheLowestLabellingSeen) {
   const Bands b;
   const Energy e(b.graph, b.model, b.y);
-  Labeling start(900);
+  Labelling start(900);
   for (std::size_t s = 0; s < 900; ++s) start[s] = static_cast<Label>(s % 3);
   OptimizeOptions o;
   o.schedule.t1 = 0.05;
@@ -244,7 +244,7 @@ TEST(RobustStarts, SelectLabelsSkipsACThatCannotBeLabelled) {
 // it left empty; the others are not.
 TEST(RobustStarts, SelectLabelsMarksExcludedC) {
   const SiteGraph g = test::torus_grid(16, 16);
-  Labeling truth(g.size());
+  Labelling truth(g.size());
   for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 16) / 8);
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 4.0}, 1.0, 5);
   LabelOptions o;

@@ -20,8 +20,8 @@ using namespace mrf;
 namespace {
 
 // Vertical bands of a w by w torus mesh with the given widths (fractions summing to 1).
-Labeling bands(int w, const std::vector<double>& widths) {
-  Labeling truth(static_cast<std::size_t>(w) * w);
+Labelling bands(int w, const std::vector<double>& widths) {
+  Labelling truth(static_cast<std::size_t>(w) * w);
   for (std::size_t s = 0; s < truth.size(); ++s) {
     double x = (static_cast<double>(s % w) + 0.5) / w;
     std::size_t l = 0;
@@ -44,7 +44,7 @@ class AutoLabels : public ::testing::TestWithParam<int> {};
 
 TEST_P(AutoLabels, FindsTheTrueNumberOfBandsOnAnEasyCase) {
   const int C = GetParam(), w = 80;
-  const Labeling truth = bands(w, std::vector<double>(static_cast<std::size_t>(C), 1.0 / C));
+  const Labelling truth = bands(w, std::vector<double>(static_cast<std::size_t>(C), 1.0 / C));
   std::vector<double> means;
   for (int l = 0; l < C; ++l) means.push_back(2.0 * l);  // Δμ/σ = 2
   const Eigen::MatrixXd y = test::planted_observations(truth, means, 1.0, 40 + C);
@@ -73,7 +73,7 @@ INSTANTIATE_TEST_SUITE_P(Bands, AutoLabels, ::testing::Values(2, 3, 4));
 TEST(AutoLabels, ScoreCountsParametersAndRejectsBadRanges) {
   const int w = 20;
   const SiteGraph g = test::torus_grid(w, w);
-  const Labeling truth = bands(w, {0.5, 0.5});
+  const Labelling truth = bands(w, {0.5, 0.5});
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 3.0}, 1.0, 1);
   const LabelScore s = score_labelling(g, y, truth, 3, LabelCriterion::bic);
   EXPECT_EQ(s.labels, 3);
@@ -84,7 +84,7 @@ TEST(AutoLabels, ScoreCountsParametersAndRejectsBadRanges) {
   EXPECT_LT(i.log_pseudo_likelihood, 0.0);
   EXPECT_NEAR(i.score, s.score - 2.0 * i.log_pseudo_likelihood, 1e-9);
   // A speckled labelling of the same two labels explains the field worse as an MRF.
-  Labeling speckled = truth;
+  Labelling speckled = truth;
   for (std::size_t k = 0; k < speckled.size(); k += 7) speckled[k] = static_cast<Label>(1 - speckled[k]);
   EXPECT_LT(score_labelling(g, y, speckled, 2, LabelCriterion::icl).log_pseudo_likelihood,
             i.log_pseudo_likelihood - 20.0);
@@ -112,7 +112,7 @@ TEST(AutoLabels, ScoreCountsParametersAndRejectsBadRanges) {
 // so must em (the previous default for C = 2).
 TEST(Collapse, UnbalancedTwoRegionsKeepBothLabels) {
   const int w = 100;
-  const Labeling truth = bands(w, {0.75, 0.25});
+  const Labelling truth = bands(w, {0.75, 0.25});
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.0}, 1.0, 300 + seed);
     LabelOptions o = cut_options();
@@ -143,7 +143,7 @@ TEST(Collapse, UnbalancedTwoRegionsKeepBothLabels) {
 TEST(Strategies, EmAndIceReportTheirIterationsAndParameters) {
   const int w = 60;
   const SiteGraph g = test::torus_grid(w, w);
-  const Labeling truth = bands(w, {0.5, 0.3, 0.2});
+  const Labelling truth = bands(w, {0.5, 0.3, 0.2});
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.5, 3.0}, 1.0, 9);
   LabelOptions o = cut_options();
   o.labels = 3;
@@ -176,7 +176,7 @@ namespace {
 // Two equal bands on a w by w torus grid, observations 0 and Δμ plus unit noise.
 struct TwoBands {
   SiteGraph graph;
-  Labeling truth;
+  Labelling truth;
   Eigen::MatrixXd y;
   TwoBands(int w, double contrast, std::uint64_t seed)
       : graph(test::torus_grid(w, w)), truth(bands(w, {0.5, 0.5})),
@@ -229,7 +229,7 @@ TEST(Spatial, BetaIsTheScaledPseudoLikelihoodEstimate) {
 TEST(Spatial, IslandBoundRemovesSingleSiteIslands) {
   const TwoBands t(200, 2.0, 11);
   const SiteGraph& g = t.graph;
-  const Labeling& truth = t.truth;
+  const Labelling& truth = t.truth;
   const Eigen::MatrixXd& y = t.y;
   LabelOptions o = spatial_without_island_bound();
   const LabelResult off = label(g, y, o);
@@ -255,7 +255,7 @@ TEST(Spatial, IslandBoundRemovesSingleSiteIslands) {
 TEST(Spatial, KeepsFourUnbalancedBandsAtLowContrast) {
   const int w = 80;
   const SiteGraph g = test::torus_grid(w, w);
-  const Labeling truth = bands(w, {0.4, 0.3, 0.2, 0.1});
+  const Labelling truth = bands(w, {0.4, 0.3, 0.2, 0.1});
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.0, 2.0, 3.0}, 1.0, 77);
   LabelOptions o = cut_options();
   o.labels = 4;

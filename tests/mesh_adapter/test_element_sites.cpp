@@ -176,15 +176,15 @@ TEST(ElementSites, FaceRegionsAreConnectedComponents) {
   for (const auto& f : tetra_faces(4)) faces.push_back(f);
   const SurfaceMesh two = mesh_of(8, faces);
   const mrf::SiteGraph g = site_graph(two, SiteKind::face);
-  EXPECT_EQ(mrf::find_regions(g, mrf::Labeling(8, 0)).count(), 2u);
-  EXPECT_EQ(mrf::find_regions(site_graph(two, SiteKind::edge), mrf::Labeling(12, 0)).count(), 2u);
+  EXPECT_EQ(mrf::find_regions(g, mrf::Labelling(8, 0)).count(), 2u);
+  EXPECT_EQ(mrf::find_regions(site_graph(two, SiteKind::edge), mrf::Labelling(12, 0)).count(), 2u);
   // Faces that share only a vertex are not connected: two triangles on vertex 0.
   const SurfaceMesh bowtie = mesh_of(5, {{0, 1, 2}, {0, 3, 4}});
-  EXPECT_EQ(mrf::find_regions(site_graph(bowtie, SiteKind::face), mrf::Labeling(2, 0)).count(), 2u);
+  EXPECT_EQ(mrf::find_regions(site_graph(bowtie, SiteKind::face), mrf::Labelling(2, 0)).count(), 2u);
 
   const MeshInput blobby = read_mesh(data_file("blobby_3cc.off"));
   const mrf::SiteGraph b = site_graph(blobby.mesh, SiteKind::face);
-  const mrf::Regions r = mrf::find_regions(b, mrf::Labeling(b.size(), 0));
+  const mrf::Regions r = mrf::find_regions(b, mrf::Labelling(b.size(), 0));
   EXPECT_EQ(r.count(), 3u);
   std::size_t total = 0;
   for (std::size_t s : r.sizes) total += s;
@@ -201,7 +201,7 @@ double gaussian(mrf::SplitMix64& rng) {  // Box–Muller
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
 }
 
-double accuracy(const mrf::Labeling& labels, const std::vector<int>& truth) {
+double accuracy(const mrf::Labelling& labels, const std::vector<int>& truth) {
   std::size_t right = 0;
   for (std::size_t i = 0; i < truth.size(); ++i) right += labels[i] == truth[i];
   return double(right) / double(truth.size());

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Labelled meshes of a file with skipped faces: input_sites (one entry per
-// input element), every input face kept by write_labeled_mesh in PLY, OFF and
+// input element), every input face kept by write_labelled_mesh in PLY, OFF and
 // OBJ, the PLY element order, and the PLY as python3-meshio reads it.
 
-#include <mrf/mesh/write_labeled_elements.hpp>
+#include <mrf/mesh/write_labelled_elements.hpp>
 
 #include <cstdio>
 #include <sstream>
@@ -100,7 +100,7 @@ TEST(LabelledOutputs, EveryFormatKeepsEveryInputFaceInFileOrder) {
       const std::string name = std::string(to_string(kind)) + "." + std::string(to_string(format));
       const std::string path = dir.file(name);
       const auto& labels = kind == SiteKind::vertex ? vertex_labels : kind == SiteKind::face ? face_labels : edge_labels;
-      write_labeled_mesh(path, in, kind, labels, format, /*binary=*/false);
+      write_labelled_mesh(path, in, kind, labels, format, /*binary=*/false);
       const MeshInput back = read_mesh(path);
       ASSERT_EQ(back.mesh.number_of_vertices(), 6u) << name;
       for (const auto v : in.mesh.vertices()) EXPECT_EQ(back.mesh.point(v), in.mesh.point(v)) << name;
@@ -184,7 +184,7 @@ TEST(LabelledOutputs, PlyElementsAreVertexFaceEdge) {
   const MeshInput in = five_faces();
   TempDir dir;
   for (const bool binary : {true, false}) {
-    write_labeled_mesh(dir.file("e.ply"), in, SiteKind::edge, std::vector<std::uint8_t>(7, 1), MeshFormat::ply, binary);
+    write_labelled_mesh(dir.file("e.ply"), in, SiteKind::edge, std::vector<std::uint8_t>(7, 1), MeshFormat::ply, binary);
     const std::string text = slurp(dir.file("e.ply"));
     const std::size_t vertex = text.find("element vertex 6\n"), face = text.find("element face 5\n"),
                       edge = text.find("element edge 9\n"), end = text.find("end_header\n");
@@ -258,10 +258,10 @@ TEST(LabelledOutputs, MeshioReadsTheLabelledPly) {
   };
   const std::string counts = std::to_string(V) + " " + std::to_string(F) + "\n";
   for (const bool binary : {true, false}) {
-    write_labeled_mesh(dir.file("v.ply"), in, SiteKind::vertex, vertex_labels, MeshFormat::ply, binary);
+    write_labelled_mesh(dir.file("v.ply"), in, SiteKind::vertex, vertex_labels, MeshFormat::ply, binary);
     EXPECT_EQ(meshio(dir.file("v.ply"), "point_data"), counts + join(vertex_labels) + "\n") << "binary " << binary;
 
-    write_labeled_mesh(dir.file("e.ply"), in, SiteKind::edge, edge_labels, MeshFormat::ply, binary);
+    write_labelled_mesh(dir.file("e.ply"), in, SiteKind::edge, edge_labels, MeshFormat::ply, binary);
     const std::string majority = join(vertex_labels_from_edges(in.mesh, edge_labels));
     std::string text = meshio(dir.file("e.ply"), "point_data");
     if (text.find("refused:") != std::string::npos) {
@@ -274,6 +274,6 @@ TEST(LabelledOutputs, MeshioReadsTheLabelledPly) {
     }
     EXPECT_EQ(text, counts + majority + "\n") << "binary " << binary;
   }
-  write_labeled_mesh(dir.file("f.ply"), in, SiteKind::face, face_labels, MeshFormat::ply, false);
+  write_labelled_mesh(dir.file("f.ply"), in, SiteKind::face, face_labels, MeshFormat::ply, false);
   EXPECT_EQ(meshio(dir.file("f.ply"), "cell_data"), counts + join(face_labels) + "\n");
 }

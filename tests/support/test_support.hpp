@@ -13,7 +13,7 @@
 
 #include <mrf/anneal.hpp>
 #include <mrf/energy.hpp>
-#include <mrf/labeling.hpp>
+#include <mrf/labelling.hpp>
 #include <mrf/model.hpp>
 #include <mrf/random.hpp>
 #include <mrf/site_graph.hpp>
@@ -52,7 +52,7 @@ class Normal {
 };
 
 // Fraction of sites where a equals b.
-inline double agreement(const Labeling& a, const Labeling& b) {
+inline double agreement(const Labelling& a, const Labelling& b) {
   std::size_t same = 0;
   for (std::size_t i = 0; i < a.size(); ++i) same += a[i] == b[i];
   return static_cast<double>(same) / static_cast<double>(a.size());
@@ -60,7 +60,7 @@ inline double agreement(const Labeling& a, const Labeling& b) {
 
 // Accuracy under the best matching of found labels to the C true labels
 // (found labels >= C never match).
-inline double best_match_accuracy(const Labeling& found, const Labeling& truth, int C) {
+inline double best_match_accuracy(const Labelling& found, const Labelling& truth, int C) {
   std::vector<int> perm(static_cast<std::size_t>(C));
   std::iota(perm.begin(), perm.end(), 0);
   double best = 0.0;
@@ -74,14 +74,14 @@ inline double best_match_accuracy(const Labeling& found, const Labeling& truth, 
 
 // A field sampled from the prior alone at (α, β, β₂) by a long heat-bath
 // (Gibbs) run at T = 1.
-inline Labeling sample_prior(const SiteGraph& g, const std::vector<double>& alpha, double beta, double beta2,
+inline Labelling sample_prior(const SiteGraph& g, const std::vector<double>& alpha, double beta, double beta2,
                              std::uint64_t seed) {
   Model m;
   m.alpha = alpha;
   m.beta = beta;
   m.beta2 = beta2;
   const Energy energy(g, m, Eigen::MatrixXd());
-  Labeling x(g.size());
+  Labelling x(g.size());
   SplitMix64 rng(seed);
   for (auto& l : x) l = static_cast<Label>(rng.next() % alpha.size());
   AnnealOptions o;
@@ -94,7 +94,7 @@ inline Labeling sample_prior(const SiteGraph& g, const std::vector<double>& alph
 }
 
 // Observations y_s = means[truth_s] + sigma * N(0, 1), n by 1.
-inline Eigen::MatrixXd planted_observations(const Labeling& truth, const std::vector<double>& means, double sigma,
+inline Eigen::MatrixXd planted_observations(const Labelling& truth, const std::vector<double>& means, double sigma,
                                             std::uint64_t seed) {
   Normal normal(seed);
   Eigen::MatrixXd y(static_cast<Eigen::Index>(truth.size()), 1);

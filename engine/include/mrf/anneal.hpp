@@ -9,7 +9,7 @@
 #include <vector>
 
 #include <mrf/energy.hpp>
-#include <mrf/labeling.hpp>
+#include <mrf/labelling.hpp>
 
 namespace mrf {
 
@@ -25,7 +25,7 @@ struct SweepInfo {
   /// Label changes made in this sweep.
   std::size_t changes = 0;
   /// The labels after the sweep (n entries); valid during the call only.
-  const Labeling* labels = nullptr;
+  const Labelling* labels = nullptr;
 };
 /// Called after every sweep; return false to stop the run early.
 using SweepCallback = std::function<bool(const SweepInfo&)>;
@@ -59,7 +59,7 @@ struct AnnealOptions {
 /// What every optimizer returns.
 struct OptimizeResult {
   /// n labels.
-  Labeling labels;
+  Labelling labels;
   /// U(labels), recomputed from scratch at the end.
   double energy = 0.0;
   /// U after each sweep (kept incrementally during the run).
@@ -90,6 +90,6 @@ struct OptimizeResult {
 /// \param energy the bound model (n sites, C labels)
 /// \param labels n initial labels, each < C
 /// \throws mrf::Error on bad options or labels
-OptimizeResult anneal(const Energy& energy, Labeling labels, const AnnealOptions& options = {});
+OptimizeResult anneal(const Energy& energy, Labelling labels, const AnnealOptions& options = {});
 
 }  // namespace mrf

@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 
 #include <mrf/detail/huge_pages.hpp>
-#include <mrf/labeling.hpp>
+#include <mrf/labelling.hpp>
 #include <mrf/model.hpp>
 #include <mrf/site_graph.hpp>
 
@@ -46,18 +46,18 @@ class Energy {
   /// \param labels  n labels
   /// \param threads threads for the clique sums (0 = all cores); integers, so
   ///                the same value for any number
-  double total(const Labeling& labels, int threads = 1) const;
+  double total(const Labelling& labels, int threads = 1) const;
   /// The part of U that depends on x_s, were x_s = l (others as in labels).
-  double local(const Labeling& labels, SiteIndex s, Label l) const;
+  double local(const Labelling& labels, SiteIndex s, Label l) const;
   /// U(x with x_s = l) − U(x).
-  double delta(const Labeling& labels, SiteIndex s, Label l) const {
+  double delta(const Labelling& labels, SiteIndex s, Label l) const {
     return local(labels, s, l) - local(labels, s, labels[s]);
   }
   /// Unary part only: Σ_s α_{x_s} + E_obs(y_s | x_s).
-  double unary_total(const Labeling& labels) const;
+  double unary_total(const Labelling& labels) const;
 
   /// Throws mrf::Error unless labels has n entries, each < C.
-  void check(const Labeling& labels) const;
+  void check(const Labelling& labels) const;
 
  private:
   const SiteGraph* graph_;

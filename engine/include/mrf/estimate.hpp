@@ -11,7 +11,7 @@
 
 #include <Eigen/Core>
 
-#include <mrf/labeling.hpp>
+#include <mrf/labelling.hpp>
 #include <mrf/model.hpp>
 #include <mrf/site_graph.hpp>
 
@@ -32,7 +32,7 @@ struct GaussianOptions {
 /// \param labels       n labels, each < C
 /// \param warnings     receives one message per empty label
 /// \return C Gaussians
-std::vector<Gaussian> estimate_gaussians(const Eigen::MatrixXd& observations, const Labeling& labels, int C,
+std::vector<Gaussian> estimate_gaussians(const Eigen::MatrixXd& observations, const Labelling& labels, int C,
                                          const GaussianOptions& options, std::vector<std::string>& warnings);
 
 /// How Derin–Elliott groups sites into histograms for eq. (17).
@@ -108,7 +108,7 @@ struct PriorEstimate {
 /// beta = fallback_beta are returned, with fallback = true and a warning. β (β₂) is estimated only when the graph has
 /// 3-site (2-site) cliques, else it is 0.
 /// \param labels n labels, each < C
-PriorEstimate estimate_prior(const SiteGraph& graph, const Labeling& labels, int C,
+PriorEstimate estimate_prior(const SiteGraph& graph, const Labelling& labels, int C,
                              const DerinElliottOptions& options = {});
 
 struct PseudoLikelihoodOptions {
@@ -144,7 +144,7 @@ struct PseudoLikelihoodOptions {
 /// graph has 3-site (2-site) cliques, else it is 0.
 /// \param labels n labels, each < C
 /// 	hrows mrf::Error on mismatched sizes, labels out of range, or options.alpha of the wrong size
-PriorEstimate estimate_prior_mpl(const SiteGraph& graph, const Labeling& labels, int C,
+PriorEstimate estimate_prior_mpl(const SiteGraph& graph, const Labelling& labels, int C,
                                  const PseudoLikelihoodOptions& options = {});
 
 }  // namespace mrf

@@ -33,6 +33,6 @@ struct ExpansionOptions {
 
 /// α-expansion from `labels` (n entries, each < C); never increases U.
 /// \throws mrf::Error if β < 0 or β₂ < 0
-OptimizeResult alpha_expansion(const Energy& energy, Labeling labels, const ExpansionOptions& options = {});
+OptimizeResult alpha_expansion(const Energy& energy, Labelling labels, const ExpansionOptions& options = {});
 
 }  // namespace mrf

@@ -18,6 +18,6 @@ struct IcmOptions {
 /// U_s(l) (its own label on ties), until a sweep changes nothing. The energy
 /// never increases.
 /// \param labels n initial labels, each < C
-OptimizeResult icm(const Energy& energy, Labeling labels, const IcmOptions& options = {});
+OptimizeResult icm(const Energy& energy, Labelling labels, const IcmOptions& options = {});
 
 }  // namespace mrf

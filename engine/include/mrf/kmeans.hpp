@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include <mrf/labeling.hpp>
+#include <mrf/labelling.hpp>
 
 namespace mrf {
 
@@ -30,7 +30,7 @@ struct KMeansResult {
   /// n labels, renumbered so that label 0 has the smallest mean of the first
   /// attribute component, label C−1 the largest (ties: next components). This
   /// ordering is what makes a median of labels meaningful.
-  Labeling labels;
+  Labelling labels;
   /// C by d cluster centres, in label order.
   Eigen::MatrixXd centres;
   /// Lloyd iterations performed by the kept run.

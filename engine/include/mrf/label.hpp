@@ -138,9 +138,9 @@ struct StageSeconds {
 
 struct LabelResult {
   /// n final labels (the MAP estimate).
-  Labeling labels;
+  Labelling labels;
   /// n labels after k-means, and after the filter.
-  Labeling kmeans_labels, filtered_labels;
+  Labelling kmeans_labels, filtered_labels;
   /// The model used by the annealing (estimated, or overridden).
   Model model;
   /// Details of the estimation of α, β that produced `model` (Derin–Elliott or

@@ -3,7 +3,7 @@
 /// \file label_filter.hpp
 /// "Median filtering of the labels" (Algorithm 1, step 2), on any site graph.
 
-#include <mrf/labeling.hpp>
+#include <mrf/labelling.hpp>
 #include <mrf/site_graph.hpp>
 
 namespace mrf {
@@ -28,7 +28,7 @@ enum class FilterRule {
 /// \param threads threads (0 = all cores); the labels are the same for any number
 /// \return n filtered labels
 /// \throws mrf::Error on a labelling of the wrong size or range, passes < 0 or threads < 0
-Labeling filter_labels(const SiteGraph& graph, Labeling labels, int C, FilterRule rule, int passes = 1,
+Labelling filter_labels(const SiteGraph& graph, Labelling labels, int C, FilterRule rule, int passes = 1,
                        int threads = 1);
 
 }  // namespace mrf

@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 
 #include <mrf/estimate.hpp>
-#include <mrf/labeling.hpp>
+#include <mrf/labelling.hpp>
 #include <mrf/model.hpp>
 
 namespace mrf {
@@ -35,7 +35,7 @@ struct MixtureResult {
   /// C mixture weights w_l, each > 0, summing to 1.
   std::vector<double> weights;
   /// n labels: the component of largest posterior probability of each site.
-  Labeling labels;
+  Labelling labels;
   /// Σ_s ln Σ_l w_l N(y_s; μ_l, Σ_l) at the returned parameters.
   double log_likelihood = 0.0;
   /// EM iterations made.
@@ -59,7 +59,7 @@ struct MixtureResult {
 /// \param observations n by d matrix, finite, n ≥ 1
 /// \param initial      n labels, each < C (e.g. k-means labels)
 /// \throws mrf::Error on mismatched sizes or C out of range
-MixtureResult fit_mixture(const Eigen::MatrixXd& observations, const Labeling& initial, int C,
+MixtureResult fit_mixture(const Eigen::MatrixXd& observations, const Labelling& initial, int C,
                           const MixtureOptions& options = {});
 
 /// fit_mixture started from kmeans(observations, C, {100, options.seed}).

@@ -54,6 +54,6 @@ OptimizeOptions resolve_optimizer(const Energy& energy, OptimizeOptions options)
 /// polished), and a result above the start is replaced by the start
 /// (OptimizeResult::start_kept). The trace is that of the run.
 /// \throws mrf::Error when the method cannot represent the model
-OptimizeResult optimize(const Energy& energy, Labeling labels, const OptimizeOptions& options = {});
+OptimizeResult optimize(const Energy& energy, Labelling labels, const OptimizeOptions& options = {});
 
 }  // namespace mrf

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include <mrf/labeling.hpp>
+#include <mrf/labelling.hpp>
 #include <mrf/site_graph.hpp>
 
 namespace mrf {
@@ -26,7 +26,7 @@ struct Regions {
 /// Connected components of the neighbour graph restricted to edges whose two
 /// sites have the same label (Boost.Graph connected_components).
 /// \param labels n labels
-Regions find_regions(const SiteGraph& graph, const Labeling& labels);
+Regions find_regions(const SiteGraph& graph, const Labelling& labels);
 
 /// Merges every region of fewer than min_size sites into its largest
 /// neighbouring region (largest by current size; ties: lower region number),
@@ -35,6 +35,6 @@ Regions find_regions(const SiteGraph& graph, const Labeling& labels);
 /// \param labels n labels
 /// \return n labels; find_regions on them gives regions of ≥ min_size sites
 ///         except for such isolated components
-Labeling merge_small_regions(const SiteGraph& graph, Labeling labels, std::size_t min_size);
+Labelling merge_small_regions(const SiteGraph& graph, Labelling labels, std::size_t min_size);
 
 }  // namespace mrf

@@ -86,7 +86,7 @@ struct SelectLabelsResult {
 /// \param labels       n labels, each < C
 /// \param observations n by d matrix
 /// \throws mrf::Error on mismatched sizes or labels out of range
-LabelScore score_labelling(const SiteGraph& graph, const Eigen::MatrixXd& observations, const Labeling& labels,
+LabelScore score_labelling(const SiteGraph& graph, const Eigen::MatrixXd& observations, const Labelling& labels,
                            int C, LabelCriterion criterion, const GaussianOptions& gaussian = {});
 
 /// Runs label(graph, observations, options with labels = C) for every C of the

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include <mrf/mesh/write_labeled_elements.hpp>
+#include <mrf/mesh/write_labelled_elements.hpp>
 
 #include <algorithm>
 #include <array>
@@ -289,12 +289,12 @@ std::optional<MeshFormat> mesh_format_of(std::string_view path) {
   return std::nullopt;
 }
 
-void write_labeled_mesh(const std::string& path, const MeshInput& input, SiteKind kind,
+void write_labelled_mesh(const std::string& path, const MeshInput& input, SiteKind kind,
                         std::span<const std::uint8_t> labels, MeshFormat format, bool binary) {
   write_labelled(path, input.mesh, &input, kind, labels, format, binary);
 }
 
-void write_labeled_mesh(const std::string& path, const SurfaceMesh& mesh, SiteKind kind,
+void write_labelled_mesh(const std::string& path, const SurfaceMesh& mesh, SiteKind kind,
                         std::span<const std::uint8_t> labels, bool binary) {
   write_labelled(path, mesh, nullptr, kind, labels, MeshFormat::ply, binary);
 }

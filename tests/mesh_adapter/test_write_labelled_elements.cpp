@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Tests of mrf/mesh/write_labeled_elements.hpp: face and edge labels written
+// Tests of mrf/mesh/write_labelled_elements.hpp: face and edge labels written
 // as PLY and read back through read_mesh.
 
-#include <mrf/mesh/write_labeled_elements.hpp>
+#include <mrf/mesh/write_labelled_elements.hpp>
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <mrf/mesh/palette.hpp>
 #include <mrf/mesh/read_mesh.hpp>
 #include <mrf/mesh/vertex_attribute.hpp>
-#include <mrf/mesh/write_labeled_mesh.hpp>
+#include <mrf/mesh/write_labelled_mesh.hpp>
 
 #include "io_test_util.hpp"
 
@@ -43,13 +43,13 @@ void expect_same_mesh(const SurfaceMesh& a, const SurfaceMesh& b) {
   }
 }
 
-TEST(WriteLabeledElements, FaceLabelsRoundTrip) {
+TEST(WriteLabelledElements, FaceLabelsRoundTrip) {
   for (const bool binary : {true, false}) {
     TempDir dir;
     const SurfaceMesh mesh = sample_mesh();
     const std::vector<std::uint8_t> labels{3, 254};
     const std::string path = dir.file("faces.ply");
-    write_labeled_mesh(path, mesh, SiteKind::face, labels, binary);
+    write_labelled_mesh(path, mesh, SiteKind::face, labels, binary);
     EXPECT_EQ(dir.entries(), std::vector<std::string>{"faces.ply"});
     const std::string bytes = slurp(path);
     EXPECT_CONTAINS(bytes, "element face 2\nproperty list uchar int vertex_indices\nproperty uchar red\n"
@@ -68,7 +68,7 @@ TEST(WriteLabeledElements, FaceLabelsRoundTrip) {
   }
 }
 
-TEST(WriteLabeledElements, MajorityOfIncidentEdges) {
+TEST(WriteLabelledElements, MajorityOfIncidentEdges) {
   const SurfaceMesh mesh = sample_mesh();
   // Edges 01 03 12 14 23 24 (edge_vertex_pairs order).
   const std::vector<std::uint8_t> labels{2, 1, 2, 5, 1, 5};
@@ -79,13 +79,13 @@ TEST(WriteLabeledElements, MajorityOfIncidentEdges) {
   EXPECT_THROW(vertex_labels_from_edges(mesh, std::vector<std::uint8_t>(5, 0)), mrf::Error);
 }
 
-TEST(WriteLabeledElements, EdgeLabelsRoundTrip) {
+TEST(WriteLabelledElements, EdgeLabelsRoundTrip) {
   for (const bool binary : {true, false}) {
     TempDir dir;
     const SurfaceMesh mesh = sample_mesh();
     const std::vector<std::uint8_t> labels{2, 1, 2, 5, 1, 5};
     const std::string path = dir.file("edges.ply");
-    write_labeled_mesh(path, mesh, SiteKind::edge, labels, binary);
+    write_labelled_mesh(path, mesh, SiteKind::edge, labels, binary);
     const std::string bytes = slurp(path);
     EXPECT_CONTAINS(bytes, "element edge 6\nproperty int vertex1\nproperty int vertex2\n");
     if (!binary) {
@@ -107,39 +107,39 @@ TEST(WriteLabeledElements, EdgeLabelsRoundTrip) {
   }
 }
 
-TEST(WriteLabeledElements, VertexKindIsWriteLabeledPly) {
+TEST(WriteLabelledElements, VertexKindIsWriteLabelledPly) {
   TempDir dir;
   const SurfaceMesh mesh = sample_mesh();
   const std::vector<std::uint8_t> labels{0, 1, 2, 3, 4, 5};
-  write_labeled_mesh(dir.file("a.ply"), mesh, SiteKind::vertex, labels);
-  write_labeled_ply(dir.file("b.ply"), mesh, labels);
+  write_labelled_mesh(dir.file("a.ply"), mesh, SiteKind::vertex, labels);
+  write_labelled_ply(dir.file("b.ply"), mesh, labels);
   EXPECT_EQ(slurp(dir.file("a.ply")), slurp(dir.file("b.ply")));
 }
 
-TEST(WriteLabeledElements, WrongCountsLeaveNoFile) {
+TEST(WriteLabelledElements, WrongCountsLeaveNoFile) {
   TempDir dir;
   const SurfaceMesh mesh = sample_mesh();
   const std::string path = dir.file("x.ply");
   const std::string faces = error_of([&] {
-    write_labeled_mesh(path, mesh, SiteKind::face, std::vector<std::uint8_t>(3, 0));
+    write_labelled_mesh(path, mesh, SiteKind::face, std::vector<std::uint8_t>(3, 0));
   });
   EXPECT_CONTAINS(faces, "3 labels for 2 faces");
   const std::string edges = error_of([&] {
-    write_labeled_mesh(path, mesh, SiteKind::edge, std::vector<std::uint8_t>(2, 0));
+    write_labelled_mesh(path, mesh, SiteKind::edge, std::vector<std::uint8_t>(2, 0));
   });
   EXPECT_CONTAINS(edges, "2 labels for 6 edges");
-  EXPECT_THROW(write_labeled_mesh(dir.file("missing/x.ply"), mesh, SiteKind::face, std::vector<std::uint8_t>(2, 0)),
+  EXPECT_THROW(write_labelled_mesh(dir.file("missing/x.ply"), mesh, SiteKind::face, std::vector<std::uint8_t>(2, 0)),
                mrf::Error);
   EXPECT_TRUE(dir.entries().empty());
 }
 
-TEST(WriteLabeledElements, SampleMeshFaceLabels) {
+TEST(WriteLabelledElements, SampleMeshFaceLabels) {
   TempDir dir;
   const MeshInput in = read_mesh(data_file("elephant.off"));
   std::vector<std::uint8_t> labels(in.mesh.number_of_faces());
   for (std::size_t f = 0; f < labels.size(); ++f) labels[f] = static_cast<std::uint8_t>(f % 3);
   const std::string path = dir.file("elephant.ply");
-  write_labeled_mesh(path, in.mesh, SiteKind::face, labels);
+  write_labelled_mesh(path, in.mesh, SiteKind::face, labels);
   const MeshInput back = read_mesh(path);
   ASSERT_EQ(back.mesh.number_of_faces(), in.mesh.number_of_faces());
   ASSERT_EQ(back.mesh.number_of_vertices(), in.mesh.number_of_vertices());

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-/// \file write_labeled_mesh.hpp
+/// \file write_labelled_mesh.hpp
 /// Writing a mesh coloured by its vertex labels.
 
 #include <cstdint>
@@ -24,7 +24,7 @@ namespace mrf::mesh {
 /// \param binary         binary_little_endian if true, ascii otherwise
 /// \throws mrf::Error if #labels != #V, the mesh has garbage or a face is too
 ///         large, or naming path if it cannot be written
-void write_labeled_ply(const std::string& path, const SurfaceMesh& mesh,
+void write_labelled_ply(const std::string& path, const SurfaceMesh& mesh,
                        std::span<const std::uint8_t> vertex_labels, bool binary = true);
 
 }  // namespace mrf::mesh

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Tests of mrf/mesh/write_labeled_mesh.hpp and palette.hpp.
+// Tests of mrf/mesh/write_labelled_mesh.hpp and palette.hpp.
 
-#include <mrf/mesh/write_labeled_mesh.hpp>
+#include <mrf/mesh/write_labelled_mesh.hpp>
 
 #include <gtest/gtest.h>
 
@@ -47,7 +47,7 @@ void expect_round_trip(bool binary) {
   const SurfaceMesh mesh = sample_mesh();
   const std::vector<std::uint8_t> labels{0, 1, 2, 9, 255, 3};
   const std::string path = dir.file("out.ply");
-  write_labeled_ply(path, mesh, labels, binary);
+  write_labelled_ply(path, mesh, labels, binary);
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"out.ply"});
 
   const std::string bytes = slurp(path);
@@ -79,15 +79,15 @@ void expect_round_trip(bool binary) {
   }
 }
 
-TEST(WriteLabeledPly, BinaryRoundTrip) { expect_round_trip(true); }
-TEST(WriteLabeledPly, AsciiRoundTrip) { expect_round_trip(false); }
+TEST(WriteLabelledPly, BinaryRoundTrip) { expect_round_trip(true); }
+TEST(WriteLabelledPly, AsciiRoundTrip) { expect_round_trip(false); }
 
-TEST(WriteLabeledPly, BinaryLayoutIsLittleEndianDoubles) {
+TEST(WriteLabelledPly, BinaryLayoutIsLittleEndianDoubles) {
   TempDir dir;
   SurfaceMesh m;
   m.add_vertex(Point(1.5, -2, 0.25));
   const std::string path = dir.file("one.ply");
-  write_labeled_ply(path, m, std::vector<std::uint8_t>{4});
+  write_labelled_ply(path, m, std::vector<std::uint8_t>{4});
   const std::string bytes = slurp(path);
   const std::string body = bytes.substr(bytes.find("end_header\n") + 11);
   ASSERT_EQ(body.size(), 3 * 8 + 3 + 4u);
@@ -96,13 +96,13 @@ TEST(WriteLabeledPly, BinaryLayoutIsLittleEndianDoubles) {
   EXPECT_EQ(body, expected.str());
 }
 
-TEST(WriteLabeledPly, SampleDinoRoundTrip) {
+TEST(WriteLabelledPly, SampleDinoRoundTrip) {
   TempDir dir;
   const MeshInput dino = read_mesh(data_file("dino.off"));
   std::vector<std::uint8_t> labels(dino.mesh.number_of_vertices());
   for (std::size_t i = 0; i < labels.size(); ++i) labels[i] = static_cast<std::uint8_t>(i % 5);
   const std::string path = dir.file("dino.ply");
-  write_labeled_ply(path, dino.mesh, labels);
+  write_labelled_ply(path, dino.mesh, labels);
   const MeshInput back = read_mesh(path);
   ASSERT_EQ(back.mesh.number_of_vertices(), 3916u);
   EXPECT_EQ(back.mesh.number_of_faces(), 7828u);
@@ -110,15 +110,15 @@ TEST(WriteLabeledPly, SampleDinoRoundTrip) {
   EXPECT_EQ(vertex_attribute(back, "ply:label")(3914, 0), 3914 % 5);
 }
 
-TEST(WriteLabeledPly, ErrorsLeaveNoFile) {
+TEST(WriteLabelledPly, ErrorsLeaveNoFile) {
   TempDir dir;
   const SurfaceMesh mesh = sample_mesh();
   const std::string path = dir.file("out.ply");
-  EXPECT_EQ(error_of([&] { write_labeled_ply(path, mesh, std::vector<std::uint8_t>{1, 2}); }),
+  EXPECT_EQ(error_of([&] { write_labelled_ply(path, mesh, std::vector<std::uint8_t>{1, 2}); }),
             path + ": 2 labels for 6 vertices");
   const std::string missing = dir.file("no/such/folder.ply");
   const std::vector<std::uint8_t> labels(6, 0);
-  EXPECT_CONTAINS(error_of([&] { write_labeled_ply(missing, mesh, labels); }), missing + ": cannot create");
+  EXPECT_CONTAINS(error_of([&] { write_labelled_ply(missing, mesh, labels); }), missing + ": cannot create");
   EXPECT_TRUE(dir.entries().empty());
 }
 

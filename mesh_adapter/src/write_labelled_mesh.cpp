@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include <mrf/mesh/write_labeled_mesh.hpp>
+#include <mrf/mesh/write_labelled_mesh.hpp>
 
 #include <algorithm>
 #include <bit>
@@ -34,7 +34,7 @@ void put_text(std::string& out, T value) {
 
 }  // namespace
 
-void write_labeled_ply(const std::string& path, const SurfaceMesh& mesh,
+void write_labelled_ply(const std::string& path, const SurfaceMesh& mesh,
                        std::span<const std::uint8_t> vertex_labels, bool binary) {
   if (mesh.has_garbage()) throw Error(path + ": cannot write a mesh with removed elements");
   const std::size_t n = mesh.number_of_vertices();

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-/// \file write_labeled_elements.hpp
+/// \file write_labelled_elements.hpp
 /// Writing a mesh coloured by the labels of its vertices, edges or faces.
 
 #include <array>
@@ -89,12 +89,12 @@ inline constexpr std::array<std::uint8_t, 3> unlabelled_colour{0x80, 0x80, 0x80}
 /// \throws mrf::Error if the label count is not site_count(mesh, kind) (naming
 ///         both counts and the kind), the mesh has garbage or a face is too
 ///         large, or naming path if it cannot be written
-void write_labeled_mesh(const std::string& path, const MeshInput& input, SiteKind kind,
+void write_labelled_mesh(const std::string& path, const MeshInput& input, SiteKind kind,
                         std::span<const std::uint8_t> labels, MeshFormat format = MeshFormat::ply,
                         bool binary = true);
 
 /// As above for a mesh without skipped faces, as PLY.
-void write_labeled_mesh(const std::string& path, const SurfaceMesh& mesh, SiteKind kind,
+void write_labelled_mesh(const std::string& path, const SurfaceMesh& mesh, SiteKind kind,
                         std::span<const std::uint8_t> labels, bool binary = true);
 
 }  // namespace mrf::mesh
