@@ -206,8 +206,14 @@ TEST(Spatial, BetaIsTheScaledPseudoLikelihoodEstimate) {
   const LabelResult scaled = label(g, y, o);
   EXPECT_DOUBLE_EQ(scaled.model.beta, 1.7 * plain);
   EXPECT_EQ(scaled.beta_scale, 1.7);
-  EXPECT_DOUBLE_EQ(LabelOptions{}.spatial_beta_scale, 1.0);
-  EXPECT_TRUE(LabelOptions{}.spatial_island_bound);
+  // Unset, the scale is 1: the plain estimate; the island bound, on unless
+  // turned off, never lowers it.
+  LabelOptions unset = cut_options();
+  unset.estimation = Estimation::spatial;
+  const LabelResult bounded = label(g, y, unset);
+  EXPECT_GE(bounded.model.beta, plain);
+  unset.spatial_island_bound = false;
+  EXPECT_EQ(label(g, y, unset).model.beta, plain);
   for (double bad : {0.0, -1.0, std::nan("")}) {
     o.spatial_beta_scale = bad;
     EXPECT_THROW(label(g, y, o), Error) << bad;
@@ -280,12 +286,18 @@ TEST(Spatial, KeepsFourUnbalancedBandsAtLowContrast) {
   for (int l = 0; l < 4; ++l) EXPECT_GT(r.label_counts[l], truth.size() / 20) << l;
   EXPECT_GT(acc, acc_weighted);
 
-  // ICE on the Gaussians: at most spatial_iterations labellings, same labels given the same seed.
+  // ICE on the Gaussians: the Gaussians of the first labelling are not those
+  // of k-means, so a second labelling is made; at most spatial_iterations;
+  // capping the loop where it stopped gives the same labels; same seed, same labels.
   o.spatial_iterations = 3;
   const LabelResult ice = label(g, y, o);
-  EXPECT_GE(ice.estimation_iterations, 1);
+  EXPECT_GE(ice.estimation_iterations, 2);
   EXPECT_LE(ice.estimation_iterations, 3);
   EXPECT_EQ(label(g, y, o).labels, ice.labels);
+  LabelOptions capped = o;
+  capped.spatial_iterations = ice.estimation_iterations;
+  EXPECT_EQ(label(g, y, capped).labels, ice.labels);
+  EXPECT_NE(ice.model.gaussians[0].mean, r.model.gaussians[0].mean);
   EXPECT_GT(test::best_match_accuracy(ice.labels, truth, 4), 0.93);
   o.spatial_iterations = 0;
   EXPECT_THROW(label(g, y, o), Error);

@@ -503,7 +503,9 @@ TEST(ReadMesh, GarbageNeverCrashes) {
       }
     }
   }
+  // Both outcomes occur: truncations past the last needed byte still read.
   EXPECT_GT(errors, 0);
+  EXPECT_GT(meshes, 0);
 }
 
 }  // namespace
