@@ -12,7 +12,8 @@
 /// a factor 2 of the optimum in the Potts prior part. Cuts are computed with
 /// Boost.Graph's boykov_kolmogorov_max_flow.
 
-#include <mrf/anneal.hpp>
+#include <mrf/energy.hpp>
+#include <mrf/optimize_result.hpp>
 
 namespace mrf {
 

@@ -3,7 +3,8 @@
 /// \file icm.hpp
 /// Iterated conditional modes (Besag 1986): zero-temperature sweeps.
 
-#include <mrf/anneal.hpp>
+#include <mrf/energy.hpp>
+#include <mrf/optimize_result.hpp>
 
 namespace mrf {
 
