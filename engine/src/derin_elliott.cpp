@@ -1,0 +1,202 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <mrf/estimate.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <string>
+#include <unordered_map>
+#include <utility>
+
+#include <Eigen/QR>
+
+#include <mrf/error.hpp>
+
+#include "neighbourhood_counts.hpp"
+
+namespace mrf {
+
+std::string_view to_string(PriorMethod m) {
+  return m == PriorMethod::derin_elliott ? "derin-elliott" : "pseudo-likelihood";
+}
+
+namespace {
+
+// The distinct neighbourhood configurations (A_1..A_C, B_1..B_C) of the sites
+// with neighbours, in lexicographic order, and per configuration the number of
+// sites of each label: everything the equations (17) need, gathered in one
+// pass over the sites, so each attempt and label pair costs a pass over the
+// configurations (a few hundred) instead of one over the sites.
+struct ConfigurationCounts {
+  std::vector<std::vector<std::int32_t>> configs;
+  std::vector<std::size_t> counts;  // configs.size() by C
+};
+
+ConfigurationCounts configuration_counts(const SiteGraph& graph, const Labelling& labels, int C) {
+  const std::size_t K = static_cast<std::size_t>(C);
+  std::unordered_map<std::vector<std::int32_t>, std::uint32_t, detail::ConfigurationHash> ids;
+  std::vector<std::vector<std::int32_t>> configs;
+  std::vector<std::size_t> counts;
+  std::vector<std::int32_t> key(2 * K), last_key;
+  std::uint32_t last = 0;
+  bool have_last = false;  // neighbouring sites mostly share a configuration: skip the hash
+  for (SiteIndex s = 0; s < graph.size(); ++s) {
+    if (graph.degree(s) == 0) continue;
+    detail::neighbourhood_counts(graph, labels, C, s, key.data());
+    if (!have_last || key != last_key) {
+      const auto [it, inserted] = ids.try_emplace(key, static_cast<std::uint32_t>(configs.size()));
+      if (inserted) configs.push_back(key), counts.resize(counts.size() + K, 0);
+      last = it->second, last_key = key, have_last = true;
+    }
+    ++counts[last * K + labels[s]];
+  }
+  // Lexicographic order, so that the equations do not depend on the hash.
+  std::vector<std::uint32_t> order(configs.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) { return configs[x] < configs[y]; });
+  ConfigurationCounts out;
+  out.configs.reserve(configs.size());
+  out.counts.reserve(counts.size());
+  for (const std::uint32_t k : order) {
+    out.configs.push_back(std::move(configs[k]));
+    out.counts.insert(out.counts.end(), counts.begin() + k * K, counts.begin() + (k + 1) * K);
+  }
+  return out;
+}
+
+struct AttemptOptions {
+  DerinElliottGrouping grouping;
+  std::size_t min_count;
+};
+
+struct Attempt {
+  std::size_t groups = 0, equations = 0;
+  int rank = 0;
+  bool determined = false;
+  Eigen::VectorXd theta;  // α_2..α_C, β, β₂ (the last two when present)
+};
+
+// Builds and solves the system (18) for one grouping and threshold.
+Attempt solve_attempt(const ConfigurationCounts& cc, int C, bool has3, bool has2, const AttemptOptions& attempt,
+                      double alpha1) {
+  const std::size_t K = static_cast<std::size_t>(C);
+  // Unknowns: α_2..α_C, then β (if 3-cliques), then β₂ (if 2-cliques).
+  const int n_alpha = C - 1;
+  const int col_beta = has3 ? n_alpha : -1;
+  const int col_beta2 = has2 ? n_alpha + (has3 ? 1 : 0) : -1;
+  const int unknowns = n_alpha + (has3 ? 1 : 0) + (has2 ? 1 : 0);
+  std::vector<std::vector<double>> rows;
+  std::vector<double> rhs;
+  std::size_t group_count = 0;
+  struct Group {
+    std::array<std::size_t, 2> count{0, 0};
+    std::int32_t d3 = 0, d2 = 0;  // A_l − A_m, B_l − B_m
+  };
+  std::vector<Group> groups;
+  std::map<std::pair<std::int32_t, std::int32_t>, Group> by_difference;
+  // For a label pair (l, m) the ratio P(l | x_Ns) / P(m | x_Ns) depends on the
+  // neighbourhood only through (A_l − A_m, B_l − B_m): grouping by that
+  // difference pools every neighbourhood that gives the same equation (17).
+  for (int l = 0; l < C; ++l) {
+    for (int m = l + 1; m < C; ++m) {
+      groups.clear();
+      by_difference.clear();
+      for (std::size_t k = 0; k < cc.configs.size(); ++k) {
+        const std::size_t nl = cc.counts[k * K + l], nm = cc.counts[k * K + m];
+        if (nl + nm == 0) continue;
+        const std::vector<std::int32_t>& a = cc.configs[k];
+        const std::int32_t d3 = a[l] - a[m], d2 = a[K + l] - a[K + m];
+        Group& g = attempt.grouping == DerinElliottGrouping::configuration ? groups.emplace_back()
+                                                                           : by_difference[{d3, d2}];
+        g.d3 = d3, g.d2 = d2;
+        g.count[0] += nl, g.count[1] += nm;
+      }
+      for (const auto& [unused, g] : by_difference) groups.push_back(g);
+      group_count += groups.size();
+      for (const Group& group : groups) {
+        const auto& count = group.count;
+        if (count[0] < attempt.min_count || count[1] < attempt.min_count) continue;
+        // θᵀ [N(m) − N(l)] = ln(n_l / n_m), N(l) = [δ(l), −2 A_l, −2 B_l].
+        std::vector<double> row(static_cast<std::size_t>(unknowns), 0.0);
+        double b = std::log(static_cast<double>(count[0]) / static_cast<double>(count[1]));
+        row[m - 1] += 1.0;
+        if (l > 0) row[l - 1] -= 1.0; else b += alpha1;  // α₁ fixed: move it right
+        if (has3) row[col_beta] = 2.0 * static_cast<double>(group.d3);
+        if (has2) row[col_beta2] = 2.0 * static_cast<double>(group.d2);
+        rows.push_back(std::move(row));
+        rhs.push_back(b);
+      }
+    }
+  }
+
+  Attempt out;
+  out.groups = group_count;
+  out.equations = rows.size();
+  if (rows.empty() || unknowns == 0) return out;
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(rows.size()), unknowns);
+  Eigen::VectorXd bvec(static_cast<Eigen::Index>(rows.size()));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (int j = 0; j < unknowns; ++j) A(static_cast<Eigen::Index>(i), j) = rows[i][j];
+    bvec[static_cast<Eigen::Index>(i)] = rhs[i];
+  }
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(A);
+  out.theta = cod.solve(bvec);
+  out.rank = static_cast<int>(cod.rank());
+  out.determined = out.rank == unknowns && out.theta.allFinite();
+  return out;
+}
+
+}  // namespace
+
+PriorEstimate estimate_prior(const SiteGraph& graph, const Labelling& labels, int C,
+                             const DerinElliottOptions& options) {
+  if (labels.size() != graph.size())
+    throw Error("labelling has " + std::to_string(labels.size()) + " entries for " + std::to_string(graph.size()) +
+                " sites");
+  label_counts(labels, C);
+  const bool has3 = !graph.triples().empty(), has2 = !graph.pairs().empty();
+  const ConfigurationCounts counts = configuration_counts(graph, labels, C);
+  const int unknowns = C - 1 + (has3 ? 1 : 0) + (has2 ? 1 : 0);
+
+  PriorEstimate est;
+  est.alpha.assign(static_cast<std::size_t>(C), options.alpha1);
+  est.beta = has3 ? options.fallback_beta : 0.0;
+  est.beta2 = has2 && !has3 ? options.fallback_beta : 0.0;
+  if (unknowns == 0) return est;  // C = 1 and no clique
+
+  // Relaxation ladder: the requested grouping and threshold first; if that
+  // leaves a parameter undetermined, pool by difference, then keep every
+  // histogram with both counts non-zero.
+  std::vector<AttemptOptions> ladder = {{options.grouping, options.min_count},
+                                        {DerinElliottGrouping::difference, options.min_count},
+                                        {DerinElliottGrouping::difference, 1}};
+  for (std::size_t i = 0; i < ladder.size(); ++i) {
+    if (i > 0 && ladder[i].grouping == ladder[i - 1].grouping && ladder[i].min_count == ladder[i - 1].min_count)
+      continue;
+    const Attempt at = solve_attempt(counts, C, has3, has2, ladder[i], options.alpha1);
+    est.groups = at.groups;
+    est.equations = at.equations;
+    est.grouping = ladder[i].grouping;
+    est.min_count = ladder[i].min_count;
+    if (!at.determined) continue;
+    for (int l = 1; l < C; ++l) est.alpha[l] = at.theta[l - 1];
+    if (has3) est.beta = at.theta[C - 1];
+    if (has2) est.beta2 = at.theta[C - 1 + (has3 ? 1 : 0)];
+    if (i > 0)
+      est.warnings.push_back(std::string("Derin-Elliott: too few equations with configuration counts >= ") +
+                             std::to_string(options.min_count) + "; used " + std::to_string(at.equations) +
+                             " equations grouped by agreement difference with counts >= " +
+                             std::to_string(ladder[i].min_count));
+    return est;
+  }
+  est.fallback = true;
+  est.warnings.push_back("Derin-Elliott: the label field gives no usable set of equations (" +
+                         std::to_string(est.equations) + " equations for " + std::to_string(unknowns) +
+                         " parameters); using alpha = " + std::to_string(options.alpha1) +
+                         " for every label and beta = " + std::to_string(options.fallback_beta));
+  return est;
+}
+
+}  // namespace mrf

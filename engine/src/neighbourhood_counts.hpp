@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// The neighbourhood configuration of a site, shared by the prior estimators.
+// Internal: not part of the library's interface.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <mrf/labelling.hpp>
+#include <mrf/site_graph.hpp>
+
+namespace mrf::detail {
+
+/// Writes A_0..A_{C−1}, then B_0..B_{C−1}, of site s to out[0, 2C): A_t (B_t)
+/// sums, over the neighbours u of s with labels[u] = t, the number of 3-site
+/// (2-site) cliques that hold s and u.
+inline void neighbourhood_counts(const SiteGraph& graph, const Labelling& labels, int C, SiteIndex s,
+                                 std::int32_t* out) {
+  const NeighbourGraph& g = graph.neighbours();
+  std::fill(out, out + 2 * C, 0);
+  for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) {
+    const Label t = labels[boost::target(e, g)];
+    out[t] += g[e].triples;
+    out[C + t] += g[e].pairs;
+  }
+}
+
+/// FNV-1a over the entries: a hash for configurations as map keys.
+struct ConfigurationHash {
+  std::size_t operator()(const std::vector<std::int32_t>& v) const {
+    std::uint64_t h = 1469598103934665603ULL;
+    for (std::int32_t x : v) h = (h ^ static_cast<std::uint32_t>(x)) * 1099511628211ULL;
+    return static_cast<std::size_t>(h);
+  }
+};
+
+}  // namespace mrf::detail
