@@ -21,12 +21,6 @@ Labelling filter_labels(const SiteGraph& graph, Labelling labels, int C, FilterR
   const NeighbourGraph& g = graph.neighbours();
   const SiteIndex* rowstart = g.m_forward.m_rowstart.data();
   const SiteIndex* column = g.m_forward.m_column.data();
-  // C ≤ 4 and every site's degree below 2^16 − 1: the histogram is four 16-bit
-  // fields of one word, added to without the store-to-load chain of
-  // incrementing an array (the filter's cost on a mesh).
-  std::size_t max_degree = 0;
-  for (SiteIndex s = 0; s < graph.size(); ++s) max_degree = std::max<std::size_t>(max_degree, graph.degree(s));
-  const bool packed = C <= 4 && max_degree < 0xffff;
   // Each site's new label depends on the previous pass only: chunks of sites
   // on any number of threads give the same labels.
   const std::size_t n = graph.size();
@@ -36,16 +30,9 @@ Labelling filter_labels(const SiteGraph& graph, Labelling labels, int C, FilterR
     detail::for_chunks(n, std::size_t{1} << 15, workers, [&](std::size_t begin, std::size_t end, std::size_t, std::size_t) {
       std::vector<std::uint32_t> hist(static_cast<std::size_t>(C));
       for (SiteIndex s = static_cast<SiteIndex>(begin); s < end; ++s) {
-        if (packed) {
-          std::uint64_t word = std::uint64_t{1} << (unsigned{labels[s]} << 4);
-          for (SiteIndex e = rowstart[s]; e < rowstart[s + 1]; ++e)
-            word += std::uint64_t{1} << (unsigned{labels[column[e]]} << 4);
-          for (int l = 0; l < C; ++l) hist[l] = static_cast<std::uint32_t>((word >> (16 * l)) & 0xffff);
-        } else {
-          std::fill(hist.begin(), hist.end(), 0);
-          ++hist[labels[s]];
-          for (SiteIndex e = rowstart[s]; e < rowstart[s + 1]; ++e) ++hist[labels[column[e]]];
-        }
+        std::fill(hist.begin(), hist.end(), 0);
+        ++hist[labels[s]];
+        for (SiteIndex e = rowstart[s]; e < rowstart[s + 1]; ++e) ++hist[labels[column[e]]];
         const std::uint32_t m = rowstart[s + 1] - rowstart[s] + 1;
         if (rule == FilterRule::median) {
           // Lower median: first label whose cumulative count reaches ceil(m/2);

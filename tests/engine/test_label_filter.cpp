@@ -47,8 +47,8 @@ TEST(LabelFilter, MajorityVote) {
 }
 
 TEST(LabelFilter, SameRuleForEveryNumberOfLabels) {
-  // The star cases again with labels that leave room for more: C ≤ 4 and
-  // C > 4 take different counting code, and must agree.
+  // The star cases again with labels that leave room for more: the labels
+  // must not depend on C.
   const SiteGraph g(5, {{0, 1}, {0, 2}, {0, 3}, {0, 4}}, {});
   for (int C : {3, 4, 5, 9}) {
     EXPECT_EQ(filter_labels(g, {0, 2, 2, 1, 0}, C, FilterRule::median, 1), (Labelling{1, 2, 2, 1, 0})) << C;
@@ -58,8 +58,8 @@ TEST(LabelFilter, SameRuleForEveryNumberOfLabels) {
 }
 
 TEST(LabelFilter, HubOfMoreThan65535Neighbours) {
-  // 70,000 leaves of label 1 around a hub of label 0: the hub's histogram
-  // overflows a 16-bit count, and the filter must still give it label 1.
+  // 70,000 leaves of label 1 around a hub of label 0: the hub's count of
+  // label 1 needs more than 16 bits, and the filter must still give it label 1.
   const SiteIndex leaves = 70000;
   std::vector<Pair> star;
   for (SiteIndex i = 1; i <= leaves; ++i) star.push_back({0, i});
