@@ -23,6 +23,8 @@ const char* test_data_dir() { return R\"(${CMAKE_CURRENT_SOURCE_DIR}/data)\"; }
 endfunction()
 
 meshmrf_test_suite(engine_tests engine meshmrf::engine)
+# The engine's internal headers, for the tests of its fast path.
+target_include_directories(engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 meshmrf_test_suite(mesh_adapter_tests mesh_adapter meshmrf::mesh_adapter)
 if(TARGET meshmrf)
   meshmrf_test_suite(cli_tests cli meshmrf::mesh_adapter)

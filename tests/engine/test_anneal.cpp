@@ -7,6 +7,8 @@
 
 #include <mrf/error.hpp>
 
+#include "anneal_fast_path.hpp"
+
 #include "test_support.hpp"
 
 using namespace mrf;
@@ -98,13 +100,12 @@ TEST(Anneal, ReportedEnergiesAreTheRecomputedOnes) {
   EXPECT_NEAR(r.trace.back(), r.energy, 1e-9 * std::abs(r.energy));
 }
 
-// Every sweep kernel (Metropolis for C = 2, 3 and the general case, with
-// the counts packed in 16-bit fields (C ≤ 4), in 8-bit fields (C ≤ 8; not
-// for the site with 600 in "counts over 255") or compared label by label
-// (C = 9), with 3-site cliques, 2-site cliques with and without
-// multiplicities, or both; heat bath) keeps the running energy equal to the
-// energy recomputed from the labels after each sweep: a wrong local
-// difference shows at once.
+// Every sweep kernel (the generic Metropolis loop on 3-site cliques, 2-site
+// cliques with and without multiplicities, or both; the count words of the
+// fast path on 3-site cliques only, for C up to 8 and where a site's counts
+// sum past 255; heat bath) keeps the running energy equal to the energy
+// recomputed from the labels after each sweep: a wrong local difference
+// shows at once.
 TEST(Anneal, EveryKernelKeepsTheEnergyOfItsLabels) {
   const int w = 12, h = 10;
   const std::size_t n = static_cast<std::size_t>(w) * h;
@@ -117,9 +118,9 @@ TEST(Anneal, EveryKernelKeepsTheEnergyOfItsLabels) {
     }
   twice = grid_pairs;
   twice.insert(twice.end(), grid_pairs.begin(), grid_pairs.begin() + 40);  // some pairs count twice
-  // One triangle 300 times over: its sites' counts sum past 255, so the
-  // count words take 16-bit fields (C <= 4) or are not kept (C > 4: the
-  // loop that reads every neighbour's label).
+  // One triangle 300 times over: its sites' counts sum past 255, which the
+  // count words hold in fields of 12 bits and more (C <= 5) and not for C = 9
+  // (7-bit fields: the generic loop).
   std::vector<Triple> heavy = test::torus_grid_triangles(w, h);
   heavy.insert(heavy.end(), 300, Triple{0, 1, static_cast<SiteIndex>(w)});
   // With a boundary (40 triangles fewer): counts 1 and 2; the closed torus
@@ -232,45 +233,46 @@ TEST(Anneal, SameResultForAnyThreadCount) {
   }
 }
 
-// The counted kernel (3-site cliques only: a count word per site, updated as
-// labels change) must make the decisions of the loop that gathers every
-// neighbour's label. The twin graph has one 2-site clique more, on an edge
-// its triangles already have, with beta2 = 0: the same energy and the same
-// colouring, but the comparing loop. A 300-triangle fan beside the torus
-// makes its hub's counts sum past 255, so that C <= 4 takes 16-bit fields
-// and C > 4 the comparing loop there; elsewhere C = 5..8 take 64-bit words of
-// 8-bit fields, and C = 9 the comparing loop.
-TEST(Anneal, CountedKernelMakesTheDecisionsOfTheComparingLoop) {
+// The fast path (3-site cliques only: a count word per site, updated as
+// labels change) must make the decisions and the sums of the generic kernel:
+// the same labels, trace and energy on the same model and seed. A
+// 300-triangle fan beside the torus makes its hub's counts sum past 255
+// (fields of 12 bits and more for C <= 5; C = 8 and 9 run the generic loop on
+// it, as CountedMetropolis::applies says); the open torus has counts 1 and 2.
+TEST(Anneal, FastPathMakesTheDecisionsOfTheGenericKernel) {
   const int w = 300, h = 200;
   std::vector<Triple> base = test::torus_grid_triangles(w, h);
   std::vector<Triple> open = base;
-  open.resize(open.size() - 40);  // counts 1 and 2
+  open.resize(open.size() - 40);
   const SiteIndex hub = static_cast<SiteIndex>(w * h), rim = hub + 1;
   std::vector<Triple> fan = base;
   for (SiteIndex k = 0; k < 300; ++k) fan.push_back({hub, rim + k, rim + (k + 1) % 300});
+  int fast = 0;
   for (const auto& [name, tri, n] : {std::tuple{"closed", base, std::size_t(w * h)},
                                       std::tuple{"open", open, std::size_t(w * h)},
                                       std::tuple{"fan", fan, std::size_t(w * h + 301)}}) {
-    const SiteGraph counted(n, {}, tri), comparing(n, {{tri[0][0], tri[0][1]}}, tri);
+    const SiteGraph g(n, {}, tri);
     for (int C : {2, 3, 4, 5, 8, 9}) {
       const Stripes m = stripes(C, 0.4, 0.0, n, w, 5);
-      const Energy a(counted, m.model, m.y), b(comparing, m.model, m.y);
+      const Energy e(g, m.model, m.y);
       for (int threads : {1, 2}) {
         AnnealOptions o;
         o.iterations = 20;
         o.seed = 9;
         o.threads = threads;
+        fast += detail::CountedMetropolis::applies(e, o);
         std::size_t changes = 0;
         o.on_sweep = [&](const SweepInfo& info) { return changes += info.changes, true; };
-        const OptimizeResult x = anneal(a, Labelling(n, 0), o);
-        const OptimizeResult z = anneal(b, Labelling(n, 0), o);
+        const OptimizeResult x = detail::anneal(e, Labelling(n, 0), o, true);
+        const OptimizeResult z = detail::anneal(e, Labelling(n, 0), o, false);
         EXPECT_EQ(x.labels, z.labels) << name << ", C = " << C << ", threads " << threads;
         EXPECT_EQ(x.trace, z.trace) << name << ", C = " << C << ", threads " << threads;
-        EXPECT_NEAR(x.energy, a.total(x.labels), 1e-9 * std::abs(x.energy)) << name << ", C = " << C;
+        EXPECT_EQ(x.energy, z.energy) << name << ", C = " << C << ", threads " << threads;
         EXPECT_GT(changes, n / 4) << name << ", C = " << C;  // both runs moved
       }
     }
   }
+  EXPECT_EQ(fast, 2 * (6 + 6 + 4));  // the cases where the fast path ran
 }
 
 TEST(Anneal, RejectsBadOptions) {

@@ -46,11 +46,12 @@ struct AnnealOptions {
 /// the order within a class does not change the result; with the
 /// counter-based random numbers (seed, sweep, site) and per-block energy sums
 /// added in block order, labels and trace are identical for any thread count.
-/// Metropolis runs hold a copy of the unary table in colour order (n·C
-/// doubles) for the call; on graphs of 3-site cliques only (triangle meshes)
-/// with C ≤ 8, also a word of per-label neighbour counts, the label and the
-/// colour position of every site (9 bytes per site when C ≤ 4), kept up to
-/// date as labels change, so that a sweep reads no neighbour's label.
+/// Metropolis runs on graphs of 3-site cliques only (triangle meshes) whose
+/// per-site clique counts fit C fields of min(16, ⌊64/C⌋) bits hold, for the
+/// call, a word of per-label neighbour counts, the colour position and the
+/// unary row of every site (12 + 8·C bytes per site), kept up to date as labels
+/// change so that an update reads no neighbour's label; the results are those
+/// of the generic sweep.
 /// \param energy the bound model (n sites, C labels)
 /// \param labels n initial labels, each < C
 /// \throws mrf::Error on bad options or labels

@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// The Metropolis sweep of graphs of 3-site cliques only (triangle meshes),
+// from per-site count words kept up to date as labels change.
+// Internal: not part of the library's interface.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <mrf/anneal.hpp>
+
+#include "packed_counts.hpp"
+
+namespace mrf::detail {
+
+/// What the updates of a block of sites changed: the sum of the accepted Δ,
+/// in site order, and the number of changed labels.
+struct BlockResult {
+  double delta = 0.0;
+  std::size_t changes = 0;
+};
+
+/// Metropolis updates that read no neighbour's label. Every position p of the
+/// colour order holds a word of PackedCounts, count l being Σ_t T_st [x_t = l]
+/// over the neighbours t of its site s, so that Δ needs the site's own word
+/// only; an accepted change from c to l adds T_st·(unit(l) − unit(c)) to each
+/// neighbour's word. Few proposals are accepted on a mesh, so this reads far
+/// less than gathering every neighbour's label. The words hold exact integers,
+/// so Δ, the decisions and the sums are those of the generic kernel.
+class CountedMetropolis {
+ public:
+  /// True for Metropolis updates on a graph with 3-site cliques only whose
+  /// count sums fit PackedCounts.
+  static bool applies(const Energy& energy, const AnnealOptions& options);
+
+  /// From the labels x (which run() then updates); shared: blocks run on
+  /// several threads at once (the adds to the words are then atomic).
+  CountedMetropolis(const Energy& energy, Labelling& x, const AnnealOptions& options, bool shared);
+
+  /// Updates sites[0, count), positions first.. of the colour order, in sweep
+  /// `sweep` at temperature 1 / inv_t. A neighbour is never in the site's
+  /// colour class, so no word is read while another block may add to it.
+  BlockResult run(const SiteIndex* sites, std::size_t first, std::size_t count, int sweep, double inv_t) const;
+
+ private:
+  const Energy& energy_;
+  Labelling& x_;
+  const std::uint64_t seed_;
+  const bool shared_;
+  const unsigned C_;
+  const double two_beta_;
+  const PackedCounts packed_;
+  const SiteIndex* offsets_;
+  const SiteIndex* neighbours_;
+  const NeighbourCliques* cliques_;
+  std::vector<SiteIndex> position_;                // site → its position in the colour order
+  mutable std::vector<std::uint64_t> words_;       // by position
+  std::vector<double> unary_;                      // the unary rows by position (n by C)
+};
+
+/// anneal, with the fast path used where it applies unless fast_path is false
+/// (the results are the same; the tests compare them).
+OptimizeResult anneal(const Energy& energy, Labelling labels, const AnnealOptions& options, bool fast_path);
+
+}  // namespace mrf::detail
