@@ -79,7 +79,8 @@ CountedMetropolis::CountedMetropolis(const Energy& energy, Labelling& x, const A
   for_chunks(n, chunk, workers, [&](std::size_t s, std::size_t end, std::size_t, std::size_t) {
     for (; s < end; ++s) {
       std::uint64_t word = 0;
-      for (SiteIndex e = offsets_[s]; e < offsets_[s + 1]; ++e) word += cliques_[e].triples * packed_.unit(x_[neighbours_[e]]);
+      for (SiteIndex e = offsets_[s]; e < offsets_[s + 1]; ++e)
+        word += cliques_[e].triples * packed_.unit(x_[neighbours_[e]]);
       words_[position_[s]] = word;
     }
   });
@@ -101,7 +102,8 @@ BlockResult CountedMetropolis::run(const SiteIndex* sites, std::size_t first, st
     unsigned prop = cur + 1 + below(r, C_ - 1);  // < 2C
     if (prop >= C_) prop -= C_;
     const std::uint64_t word = words[first + i];
-    const std::int32_t d3 = packed_.count(word, static_cast<Label>(prop)) - packed_.count(word, static_cast<Label>(cur));
+    const std::int32_t d3 =
+        packed_.count(word, static_cast<Label>(prop)) - packed_.count(word, static_cast<Label>(cur));
     const double* u = unary + i * C_;
     const double delta = u[prop] - u[cur] - two_beta_ * d3;
     if (!accepts(table, r, delta * inv_t)) continue;
