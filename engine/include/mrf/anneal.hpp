@@ -3,32 +3,13 @@
 /// \file anneal.hpp
 /// Simulated annealing for the MAP labelling (Lavoué & Wolf 2008, §5, §7).
 
-#include <cstddef>
 #include <cstdint>
-#include <functional>
-#include <vector>
 
 #include <mrf/energy.hpp>
 #include <mrf/labelling.hpp>
+#include <mrf/optimize_result.hpp>
 
 namespace mrf {
-
-/// What a progress callback sees, once per sweep (never per site).
-struct SweepInfo {
-  /// 1-based sweep number i.
-  int sweep = 0;
-  int sweeps = 0;
-  /// T(i) of this sweep.
-  double temperature = 0.0;
-  /// U(x) after the sweep, at T = 1.
-  double energy = 0.0;
-  /// Label changes made in this sweep.
-  std::size_t changes = 0;
-  /// The labels after the sweep (n entries); valid during the call only.
-  const Labelling* labels = nullptr;
-};
-/// Called after every sweep; return false to stop the run early.
-using SweepCallback = std::function<bool(const SweepInfo&)>;
 
 /// How a site's new label is drawn.
 enum class SiteUpdate {
@@ -56,23 +37,6 @@ struct AnnealOptions {
   SweepCallback on_sweep;
 };
 
-/// What every optimizer returns.
-struct OptimizeResult {
-  /// n labels.
-  Labelling labels;
-  /// U(labels), recomputed from scratch at the end.
-  double energy = 0.0;
-  /// U after each sweep (kept incrementally during the run).
-  std::vector<double> trace;
-  /// Sweeps done (fewer than requested if the callback stopped the run).
-  int sweeps = 0;
-  bool stopped = false;
-  /// optimize: U of the start (recomputed; exact does not use the start), and
-  /// whether every labelling the run reached was above it, so that the start is returned.
-  double start_energy = 0.0;
-  bool start_kept = false;
-};
-
 /// Anneals from `labels`.
 ///
 /// Each sweep visits the colour classes of a greedy colouring of the neighbour
@@ -82,11 +46,12 @@ struct OptimizeResult {
 /// the order within a class does not change the result; with the
 /// counter-based random numbers (seed, sweep, site) and per-block energy sums
 /// added in block order, labels and trace are identical for any thread count.
-/// Metropolis runs hold a copy of the unary table in colour order (n·C
-/// doubles) for the call; on graphs of 3-site cliques only (triangle meshes)
-/// with C ≤ 8, also a word of per-label neighbour counts, the label and the
-/// colour position of every site (9 bytes per site when C ≤ 4), kept up to
-/// date as labels change, so that a sweep reads no neighbour's label.
+/// Metropolis runs on graphs of 3-site cliques only (triangle meshes) whose
+/// per-site clique counts fit C fields of min(16, ⌊64/C⌋) bits hold, for the
+/// call, a word of per-label neighbour counts, the colour position and the
+/// unary row of every site (12 + 8·C bytes per site), kept up to date as labels
+/// change so that an update reads no neighbour's label; the results are those
+/// of the generic sweep.
 /// \param energy the bound model (n sites, C labels)
 /// \param labels n initial labels, each < C
 /// \throws mrf::Error on bad options or labels
