@@ -15,14 +15,6 @@
 
 namespace mrf {
 
-std::string_view to_string(ObservationEnergy e) { return e == ObservationEnergy::nll ? "nll" : "paper"; }
-
-ObservationEnergy parse_observation_energy(std::string_view name) {
-  if (name == "nll") return ObservationEnergy::nll;
-  if (name == "paper") return ObservationEnergy::paper;
-  throw Error("unknown observation energy '" + std::string(name) + "' (expected nll or paper)");
-}
-
 std::vector<std::size_t> label_counts(const Labelling& labels, int C) {
   std::vector<std::size_t> counts(static_cast<std::size_t>(C), 0);
   for (Label l : labels) {

@@ -7,25 +7,6 @@
 
 namespace mrf {
 
-std::string_view to_string(Optimizer o) {
-  switch (o) {
-    case Optimizer::anneal: return "anneal";
-    case Optimizer::gibbs: return "gibbs";
-    case Optimizer::icm: return "icm";
-    case Optimizer::exact: return "exact";
-    case Optimizer::expansion: return "expansion";
-    case Optimizer::automatic: return "auto";
-  }
-  return "?";
-}
-
-Optimizer parse_optimizer(std::string_view name) {
-  for (Optimizer o :
-       {Optimizer::anneal, Optimizer::gibbs, Optimizer::icm, Optimizer::exact, Optimizer::expansion, Optimizer::automatic})
-    if (to_string(o) == name) return o;
-  throw Error("unknown optimizer '" + std::string(name) + "' (expected anneal, gibbs, icm, exact, expansion or auto)");
-}
-
 OptimizeOptions resolve_optimizer(const Energy& energy, OptimizeOptions o) {
   if (o.method != Optimizer::automatic) return o;
   if (energy.beta() >= 0.0 && energy.beta2() >= 0.0) {

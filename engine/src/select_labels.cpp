@@ -11,14 +11,6 @@
 
 namespace mrf {
 
-std::string_view to_string(LabelCriterion c) { return c == LabelCriterion::bic ? "bic" : "icl"; }
-
-LabelCriterion parse_label_criterion(std::string_view name) {
-  if (name == "bic") return LabelCriterion::bic;
-  if (name == "icl") return LabelCriterion::icl;
-  throw Error("unknown label criterion '" + std::string(name) + "' (expected bic or icl)");
-}
-
 LabelScore score_labelling(const SiteGraph& graph, const Eigen::MatrixXd& y, const Labelling& labels, int C,
                            LabelCriterion criterion, const GaussianOptions& gaussian) {
   const std::size_t n = graph.size();

@@ -4,10 +4,13 @@
 /// Parameters of the MRF of Lavoué & Wolf 2008: multi-level logistic prior,
 /// eqs. (6)-(8), and a Gaussian observation model per label, eq. (9).
 
+#include <array>
 #include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include <mrf/enum_names.hpp>
 
 namespace mrf {
 
@@ -20,10 +23,18 @@ enum class ObservationEnergy {
   paper,
 };
 
+/// The names of the observation energies, with a phrase of help each.
+inline constexpr std::array<EnumName<ObservationEnergy>, 2> observation_energy_names{{
+    {ObservationEnergy::nll, "nll", "Gaussian negative log-likelihood"},
+    {ObservationEnergy::paper, "paper", "eq. 12 as printed"},
+}};
+
 /// "nll" or "paper".
-std::string_view to_string(ObservationEnergy e);
+constexpr std::string_view to_string(ObservationEnergy e) { return enum_name(observation_energy_names, e); }
 /// Parses "nll" or "paper"; throws mrf::Error otherwise.
-ObservationEnergy parse_observation_energy(std::string_view name);
+inline ObservationEnergy parse_observation_energy(std::string_view name) {
+  return parse_enum(observation_energy_names, name, "observation energy");
+}
 
 /// Gaussian of one label: d-vector mean and d by d covariance (symmetric
 /// positive definite once the variance floor is applied).

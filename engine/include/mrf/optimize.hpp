@@ -3,9 +3,11 @@
 /// \file optimize.hpp
 /// One entry point for every optimizer of the MAP labelling.
 
+#include <array>
 #include <string_view>
 
 #include <mrf/anneal.hpp>
+#include <mrf/enum_names.hpp>
 #include <mrf/graph_cut.hpp>
 #include <mrf/icm.hpp>
 
@@ -27,10 +29,20 @@ enum class Optimizer {
   automatic,
 };
 
-/// "anneal", "gibbs", "icm", "exact", "expansion", "auto".
-std::string_view to_string(Optimizer o);
-/// Parses a name of to_string; throws mrf::Error otherwise.
-Optimizer parse_optimizer(std::string_view name);
+/// The names of the optimizers ("auto" for automatic), with a phrase of help each.
+inline constexpr std::array<EnumName<Optimizer>, 6> optimizer_names{{
+    {Optimizer::automatic, "auto", "exact for C <= 2, expansion for C > 2, anneal + polish if beta < 0"},
+    {Optimizer::anneal, "anneal", "the paper's Metropolis annealing"},
+    {Optimizer::gibbs, "gibbs", "heat-bath annealing"},
+    {Optimizer::icm, "icm", ""},
+    {Optimizer::exact, "exact", "global minimum by one minimum cut, C <= 2"},
+    {Optimizer::expansion, "expansion", "alpha-expansion by minimum cuts"},
+}};
+
+/// The name of `o` in optimizer_names.
+constexpr std::string_view to_string(Optimizer o) { return enum_name(optimizer_names, o); }
+/// Parses a name of optimizer_names; throws mrf::Error otherwise.
+inline Optimizer parse_optimizer(std::string_view name) { return parse_enum(optimizer_names, name, "optimizer"); }
 
 struct OptimizeOptions {
   Optimizer method = Optimizer::anneal;

@@ -4,6 +4,7 @@
 /// Automatic choice of the number of labels C: run the labelling for every C of
 /// a range and keep the one of best information criterion.
 
+#include <array>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -11,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include <mrf/enum_names.hpp>
 #include <mrf/label.hpp>
 #include <mrf/site_graph.hpp>
 
@@ -30,10 +32,18 @@ enum class LabelCriterion {
   icl,
 };
 
+/// The names of the criteria.
+inline constexpr std::array<EnumName<LabelCriterion>, 2> label_criterion_names{{
+    {LabelCriterion::bic, "bic", "BIC of the observation likelihood"},
+    {LabelCriterion::icl, "icl", "BIC plus the pseudo-likelihood of the labelling's prior"},
+}};
+
 /// "bic" or "icl".
-std::string_view to_string(LabelCriterion c);
-/// Parses a name of to_string; throws mrf::Error otherwise.
-LabelCriterion parse_label_criterion(std::string_view name);
+constexpr std::string_view to_string(LabelCriterion c) { return enum_name(label_criterion_names, c); }
+/// Parses a name of label_criterion_names; throws mrf::Error otherwise.
+inline LabelCriterion parse_label_criterion(std::string_view name) {
+  return parse_enum(label_criterion_names, name, "label criterion");
+}
 
 struct SelectLabelsOptions {
   /// The range of C tried, min_labels ≤ C ≤ max_labels (1 ≤ min ≤ max ≤ 255).
