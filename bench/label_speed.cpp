@@ -44,7 +44,9 @@ int main(int argc, char** argv) {
     const double t1 = now();
     const Eigen::MatrixXd y = mrf::mesh::vertex_attribute(in, "mean-curvature");
     const double t2 = now();
-    mrf::LabelOptions o;
+    mrf::LabelOptions o = mrf::LabelOptions::paper();  // the paper's pipeline, Gaussian NLL, one thread
+    o.observation = mrf::ObservationEnergy::nll;
+    o.optimizer.schedule.threads = 1;
     o.labels = C;
     o.seed = 1;
     const mrf::LabelResult r = mrf::label(graph, y, o);
@@ -76,7 +78,9 @@ int main(int argc, char** argv) {
   const mrf::mesh::MeshInput in = mrf::mesh::read_mesh(mesh_path);
   const mrf::SiteGraph graph = mrf::mesh::vertex_site_graph(in.mesh);
   const Eigen::MatrixXd y = mrf::mesh::vertex_attribute(in, "mean-curvature");
-  mrf::LabelOptions o;
+  mrf::LabelOptions o = mrf::LabelOptions::paper();
+  o.observation = mrf::ObservationEnergy::nll;
+  o.optimizer.schedule.threads = 1;
   o.labels = C;
   const mrf::LabelResult r = mrf::label(graph, y, o);
   const mrf::Energy energy(graph, r.model, y);

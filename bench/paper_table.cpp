@@ -4,9 +4,10 @@
 //
 //   bench_paper_table [REPEATS]     (default 5)
 //
-// "MRF seconds" is what the paper times: mrf::label with default options
-// (k-means → median filter → Derin–Elliott estimation → 50 annealing sweeps,
-// T1 = 4, K = 0.97), one thread, best of REPEATS wall-clock runs. The
+// "MRF seconds" is what the paper times: mrf::label with the paper's pipeline
+// (LabelOptions::paper(): k-means → median filter → Derin–Elliott estimation →
+// 50 annealing sweeps, T1 = 4, K = 0.97) and the Gaussian negative
+// log-likelihood as observation energy (the cost per sweep is the same), one thread, best of REPEATS wall-clock runs. The
 // columns pre_s (k-means + filter + estimation) and anneal_s are the best of
 // each stage separately, so they need not add up to ours_s. The
 // attribute (normal-cycle maximum curvature at the figure's radius, or
@@ -103,7 +104,8 @@ int main(int argc, char** argv) {
     }
     const Eigen::MatrixXd y = values;
 
-    mrf::LabelOptions o;
+    mrf::LabelOptions o = mrf::LabelOptions::paper();
+    o.observation = mrf::ObservationEnergy::nll;
     o.labels = row.C;
     o.optimizer.schedule.threads = 1;
     double best = 1e300, best_anneal = 1e300, best_pre = 1e300, best_cpu = 1e300;

@@ -94,7 +94,8 @@ int main(int argc, char** argv) {
       const double t0 = now();
       const mrf::SiteGraph graph = mrf::mesh::vertex_site_graph(mesh, threads);
       const double t1 = now();
-      mrf::LabelOptions o;
+      mrf::LabelOptions o = mrf::LabelOptions::paper();  // the paper's pipeline, Gaussian NLL
+      o.observation = mrf::ObservationEnergy::nll;
       o.labels = C;
       o.seed = 1;
       o.optimizer.schedule.threads = threads;

@@ -10,6 +10,7 @@
 #include <tuple>
 #include <utility>
 
+#include <mrf/enum_names.hpp>
 #include <mrf/error.hpp>
 #include <mrf/format.hpp>
 #include <mrf/optimize.hpp>
@@ -112,7 +113,7 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& sites, co
                              "A:B"));
   cmd->add_option("--labels", a.labels_file, "Write the labels, one integer per line, in " + order);
   cmd->add_option("--report", a.report, "Write a JSON report (parameters, energies, timings)");
-  cmd->add_option("--seed", a.seed, "Random seed (k-means and annealing); same seed, same output")
+  a.seed_option = cmd->add_option("--seed", a.seed, "Random seed (k-means and annealing); same seed, same output")
       ->capture_default_str()
       ->check(integer_in(0, UINT64_MAX));
   a.iterations_option = cmd->add_option("--iterations", a.iterations, "Annealing sweeps i_max (anneal, gibbs)")
@@ -130,48 +131,34 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& sites, co
   cmd->add_option("--beta2", a.beta2, "Fix beta2, the 2-site clique weight (default: estimated, see --estimation)")
       ->check(finite);
   cmd->add_option("--preset", a.preset,
-                  "default: the best labelling the model allows (optimizer auto = exact for C <= 2, expansion for "
-                  "C > 2; estimation auto = spatial; see docs/benchmarks.md); paper: the paper's exact settings (simulated annealing without "
-                  "polish, observation energy of eq. 12 as printed, estimation once). Explicit options override it")
+                  "Settings to start from: " + mrf::enum_help(mrf::label_preset_names) +
+                      ". Explicit options override it")
       ->capture_default_str()
-      ->check(CLI::IsMember({"default", "paper"}));
-  a.observation_option = cmd->add_option("--observation", a.observation,
-                  "Observation energy: nll (Gaussian negative log-likelihood) or paper (eq. 12 as printed)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"nll", "paper"}));
-  a.optimizer_option =
-      cmd->add_option("--optimizer", a.optimizer,
-                      "MAP optimizer: auto (exact for C <= 2, expansion for C > 2, anneal + polish if beta < 0), "
-                      "anneal (the paper's Metropolis annealing), gibbs (heat-bath annealing), icm, exact (global "
-                      "minimum by one minimum cut, C <= 2), expansion (alpha-expansion by minimum cuts)")
+      ->check(CLI::IsMember(mrf::enum_names(mrf::label_preset_names)));
+  a.observation_option =
+      cmd->add_option("--observation", a.observation,
+                      "Observation energy: " + mrf::enum_help(mrf::observation_energy_names))
           ->capture_default_str()
-          ->check(CLI::IsMember({"auto", "anneal", "gibbs", "icm", "exact", "expansion"}));
-  a.estimation_option = cmd->add_option("--estimation", a.estimation,
-                  "Parameter estimation: paper (once, from the filtered k-means labels, section 6), ice "
-                  "(re-estimate Gaussians, alpha and beta from each labelling and label again until stable; "
-                  "pseudo-likelihood where Derin-Elliott has no equations) or em (Gaussian-mixture EM for the "
-                  "Gaussians and alpha = -ln weight, beta by pseudo-likelihood) or spatial (k-means on twice "
-                  "neighbour-averaged values, Gaussians of those labels, equal alpha, beta by pseudo-likelihood raised to "
-                  "an island bound); "
-                  "auto: spatial (docs/benchmarks.md)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "paper", "ice", "em", "spatial"}));
+          ->check(CLI::IsMember(mrf::enum_names(mrf::observation_energy_names)));
+  a.optimizer_option = cmd->add_option("--optimizer", a.optimizer, "MAP optimizer: " + mrf::enum_help(mrf::optimizer_names))
+                           ->capture_default_str()
+                           ->check(CLI::IsMember(mrf::enum_names(mrf::optimizer_names)));
+  a.estimation_option =
+      cmd->add_option("--estimation", a.estimation, "Parameter estimation: " + mrf::enum_help(mrf::estimation_names))
+          ->capture_default_str()
+          ->check(CLI::IsMember(mrf::enum_names(mrf::estimation_names)));
   a.polish_option =
       cmd->add_flag("--polish", a.polish, "After anneal or gibbs, run ICM to a local minimum (zero-temperature polish)");
-  cmd->add_flag("--certify", a.certify,
+  a.certify_option = cmd->add_flag("--certify", a.certify,
                 "Also compute the exact minimum of the energy (C <= 2) and report energy.optimum and energy.gap");
-  cmd->add_option("--filter-passes", a.filter_passes, "Median filter passes on the k-means labels")
+  a.filter_passes_option = cmd->add_option("--filter-passes", a.filter_passes, "Median filter passes on the k-means labels")
       ->capture_default_str()
       ->check(integer_in(0, 1000));
-  cmd->add_option("--threads", a.threads, "Threads for the site graph, the estimation and the annealing sweeps, 0 = all cores (same result for any count)")
+  cmd->add_option("--threads", a.threads, "Threads for the site graph, k-means, the filter and the annealing sweeps, 0 = all cores (same result for any count)")
       ->capture_default_str()
       ->check(integer_in(0, 1024));
   cmd->add_flag("-q,--quiet", a.quiet, "No progress on stderr");
 }
-
-namespace {
-mrf::LabelOptions make_options(const ModelArgs& a, Progress& progress);
-}  // namespace
 
 std::optional<mrf::SelectLabelsOptions> label_selection(const ModelArgs& a) {
   if (parse_labels_spec(a.labels_spec) != 0) return std::nullopt;
@@ -189,44 +176,34 @@ mrf::LabelOptions make_label_options(const ModelArgs& a, Progress& progress) {
     throw mrf::Error("--certify needs -k 1 or 2, or -k auto with --k-range up to 2 (the exact minimum is a single cut)");
   if ((a.beta && !std::isfinite(*a.beta)) || (a.beta2 && !std::isfinite(*a.beta2)))
     throw mrf::Error("--beta and --beta2 must be finite numbers");
-  ModelArgs m = a;
-  if (a.preset == "paper") {
-    if (!a.optimizer_option || a.optimizer_option->count() == 0) m.optimizer = "anneal";
-    if (!a.observation_option || a.observation_option->count() == 0) m.observation = "paper";
-    if (!a.estimation_option || a.estimation_option->count() == 0) m.estimation = "paper";
-    if (!a.polish_option || a.polish_option->count() == 0) m.polish = false;
-  }
-  // Options of anneal and gibbs given to an optimizer that has none (auto may
-  // anneal, so it is checked after the run, in run_labelling).
-  if (m.optimizer == "icm" || m.optimizer == "exact" || m.optimizer == "expansion") {
-    if (m.polish)
-      throw mrf::Error("--polish has no effect with --optimizer " + m.optimizer + " (it polishes anneal and gibbs)");
-    for (const CLI::Option* option : {a.iterations_option, a.t1_option, a.cooling_option})
-      if (option && option->count() > 0)
-        throw mrf::Error(option->get_name() + " has no effect with --optimizer " + m.optimizer +
-                         " (it sets the schedule of anneal and gibbs)");
-  }
-  return make_options(m, progress);
-}
-
-namespace {
-
-mrf::LabelOptions make_options(const ModelArgs& a, Progress& progress) {
-  mrf::LabelOptions o;
-  o.labels = parse_labels_spec(a.labels_spec);
-  o.seed = a.seed;
-  o.observation = mrf::parse_observation_energy(a.observation);
-  o.filter_passes = a.filter_passes;
+  const auto given = [](const CLI::Option* option) { return option && option->count() > 0; };
+  mrf::LabelOptions o = mrf::preset_options(mrf::parse_label_preset(a.preset));
+  o.labels = labels;
+  if (given(a.seed_option)) o.seed = a.seed;
+  if (given(a.observation_option)) o.observation = mrf::parse_observation_energy(a.observation);
+  if (given(a.estimation_option)) o.estimation = mrf::parse_estimation(a.estimation);
+  if (given(a.filter_passes_option)) o.filter_passes = a.filter_passes;
   o.beta = a.beta;
   o.beta2 = a.beta2;
-  o.optimizer.method = mrf::parse_optimizer(a.optimizer);
-  o.optimizer.polish = a.polish;
-  o.optimizer.schedule.t1 = a.t1;
-  o.optimizer.schedule.cooling = a.cooling;
-  o.optimizer.schedule.iterations = a.iterations;
-  o.optimizer.schedule.threads = a.threads;
-  o.certify = a.certify;
-  o.estimation = mrf::parse_estimation(a.estimation);
+  if (given(a.optimizer_option)) o.optimizer.method = mrf::parse_optimizer(a.optimizer);
+  if (given(a.polish_option)) o.optimizer.polish = a.polish;
+  if (given(a.t1_option)) o.optimizer.schedule.t1 = a.t1;
+  if (given(a.cooling_option)) o.optimizer.schedule.cooling = a.cooling;
+  if (given(a.iterations_option)) o.optimizer.schedule.iterations = a.iterations;
+  o.optimizer.schedule.threads = a.threads;  // batch mode sets it for each job
+  if (given(a.certify_option)) o.certify = a.certify;
+  // Options of anneal and gibbs given to an optimizer that has none (auto may
+  // anneal, so it is checked after the run, in run_labelling).
+  const mrf::Optimizer method = o.optimizer.method;
+  if (method == mrf::Optimizer::icm || method == mrf::Optimizer::exact || method == mrf::Optimizer::expansion) {
+    const std::string name(mrf::to_string(method));
+    if (o.optimizer.polish)
+      throw mrf::Error("--polish has no effect with --optimizer " + name + " (it polishes anneal and gibbs)");
+    for (const CLI::Option* option : {a.iterations_option, a.t1_option, a.cooling_option})
+      if (given(option))
+        throw mrf::Error(option->get_name() + " has no effect with --optimizer " + name +
+                         " (it sets the schedule of anneal and gibbs)");
+  }
   o.on_stage = [&progress](std::string_view s) { progress.stage(std::string(s)); };
   o.optimizer.schedule.on_sweep = [&progress](const mrf::SweepInfo& i) {
     progress.sweep(i.sweep, i.sweeps, i.temperature, i.energy);
@@ -234,8 +211,6 @@ mrf::LabelOptions make_options(const ModelArgs& a, Progress& progress) {
   };
   return o;
 }
-
-}  // namespace
 
 Labelling run_labelling(const ModelArgs& a, const mrf::LabelOptions& options, const mrf::SiteGraph& graph,
                         const Eigen::MatrixXd& y, Progress& progress) {

@@ -18,28 +18,30 @@
 
 namespace meshmrf_cli {
 
+// The option values; the defaults shown in --help are those of mrf::LabelOptions{}.
 struct ModelArgs {
   // -k: an integer C, or "auto" (choose C in --k-range; see select_labels).
   std::string labels_spec;
   std::string k_range = "2:8";
-  std::uint64_t seed = 0;
-  int iterations = 50;
-  double t1 = 4.0, cooling = 0.97;
+  std::uint64_t seed = mrf::LabelOptions{}.seed;
+  int iterations = mrf::LabelOptions{}.optimizer.schedule.iterations;
+  double t1 = mrf::LabelOptions{}.optimizer.schedule.t1, cooling = mrf::LabelOptions{}.optimizer.schedule.cooling;
   std::optional<double> beta, beta2;
-  std::string observation = "nll";
-  std::string preset = "default";
-  std::string optimizer = "auto";
-  std::string estimation = "auto";
+  std::string observation{mrf::to_string(mrf::LabelOptions{}.observation)};
+  std::string preset{mrf::to_string(mrf::LabelPreset::standard)};
+  std::string optimizer{mrf::to_string(mrf::LabelOptions{}.optimizer.method)};
+  std::string estimation{mrf::to_string(mrf::LabelOptions{}.estimation)};
   bool polish = false, certify = false;
-  int filter_passes = 1;
-  int threads = 0;
+  int filter_passes = mrf::LabelOptions{}.filter_passes;
+  int threads = mrf::LabelOptions{}.optimizer.schedule.threads;
   bool quiet = false;
   std::string labels_file, report;
   CLI::Option* k_range_option = nullptr;
-  // Options given explicitly on the command line win over the preset.
+  // Options given on the command line override the preset; the others keep its values.
   CLI::Option *optimizer_option = nullptr, *observation_option = nullptr, *polish_option = nullptr,
-              *estimation_option = nullptr;
-  // The schedule of anneal and gibbs, and the clique weights: refused where they have no effect.
+              *estimation_option = nullptr, *seed_option = nullptr, *filter_passes_option = nullptr,
+              *certify_option = nullptr;
+  // The schedule of anneal and gibbs: refused where it has no effect.
   CLI::Option *iterations_option = nullptr, *t1_option = nullptr, *cooling_option = nullptr;
 };
 
@@ -58,8 +60,9 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& sites, co
 /// cliques it weighs (no 3-site or no 2-site cliques): it would have no effect.
 void check_clique_weights(const ModelArgs& a, const mrf::SiteGraph& graph);
 
-/// The pipeline options for these arguments, with progress callbacks. With
-/// -k auto, labels is 0. Throws mrf::Error on inconsistent options (--k-range
+/// The pipeline options for these arguments: those of the preset, with the
+/// options given on the command line replacing its values, and progress
+/// callbacks. With -k auto, labels is 0. Throws mrf::Error on inconsistent options (--k-range
 /// without -k auto, --certify with C > 2, ...).
 mrf::LabelOptions make_label_options(const ModelArgs& a, Progress& progress);
 

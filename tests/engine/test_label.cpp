@@ -29,7 +29,7 @@ TEST_P(PlantedPartition, MrfIsFarMoreAccurateThanKMeans) {
   std::vector<double> means;
   for (int l = 0; l < C; ++l) means.push_back(static_cast<double>(l));
   const Eigen::MatrixXd y = test::planted_observations(truth, means, 1.0, 2024);
-  LabelOptions o;
+  LabelOptions o = test::paper_nll_options();
   o.labels = C;
   o.seed = 1;
   const LabelResult r = label(g, y, o);
@@ -62,7 +62,7 @@ TEST(Label, SameSeedSameOutputAndOverridesApply) {
   Labelling truth(g.size());
   for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s / 40) < 20);
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 2.0}, 1.0, 8);
-  LabelOptions o;
+  LabelOptions o = test::paper_nll_options();
   o.labels = 2;
   o.seed = 5;
   const LabelResult a = label(g, y, o), b = label(g, y, o);
@@ -86,7 +86,7 @@ TEST(Label, SameSeedSameOutputAndOverridesApply) {
 TEST(Label, RejectsBadInput) {
   const SiteGraph g = test::torus_grid(4, 4);
   Eigen::MatrixXd y = Eigen::MatrixXd::Random(16, 1);
-  LabelOptions o;
+  LabelOptions o = test::paper_nll_options();
   o.labels = 0;
   EXPECT_THROW(label(g, y, o), Error);
   o.labels = 17;
@@ -105,7 +105,7 @@ TEST(Label, GraphWithoutCliquesWarns) {
   for (std::size_t s = 0; s < 40; ++s) truth[s] = static_cast<Label>(s % 2);
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 4.0}, 0.5, 3);
   for (const Estimation e : {Estimation::paper, Estimation::automatic}) {
-    LabelOptions o;
+    LabelOptions o = test::paper_nll_options();
     o.labels = 2;
     o.estimation = e;
     const LabelResult r = label(none, y, o);
@@ -115,7 +115,7 @@ TEST(Label, GraphWithoutCliquesWarns) {
     EXPECT_GT(test::best_match_accuracy(r.labels, truth, 2), 0.95);
   }
   // A graph with cliques gets no such warning.
-  LabelOptions o;
+  LabelOptions o = test::paper_nll_options();
   o.labels = 2;
   const Eigen::MatrixXd y64 = test::planted_observations(Labelling(64, 0), {0.0}, 1.0, 1);
   for (const std::string& w : label(test::torus_grid(8, 8), y64, o).warnings)
@@ -123,14 +123,13 @@ TEST(Label, GraphWithoutCliquesWarns) {
 }
 
 TEST(Label, SameResultOnAnyNumberOfThreads) {
-  // Large enough (≥ 65,536 sites) for the concurrent stages: the colour
-  // classes computed beside k-means, the Gaussians beside Derin–Elliott, the
-  // filter in chunks of sites.
+  // Large enough for every stage that can split its work between threads to
+  // do so (k-means, the filter in chunks of sites, the sweeps).
   const SiteGraph g = test::torus_grid(320, 220);
   Labelling truth(g.size());
   for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 320) / 110);
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.0, 2.0}, 0.8, 21);
-  LabelOptions o;
+  LabelOptions o = test::paper_nll_options();
   o.labels = 3;
   o.seed = 9;
   o.optimizer.schedule.iterations = 10;

@@ -59,7 +59,7 @@ bool contains(const std::vector<std::string>& warnings, const std::string& needl
 TEST(RobustStarts, FourQuadrantImageFindsAllFourForEverySeed) {
   const Quadrants q;
   for (std::uint64_t seed = 0; seed < 4; ++seed) {
-    LabelOptions o;
+    LabelOptions o = test::paper_nll_options();
     o.labels = 4;
     o.seed = seed;
     o.estimation = Estimation::automatic;
@@ -112,7 +112,7 @@ TEST(RobustStarts, EmptyLabelsOfTheResultAreNamedInWarnings) {
   Labelling truth(g.size());
   for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 16) / 8);
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 4.0}, 1.0, 5);
-  LabelOptions o;
+  LabelOptions o = test::paper_nll_options();
   o.labels = 40;
   o.estimation = Estimation::automatic;
   o.optimizer.method = Optimizer::automatic;
@@ -205,7 +205,7 @@ TEST(RobustStarts, AnnealingReturnsTheLowestLabellingSeen) {
 // that wins is reported.
 TEST(RobustStarts, LabelKeepsAStartThatHotAnnealingCannotBeat) {
   const Quadrants q;
-  LabelOptions o;
+  LabelOptions o = test::paper_nll_options();
   o.labels = 4;
   o.optimizer.schedule.t1 = 1000.0;
   o.optimizer.schedule.cooling = 1.0;
@@ -225,7 +225,7 @@ TEST(RobustStarts, LabelKeepsAStartThatHotAnnealingCannotBeat) {
 // others are still tried (here --certify: the exact minimum exists for C ≤ 2 only).
 TEST(RobustStarts, SelectLabelsSkipsACThatCannotBeLabelled) {
   const Bands b;
-  LabelOptions o;
+  LabelOptions o = test::paper_nll_options();
   o.certify = true;
   SelectLabelsOptions sel;
   sel.min_labels = 1;
@@ -247,7 +247,7 @@ TEST(RobustStarts, SelectLabelsMarksExcludedC) {
   Labelling truth(g.size());
   for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 16) / 8);
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 4.0}, 1.0, 5);
-  LabelOptions o;
+  LabelOptions o = test::paper_nll_options();
   o.estimation = Estimation::automatic;
   o.optimizer.method = Optimizer::automatic;
   SelectLabelsOptions sel;

@@ -32,7 +32,7 @@ Labelling bands(int w, const std::vector<double>& widths) {
 }
 
 LabelOptions cut_options() {
-  LabelOptions o;
+  LabelOptions o = test::paper_nll_options();
   o.optimizer.method = Optimizer::automatic;
   o.seed = 2;
   return o;

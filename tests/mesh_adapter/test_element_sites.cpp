@@ -223,7 +223,9 @@ Planted planted_partition(const mrf::SiteGraph& graph, const std::vector<double>
     truth[i] = x[i] > median;
     y(static_cast<Eigen::Index>(i), 0) = truth[i] + gaussian(rng);
   }
-  mrf::LabelOptions options;
+  mrf::LabelOptions options = mrf::LabelOptions::paper();  // with the Gaussian NLL, on one thread
+  options.observation = mrf::ObservationEnergy::nll;
+  options.optimizer.schedule.threads = 1;
   options.labels = 2;
   options.seed = 7;
   options.optimizer.method = method;

@@ -13,12 +13,23 @@
 
 #include <mrf/anneal.hpp>
 #include <mrf/energy.hpp>
+#include <mrf/label.hpp>
 #include <mrf/labelling.hpp>
 #include <mrf/model.hpp>
 #include <mrf/random.hpp>
 #include <mrf/site_graph.hpp>
 
 namespace mrf::test {
+
+// The paper's pipeline (LabelOptions::paper(): estimation once, 50 annealing
+// sweeps) with the Gaussian negative log-likelihood as observation energy, on
+// one thread: the settings the accuracy thresholds of the label tests hold for.
+inline LabelOptions paper_nll_options() {
+  LabelOptions o = LabelOptions::paper();
+  o.observation = ObservationEnergy::nll;
+  o.optimizer.schedule.threads = 1;
+  return o;
+}
 
 // A w by h grid on a torus (periodic in both directions), each cell split into
 // two triangles: a closed triangle mesh whose interior vertices all have 6

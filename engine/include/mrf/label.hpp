@@ -2,8 +2,9 @@
 #pragma once
 /// \file label.hpp
 /// Algorithm 1 of Lavoué & Wolf 2008, end to end on any site graph:
-/// k-means → label filter → parameter estimation → simulated annealing.
+/// k-means → label filter → parameter estimation → MAP optimization.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -13,59 +14,28 @@
 
 #include <Eigen/Core>
 
-#include <mrf/optimize.hpp>
+#include <mrf/enum_names.hpp>
 #include <mrf/estimate.hpp>
+#include <mrf/estimate_model.hpp>
+#include <mrf/optimize.hpp>
 #include <mrf/kmeans.hpp>
 #include <mrf/label_filter.hpp>
 #include <mrf/mixture.hpp>
 #include <mrf/model.hpp>
 #include <mrf/site_graph.hpp>
+#include <mrf/smooth_observations.hpp>
 
 namespace mrf {
 
-/// How the model parameters are obtained (docs/algorithm.md, "Estimation strategies").
-enum class Estimation {
-  /// §6 of the paper: once, from the median-filtered k-means labels
-  /// (Gaussians by maximum likelihood, α and β by Derin–Elliott).
-  paper,
-  /// Iterated conditional estimation: after the first (paper) labelling, the
-  /// Gaussians (maximum likelihood) and α, β are re-estimated from the current
-  /// labels and the labelling redone, until at most ice_tolerance · n labels
-  /// change or ice_max_iterations labellings were made. α, β come from
-  /// Derin–Elliott, or from maximum pseudo-likelihood (estimate_prior_mpl) when
-  /// Derin–Elliott finds no usable set of equations on the labelling (typical of a
-  /// smooth MAP labelling). If a re-estimated model empties a label that the
-  /// previous labelling used, the previous labelling and model are kept (warning).
-  ice,
-  /// Gaussian-mixture EM on the observations (fit_mixture, started from the
-  /// k-means labels) gives μ_l, Σ_l and the weights w_l, with α_l = −ln w_l;
-  /// the most probable component of each site, median-filtered, gives the field
-  /// from which β (β₂) is estimated by maximum pseudo-likelihood with α held
-  /// fixed; then one MRF labelling from that field.
-  em,
-  /// spatial, for every C: the most accurate strategy on the planted suite,
-  /// and among those with the fewest spurious regions (docs/benchmarks.md §3),
-  /// for every number of labels.
-  automatic,
-  /// Estimation from a spatially coherent start (docs/algorithm.md, "spatial"):
-  /// k-means on neighbour-averaged observations (smoothing_passes, default 2)
-  /// and the label filter give labels that follow regions, not value ranges;
-  /// μ_l, Σ_l are the maximum-likelihood Gaussians of the raw observations on
-  /// those labels; every α equals alpha1 (region sizes are left to the
-  /// boundaries: α = −ln(proportion) makes a 4:1 pair collapse at Δμ/σ ≤ 1);
-  /// β (β₂) by maximum pseudo-likelihood with α held, on the filtered per-site
-  /// maximum-likelihood classification under those Gaussians. Then one MRF
-  /// labelling; with spatial_iterations > 1, ICE on the Gaussians (re-estimated
-  /// from each labelling, α and β kept) with the collapse guard of ice.
-  spatial,
-};
-
-/// "paper", "ice", "em", "spatial" or "auto".
-std::string_view to_string(Estimation e);
-/// Parses a name of to_string; throws mrf::Error otherwise.
-Estimation parse_estimation(std::string_view name);
-
+/// The settings of Algorithm 1. The defaults are those of `meshmrf label`
+/// without options (the best labelling the model allows: spatial estimation,
+/// an exact or α-expansion cut); LabelOptions::paper() gives the paper's.
 struct LabelOptions {
+  /// The paper's exact settings (the command line's `--preset paper`): §6's
+  /// estimation, simulated annealing without polish, eq. (12) as printed;
+  /// every other field at its default.
+  static LabelOptions paper();
+
   /// Number of labels C (the paper's only required parameter), 1 ≤ C ≤ min(255, n).
   int labels = 2;
   /// Master seed: k-means and annealing seeds are derived from it.
@@ -111,18 +81,19 @@ struct LabelOptions {
   /// Caller-given parameters override the estimates.
   std::optional<double> beta, beta2;
   std::optional<std::vector<double>> alpha;
-  Estimation estimation = Estimation::paper;
+  /// Default: Estimation::automatic (spatial).
+  Estimation estimation = Estimation::automatic;
   /// ICE: labellings made at most (the first included).
   int ice_max_iterations = 10;
   /// ICE: stops when at most ice_tolerance · n labels changed in a round.
   double ice_tolerance = 1e-3;
   /// ICE: also re-estimate α, β (β₂) from each labelling (else only the Gaussians).
   bool ice_reestimate_prior = true;
-  /// The MAP optimizer (default: the paper's annealing) and its schedule; the
-  /// schedule's seed is replaced by one derived from `seed`. Unless the
-  /// schedule's threads is 1, the Gaussians and the prior are also estimated
-  /// concurrently on large graphs (same results).
-  OptimizeOptions optimizer;
+  /// The MAP optimizer and its schedule; the schedule's seed is replaced by one
+  /// derived from `seed`, and its threads (default 0 = all cores; the result
+  /// does not depend on it) also run k-means, the filter and the energy.
+  /// Default: Optimizer::automatic (exact for C ≤ 2, expansion for C > 2).
+  OptimizeOptions optimizer{.method = Optimizer::automatic, .schedule = {.threads = 0}};
   /// Also compute the exact minimum of U (C ≤ 2, β ≥ 0) to certify the result.
   bool certify = false;
   /// Called when a stage starts: "kmeans", "mixture" (em only), "filter", "estimate", then the name of the
@@ -164,7 +135,7 @@ struct LabelResult {
   std::vector<std::size_t> label_counts;
   StageSeconds seconds;
   /// The estimation strategy that ran (Estimation::automatic resolved).
-  Estimation estimation = Estimation::paper;
+  Estimation estimation = Estimation::spatial;
   /// The optimizer that ran (Optimizer::automatic resolved), and whether polished.
   Optimizer optimizer = Optimizer::anneal;
   bool polished = false;
@@ -189,11 +160,37 @@ struct LabelResult {
   bool completed = true;
 };
 
+/// The presets of LabelOptions, as `meshmrf --preset` names them.
+enum class LabelPreset {
+  /// LabelOptions{}.
+  standard,
+  /// LabelOptions::paper().
+  paper,
+};
+
+inline constexpr std::array<EnumName<LabelPreset>, 2> label_preset_names{{
+    {LabelPreset::standard, "default",
+     "the best labelling the model allows: optimizer auto = exact for C <= 2, expansion for C > 2; estimation "
+     "auto = spatial; see docs/benchmarks.md"},
+    {LabelPreset::paper, "paper",
+     "the paper's exact settings: simulated annealing without polish, observation energy of eq. 12 as printed, "
+     "estimation once"},
+}};
+
+/// "default" or "paper".
+constexpr std::string_view to_string(LabelPreset p) { return enum_name(label_preset_names, p); }
+/// Parses a name of label_preset_names; throws mrf::Error otherwise.
+inline LabelPreset parse_label_preset(std::string_view name) { return parse_enum(label_preset_names, name, "preset"); }
+/// The options of a preset.
+LabelOptions preset_options(LabelPreset preset);
+
 /// "K of C labels are empty (a, b-c, …)" for the C per-label site counts
 /// `counts`, naming the empty labels in runs; empty if every label has a site.
 std::string empty_labels(const std::vector<std::size_t>& counts);
 
-/// Runs Algorithm 1.
+/// Runs Algorithm 1: its stages one after another (docs/algorithm.md): k-means
+/// (on smooth_observations for spatial), fit_mixture (em), filter_labels,
+/// estimate_model, optimize (then the rounds of ice), and minimize_exact with certify.
 /// \param graph        n sites and their cliques
 /// Every label of the k-means start has a site (mrf::kmeans); the result never
 /// has a higher energy than the optimizer's start or the k-means labels
