@@ -79,8 +79,8 @@ int main(int argc, char** argv) {
       {"Blade L1", "blade.off", 1, "curvature:max:0.005", 3, 28.9, 40000, true},
       {"bunny00", "bunny00.off", 0, "curvature:max:0.02", 3, 28.9, 40000, false},
   };
-  std::printf("Lavoue & Wolf 2008, Table 1, re-run: MRF = mrf::label defaults (kmeans, filter, estimate, 50 sweeps "
-              "anneal), 1 thread, best of %d\n\n",
+  std::printf("Lavoue & Wolf 2008, Table 1, re-run: MRF = mrf::label, LabelOptions::paper() with nll (kmeans, "
+              "filter, estimate, 50 sweeps anneal), 1 thread, best of %d\n\n",
               repeats);
   std::printf("%-13s %-20s %8s %2s %8s %9s %9s %9s %9s %9s %9s %8s %6s %8s %s\n", "model", "attribute", "vertices",
               "C", "paper_s", "ours_s", "pre_s", "anneal_s", "ratio", "cpu_s", "ratio_cpu", "attr_s", "beta", "regions", "notes");
