@@ -4,9 +4,10 @@
 //
 //   bench_paper_table [REPEATS]     (default 5)
 //
-// "MRF seconds" is what the paper times: mrf::label with default options
-// (k-means → median filter → Derin–Elliott estimation → 50 annealing sweeps,
-// T1 = 4, K = 0.97), one thread, best of REPEATS wall-clock runs. The
+// "MRF seconds" is what the paper times: mrf::label with the paper's pipeline
+// (LabelOptions::paper(): k-means → median filter → Derin–Elliott estimation →
+// 50 annealing sweeps, T1 = 4, K = 0.97) and the Gaussian negative
+// log-likelihood as observation energy (the cost per sweep is the same), one thread, best of REPEATS wall-clock runs. The
 // columns pre_s (k-means + filter + estimation) and anneal_s are the best of
 // each stage separately, so they need not add up to ours_s. The
 // attribute (normal-cycle maximum curvature at the figure's radius, or
@@ -78,8 +79,8 @@ int main(int argc, char** argv) {
       {"Blade L1", "blade.off", 1, "curvature:max:0.005", 3, 28.9, 40000, true},
       {"bunny00", "bunny00.off", 0, "curvature:max:0.02", 3, 28.9, 40000, false},
   };
-  std::printf("Lavoue & Wolf 2008, Table 1, re-run: MRF = mrf::label defaults (kmeans, filter, estimate, 50 sweeps "
-              "anneal), 1 thread, best of %d\n\n",
+  std::printf("Lavoue & Wolf 2008, Table 1, re-run: MRF = mrf::label, LabelOptions::paper() with nll (kmeans, "
+              "filter, estimate, 50 sweeps anneal), 1 thread, best of %d\n\n",
               repeats);
   std::printf("%-13s %-20s %8s %2s %8s %9s %9s %9s %9s %9s %9s %8s %6s %8s %s\n", "model", "attribute", "vertices",
               "C", "paper_s", "ours_s", "pre_s", "anneal_s", "ratio", "cpu_s", "ratio_cpu", "attr_s", "beta", "regions", "notes");
@@ -103,7 +104,8 @@ int main(int argc, char** argv) {
     }
     const Eigen::MatrixXd y = values;
 
-    mrf::LabelOptions o;
+    mrf::LabelOptions o = mrf::LabelOptions::paper();
+    o.observation = mrf::ObservationEnergy::nll;
     o.labels = row.C;
     o.optimizer.schedule.threads = 1;
     double best = 1e300, best_anneal = 1e300, best_pre = 1e300, best_cpu = 1e300;
