@@ -154,12 +154,12 @@ class Sweeper {
   // threads: the threads that will run blocks at once (the counted kernel's
   // updates of other sites' words are then atomic).
   Sweeper(const Energy& energy, Labelling& x, const AnnealOptions& o, std::size_t threads)
-      : energy_(energy), g_(energy.graph().neighbours()), x_(x), o_(o), C_(energy.labels()),
+      : energy_(energy), x_(x), o_(o), C_(energy.labels()),
         two_beta_(2.0 * energy.beta()), two_beta2_(2.0 * energy.beta2()),
-        // Raw CSR arrays (public members of Boost's CSR graph): the inner loop
-        // then runs on three pointers the compiler keeps in registers.
-        rowstart_(g_.m_forward.m_rowstart.data()), column_(g_.m_forward.m_column.data()),
-        cliques_(boost::num_edges(g_) ? &g_[NeighbourGraph::edge_descriptor(0, 0)] : nullptr),
+        // The site graph's CSR arrays: the inner loop then runs on three
+        // pointers the compiler keeps in registers.
+        rowstart_(energy.graph().neighbour_offsets().data()), column_(energy.graph().neighbour_sites().data()),
+        cliques_(energy.graph().neighbour_cliques().data()),
         counted_bits_(o.update == SiteUpdate::metropolis ? counted_bits(energy.graph(), C_) : 0),
         kinds_(kinds_of(energy.graph(), cliques_, counted_bits_)),
         field_bits_(field_bits(energy.graph(), C_)),
@@ -226,7 +226,7 @@ class Sweeper {
   static Kinds kinds_of(const SiteGraph& graph, const NeighbourCliques* cliques, unsigned counted_bits) {
     if (graph.pairs().empty()) return counted_bits != 0 ? Kinds::counted : Kinds::triples;
     if (!graph.triples().empty()) return Kinds::both;
-    const std::size_t edges = boost::num_edges(graph.neighbours());
+    const std::size_t edges = graph.neighbour_cliques().size();
     for (std::size_t e = 0; e < edges; ++e)
       if (cliques[e].pairs != 1) return Kinds::pairs;
     return Kinds::unit_pairs;
@@ -449,7 +449,6 @@ class Sweeper {
   }
 
   const Energy& energy_;
-  const NeighbourGraph& g_;
   Labelling& x_;
   const AnnealOptions& o_;
   const int C_;

@@ -164,12 +164,13 @@ double Energy::total(const Labelling& labels, int threads) const {
 }
 
 double Energy::local(const Labelling& labels, SiteIndex s, Label l) const {
-  const NeighbourGraph& g = graph_->neighbours();
+  const auto neighbours = graph_->neighbours(s);
+  const auto cliques = graph_->cliques_with(s);
   long long agree3 = 0, agree2 = 0;
-  for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) {
-    if (labels[boost::target(e, g)] != l) continue;
-    agree3 += g[e].triples;
-    agree2 += g[e].pairs;
+  for (std::size_t k = 0; k < neighbours.size(); ++k) {
+    if (labels[neighbours[k]] != l) continue;
+    agree3 += cliques[k].triples;
+    agree2 += cliques[k].pairs;
   }
   return unary(s, l) - 2.0 * beta_ * static_cast<double>(agree3) - 2.0 * beta2_ * static_cast<double>(agree2);
 }

@@ -76,16 +76,17 @@ namespace {
 
 // Per site s (row of 2C): A_t, then B_t, for every label t.
 std::vector<std::int32_t> agreement_counts(const SiteGraph& graph, const Labelling& labels, int C) {
-  const NeighbourGraph& g = graph.neighbours();
   std::vector<std::int32_t> agree;
   detail::reserve_huge(agree, graph.size() * 2 * static_cast<std::size_t>(C));
   agree.assign(graph.size() * 2 * static_cast<std::size_t>(C), 0);
   for (SiteIndex s = 0; s < graph.size(); ++s) {
     std::int32_t* a = &agree[static_cast<std::size_t>(s) * 2 * C];
-    for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) {
-      const Label t = labels[boost::target(e, g)];
-      a[t] += g[e].triples;
-      a[C + t] += g[e].pairs;
+    const auto neighbours = graph.neighbours(s);
+    const auto cliques = graph.cliques_with(s);
+    for (std::size_t k = 0; k < neighbours.size(); ++k) {
+      const Label t = labels[neighbours[k]];
+      a[t] += cliques[k].triples;
+      a[C + t] += cliques[k].pairs;
     }
   }
   return agree;
@@ -142,10 +143,9 @@ std::optional<ConfigurationCounts> packed_configuration_counts(const SiteGraph& 
       return static_cast<std::size_t>((k.a * 0x9e3779b97f4a7c15ULL) ^ (k.b * 0xc2b2ae3d27d4eb4fULL) ^ (k.a >> 31));
     }
   };
-  const NeighbourGraph& g = graph.neighbours();
-  const SiteIndex* rowstart = g.m_forward.m_rowstart.data();
-  const SiteIndex* column = g.m_forward.m_column.data();
-  const NeighbourCliques* cliques = boost::num_edges(g) ? &g[NeighbourGraph::edge_descriptor(0, 0)] : nullptr;
+  const SiteIndex* rowstart = graph.neighbour_offsets().data();
+  const SiteIndex* column = graph.neighbour_sites().data();
+  const NeighbourCliques* cliques = graph.neighbour_cliques().data();
   const std::size_t K = static_cast<std::size_t>(C);
   std::unordered_map<Key, std::uint32_t, KeyHash> ids;
   std::vector<Key> keys;
@@ -179,7 +179,6 @@ std::optional<ConfigurationCounts> packed_configuration_counts(const SiteGraph& 
 
 ConfigurationCounts configuration_counts(const SiteGraph& graph, const Labelling& labels, int C) {
   if (auto packed = packed_configuration_counts(graph, labels, C)) return std::move(*packed);
-  const NeighbourGraph& g = graph.neighbours();
   const std::size_t K = static_cast<std::size_t>(C);
   std::unordered_map<std::vector<std::int32_t>, std::uint32_t, ConfigHash> ids;
   std::vector<std::vector<std::int32_t>> configs;
@@ -190,10 +189,12 @@ ConfigurationCounts configuration_counts(const SiteGraph& graph, const Labelling
   for (SiteIndex s = 0; s < graph.size(); ++s) {
     if (graph.degree(s) == 0) continue;
     std::fill(key.begin(), key.end(), 0);  // A_t, then B_t (no n by 2C table: its pages cost more than this)
-    for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) {
-      const Label t = labels[boost::target(e, g)];
-      key[t] += g[e].triples;
-      key[K + t] += g[e].pairs;
+    const auto neighbours = graph.neighbours(s);
+    const auto cliques = graph.cliques_with(s);
+    for (std::size_t k = 0; k < neighbours.size(); ++k) {
+      const Label t = labels[neighbours[k]];
+      key[t] += cliques[k].triples;
+      key[K + t] += cliques[k].pairs;
     }
     if (!have_last || key != last_key) {
       const auto [it, inserted] = ids.try_emplace(key, static_cast<std::uint32_t>(configs.size()));

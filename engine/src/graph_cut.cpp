@@ -2,7 +2,9 @@
 #include <mrf/graph_cut.hpp>
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <vector>
@@ -32,37 +34,19 @@ class FlowNetwork {
   using Edge = boost::graph_traits<Graph>::edge_descriptor;
 
   explicit FlowNetwork(const SiteGraph& sites) : n_(sites.size()) {
-    const NeighbourGraph& g = sites.neighbours();
-    const std::size_t neighbour_edges = boost::num_edges(g);
+    const std::size_t neighbour_edges = sites.neighbour_sites().size();
     if (2 * n_ + n_ + neighbour_edges + 2 >= std::numeric_limits<std::uint32_t>::max() / 2)
       throw Error("graph too large for the cut-based optimizers");
     // Rows in vertex order: site s → [source, sink, its neighbours in
-    // NeighbourGraph order]; the source → every site; the sink → every site.
+    // SiteGraph order]; the source → every site; the sink → every site.
+    // Boost's sorted-edges constructor reads them once from Rows, which
+    // computes each edge as it goes: no edge list of 8 bytes per edge.
     const Vertex source = static_cast<Vertex>(n_), sink = source + 1;
     const std::size_t m = 4 * n_ + neighbour_edges;
-    // The rows are written straight into the graph's compressed arrays (public
-    // members of Boost's CSR graph, which the sweeps read too): an edge list
-    // for Boost's constructor would be one more buffer of 8 bytes per edge to
-    // fault in and copy. Buffers of megabytes get transparent huge pages: a
-    // page fault per 4 KiB otherwise costs as much as the cuts (virtual
-    // machines).
-    graph_ = Graph(boost::edges_are_sorted, static_cast<std::pair<Vertex, Vertex>*>(nullptr),
-                   static_cast<std::pair<Vertex, Vertex>*>(nullptr), n_ + 2);
-    std::vector<std::uint32_t>& rowstart = graph_.m_forward.m_rowstart;
-    std::vector<Vertex>& column = graph_.m_forward.m_column;
-    detail::reserve_huge(column, m);
+    graph_ = Graph(boost::edges_are_sorted, Rows(sites, 0), Rows(sites, n_ + 2),
+                   static_cast<Graph::vertices_size_type>(n_ + 2), static_cast<Graph::edges_size_type>(m));
     row_.resize(n_ + 1);
-    for (SiteIndex s = 0; s < n_; ++s) {
-      row_[s] = rowstart[s] = static_cast<std::uint32_t>(column.size());
-      column.push_back(source);
-      column.push_back(sink);
-      for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) column.push_back(boost::target(e, g));
-    }
-    row_[n_] = rowstart[n_] = static_cast<std::uint32_t>(column.size());
-    for (SiteIndex s = 0; s < n_; ++s) column.push_back(s);
-    rowstart[n_ + 1] = static_cast<std::uint32_t>(column.size());
-    for (SiteIndex s = 0; s < n_; ++s) column.push_back(s);
-    rowstart[n_ + 2] = static_cast<std::uint32_t>(column.size());
+    for (SiteIndex s = 0; s <= n_; ++s) row_[s] = sites.neighbour_offsets()[s] + 2 * s;
 
     // Edge k of the rows above is edge index k of the graph.
     reverse_.resize(m);
@@ -77,11 +61,11 @@ class FlowNetwork {
       // Neighbour rows are sorted by target and the graph is symmetric: for
       // each t, the sites s < t reach it in increasing order, which is their
       // order in t's row, so a counter per site finds every reverse edge.
-      std::uint32_t k = row_[s] + 2;
-      for (auto [e, end] = boost::out_edges(s, g); e != end; ++e, ++k) {
-        const SiteIndex t = boost::target(*e, g);
+      const auto neighbours = sites.neighbours(s);
+      for (std::uint32_t j = 0; j < neighbours.size(); ++j) {
+        const SiteIndex t = neighbours[j];
         if (t < s) continue;  // paired when t was s
-        const std::uint32_t r = row_[t] + 2 + smaller_seen[t]++;
+        const std::uint32_t k = row_[s] + 2 + j, r = row_[t] + 2 + smaller_seen[t]++;
         reverse_[k] = Edge(t, r);
         reverse_[r] = Edge(s, k);
       }
@@ -107,7 +91,7 @@ class FlowNetwork {
     cost1_[s] += e1;
   }
 
-  // The k-th neighbour edge of s (in NeighbourGraph order), to t, with
+  // The k-th neighbour edge of s (in SiteGraph order), to t, with
   // E(0,0) = a, E(0,1) = b, E(1,0) = c, E(1,1) = d and b + c ≥ a + d:
   // E = a + (c − a) b_s + (d − c) b_t + (b + c − a − d) (1 − b_s) b_t.
   void add_pair(SiteIndex s, std::uint32_t k, SiteIndex t, double a, double b, double c, double d) {
@@ -143,6 +127,51 @@ class FlowNetwork {
   }
 
  private:
+  // The edges of the rows, in order, as (source vertex, target vertex): an
+  // input iterator for Boost's sorted-edges constructor. Position (v, i) is
+  // entry i of row v; the end is (n + 2, 0).
+  class Rows {
+   public:
+    using iterator_category = std::input_iterator_tag;
+    using value_type = std::pair<Vertex, Vertex>;
+    using difference_type = std::ptrdiff_t;
+    using pointer = const value_type*;
+    using reference = const value_type&;
+
+    Rows(const SiteGraph& sites, std::size_t v) : sites_(&sites), n_(sites.size()), v_(v) { settle(); }
+    reference operator*() const { return edge_; }
+    pointer operator->() const { return &edge_; }
+    Rows& operator++() {
+      ++i_;
+      settle();
+      return *this;
+    }
+    Rows operator++(int) {
+      Rows old = *this;
+      ++*this;
+      return old;
+    }
+    bool operator==(const Rows& o) const { return v_ == o.v_ && i_ == o.i_; }
+
+   private:
+    std::size_t length(std::size_t v) const { return v < n_ ? 2 + sites_->degree(static_cast<SiteIndex>(v)) : n_; }
+    // Moves past ended rows and sets edge_ to the edge at (v_, i_).
+    void settle() {
+      while (v_ < n_ + 2 && i_ == length(v_)) ++v_, i_ = 0;
+      if (v_ == n_ + 2) return;
+      const Vertex v = static_cast<Vertex>(v_);
+      if (v_ >= n_)
+        edge_ = {v, static_cast<Vertex>(i_)};
+      else if (i_ < 2)
+        edge_ = {v, static_cast<Vertex>(n_ + i_)};  // source, sink
+      else
+        edge_ = {v, sites_->neighbours(v)[i_ - 2]};
+    }
+    const SiteGraph* sites_;
+    std::size_t n_, v_, i_ = 0;
+    value_type edge_{};
+  };
+
   std::size_t n_;
   Graph graph_;
   std::vector<std::uint32_t> row_;  // n + 1: first edge of each site's row; row_[n] = the source's
@@ -158,13 +187,14 @@ class FlowNetwork {
 // position of t among the neighbours of s.
 template <class F>
 void for_each_pair(const Energy& energy, F&& f) {
-  const NeighbourGraph& g = energy.graph().neighbours();
-  for (SiteIndex s = 0; s < energy.graph().size(); ++s) {
-    std::uint32_t k = 0;
-    for (auto [e, end] = boost::out_edges(s, g); e != end; ++e, ++k) {
-      const SiteIndex t = boost::target(*e, g);
+  const SiteGraph& g = energy.graph();
+  for (SiteIndex s = 0; s < g.size(); ++s) {
+    const auto neighbours = g.neighbours(s);
+    const auto cliques = g.cliques_with(s);
+    for (std::uint32_t k = 0; k < neighbours.size(); ++k) {
+      const SiteIndex t = neighbours[k];
       if (t <= s) continue;
-      f(s, k, t, 2.0 * (energy.beta() * g[*e].triples + energy.beta2() * g[*e].pairs));
+      f(s, k, t, 2.0 * (energy.beta() * cliques[k].triples + energy.beta2() * cliques[k].pairs));
     }
   }
 }

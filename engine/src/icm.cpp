@@ -8,7 +8,7 @@ namespace mrf {
 OptimizeResult icm(const Energy& energy, Labelling x, const IcmOptions& o) {
   energy.check(x);
   if (o.max_sweeps < 0) throw Error("ICM sweeps must be >= 0");
-  const NeighbourGraph& g = energy.graph().neighbours();
+  const SiteGraph& g = energy.graph();
   const SiteIndex n = static_cast<SiteIndex>(energy.graph().size());
   const int C = energy.labels();
   const double two_beta = 2.0 * energy.beta(), two_beta2 = 2.0 * energy.beta2();
@@ -20,10 +20,12 @@ OptimizeResult icm(const Energy& energy, Labelling x, const IcmOptions& o) {
     for (SiteIndex s = 0; s < n; ++s) {
       std::fill(agree3.begin(), agree3.end(), 0);
       std::fill(agree2.begin(), agree2.end(), 0);
-      for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) {
-        const Label t = x[boost::target(e, g)];
-        agree3[t] += g[e].triples;
-        agree2[t] += g[e].pairs;
+      const auto neighbours = g.neighbours(s);
+      const auto cliques = g.cliques_with(s);
+      for (std::size_t k = 0; k < neighbours.size(); ++k) {
+        const Label t = x[neighbours[k]];
+        agree3[t] += cliques[k].triples;
+        agree2[t] += cliques[k].pairs;
       }
       const double* u = energy.unary_row(s);
       auto local = [&](int l) {

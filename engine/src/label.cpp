@@ -78,14 +78,13 @@ double normal_upper_quantile(double p) {
 // about one island expected in the whole graph, whatever its size (the
 // estimate's β leaves islands at a rate per site, so their number grows with n).
 double island_scale(const SiteGraph& graph, const std::vector<Gaussian>& gaussians, double beta, double beta2) {
-  const NeighbourGraph& g = graph.neighbours();
   const std::size_t n = graph.size();
   if (n < 2 || gaussians.size() < 2) return 1.0;
   std::vector<double> cost;
   cost.reserve(n);
   for (SiteIndex s = 0; s < n; ++s) {
     double a = 0.0, b = 0.0;
-    for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) a += g[e].triples, b += g[e].pairs;
+    for (const NeighbourCliques& c : graph.cliques_with(s)) a += c.triples, b += c.pairs;
     if (a + b > 0.0) cost.push_back(2.0 * beta * a + 2.0 * beta2 * b);
   }
   if (cost.empty()) return 1.0;
@@ -181,7 +180,6 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
         throw Error("number of labels " + std::to_string(C) + " exceeds the " + std::to_string(distinct) +
                     " distinct attribute values");
     }
-    const NeighbourGraph& g = graph.neighbours();
     Eigen::MatrixXd smooth = y, next(y.rows(), y.cols());
     for (int pass = 0; pass < smoothing_passes; ++pass) {
       // Column by column on plain arrays (column-major storage): a row
@@ -191,8 +189,8 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
         double* to = next.col(j).data();
         for (SiteIndex s = 0; s < n; ++s) {
           double sum = from[s];
-          for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) sum += from[boost::target(e, g)];
-          to[s] = sum / static_cast<double>(1 + boost::out_degree(s, g));
+          for (SiteIndex t : graph.neighbours(s)) sum += from[t];
+          to[s] = sum / static_cast<double>(1 + graph.degree(s));
         }
       }
       smooth.swap(next);

@@ -18,9 +18,8 @@ Labelling filter_labels(const SiteGraph& graph, Labelling labels, int C, FilterR
   if (passes < 0) throw Error("filter passes must be >= 0");
   if (threads < 0) throw Error("threads must be >= 0");
   label_counts(labels, C);  // validates the range
-  const NeighbourGraph& g = graph.neighbours();
-  const SiteIndex* rowstart = g.m_forward.m_rowstart.data();
-  const SiteIndex* column = g.m_forward.m_column.data();
+  const SiteIndex* rowstart = graph.neighbour_offsets().data();
+  const SiteIndex* column = graph.neighbour_sites().data();
   // C ≤ 4 and every site's degree below 2^16 − 1: the histogram is four 16-bit
   // fields of one word, added to without the store-to-load chain of
   // incrementing an array (the filter's cost on a mesh).

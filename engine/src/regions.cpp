@@ -12,16 +12,14 @@
 
 #include <mrf/error.hpp>
 
+#include "boost_site_graph.hpp"
+
 namespace mrf {
 namespace {
 
 struct SameLabel {
   const Labelling* labels = nullptr;
-  const NeighbourGraph* graph = nullptr;
-  template <class Edge>
-  bool operator()(const Edge& e) const {
-    return (*labels)[boost::source(e, *graph)] == (*labels)[boost::target(e, *graph)];
-  }
+  bool operator()(const detail::NeighbourEdge& e) const { return (*labels)[e.source] == (*labels)[e.target]; }
 };
 
 }  // namespace
@@ -30,14 +28,13 @@ Regions find_regions(const SiteGraph& graph, const Labelling& labels) {
   if (labels.size() != graph.size())
     throw Error("labelling has " + std::to_string(labels.size()) + " entries for " + std::to_string(graph.size()) +
                 " sites");
-  const NeighbourGraph& g = graph.neighbours();
   // The neighbour graph stores both directions of every relation, so the
   // depth-first components of the directed graph are the undirected ones.
-  boost::filtered_graph<NeighbourGraph, SameLabel> same(g, SameLabel{&labels, &g});
+  boost::filtered_graph<SiteGraph, SameLabel> same(graph, SameLabel{&labels});
   Regions r;
   r.region.resize(graph.size());
   const auto count = boost::connected_components(
-      same, boost::make_iterator_property_map(r.region.begin(), boost::get(boost::vertex_index, g)));
+      same, boost::make_iterator_property_map(r.region.begin(), get(boost::vertex_index, graph)));
   r.sizes.assign(static_cast<std::size_t>(count), 0);
   r.labels.assign(static_cast<std::size_t>(count), 0);
   for (std::size_t s = 0; s < graph.size(); ++s) {
@@ -60,10 +57,9 @@ Labelling merge_small_regions(const SiteGraph& graph, Labelling labels, std::siz
   std::vector<std::size_t> size = reg.sizes;
   std::vector<Label> label = reg.labels;
   std::vector<std::vector<std::uint32_t>> adjacent(R);
-  const NeighbourGraph& g = graph.neighbours();
   for (SiteIndex s = 0; s < graph.size(); ++s)
-    for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) {
-      const std::uint32_t a = reg.region[s], b = reg.region[boost::target(e, g)];
+    for (SiteIndex t : graph.neighbours(s)) {
+      const std::uint32_t a = reg.region[s], b = reg.region[t];
       if (a != b) adjacent[a].push_back(b);
     }
   using Entry = std::pair<std::size_t, std::uint32_t>;  // (size, region), smallest first

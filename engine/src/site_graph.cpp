@@ -12,6 +12,8 @@
 
 #include <mrf/error.hpp>
 
+#include "boost_site_graph.hpp"
+
 #include <mrf/detail/huge_pages.hpp>
 #include <mrf/detail/parallel.hpp>
 
@@ -133,17 +135,6 @@ void sort_small(std::uint64_t* a, std::size_t n) {
 
 }  // namespace
 
-// The edge bundles of a CSR graph are a protected member of its edge
-// storage's base class; a pointer to that member, formed in a class derived
-// from it, lets the constructor swap a filled vector in (as Boost's in-place
-// constructor does itself) instead of handing Boost a list of sources to sort.
-namespace {
-using EdgeStorage = decltype(NeighbourGraph::m_forward);
-struct EdgeBundles : EdgeStorage::inherited_edge_properties {
-  static constexpr auto member = &EdgeBundles::m_edge_properties;
-};
-}  // namespace
-
 SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Triple> triples, int threads)
     : sites_(sites), pairs_(std::move(pairs)), triples_(std::move(triples)) {
   if (sites_ >= std::numeric_limits<SiteIndex>::max()) throw Error("too many sites");
@@ -160,8 +151,9 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
   // counts each row's distinct neighbours, so that the second can write every
   // chunk's rows in place, in parallel: gather them, sort them, merge equal
   // ones into one edge with its counts.
-  std::vector<SiteIndex> rowstart, targets;
-  std::vector<NeighbourCliques> props;
+  std::vector<std::uint32_t>& rowstart = offsets_;
+  std::vector<SiteIndex>& targets = neighbour_sites_;
+  std::vector<NeighbourCliques>& props = neighbour_cliques_;
   detail::reserve_huge(rowstart, sites_ + 1);
   rowstart.resize(sites_ + 1);
   {
@@ -238,13 +230,6 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
       }
     });
   }
-  // The arrays are Boost's compressed rows as they are: swapped into the
-  // default graph (no vertices), whose vertex count is rowstart's size − 1.
-  // (NeighbourGraph(n) would zero-fill a row array of its own, only to have
-  // it swapped out and freed: 14 ms of a million-site build, on one thread.)
-  graph_.m_forward.m_rowstart.swap(rowstart);
-  graph_.m_forward.m_column.swap(targets);
-  (graph_.m_forward.*EdgeBundles::member).swap(props);
 }
 
 const ColourClasses& SiteGraph::colour_classes() const {
@@ -258,7 +243,7 @@ const ColourClasses& SiteGraph::colour_classes() const {
     const std::size_t colours =
         n == 0 ? 0
                : boost::sequential_vertex_coloring(
-                     graph_, boost::make_iterator_property_map(colour.begin(), boost::get(boost::vertex_index, graph_)));
+                     *this, boost::make_iterator_property_map(colour.begin(), get(boost::vertex_index, *this)));
     ColourClasses& out = colouring_->classes;
     // Within a class, sites by stretch of 2^16 indices, then by degree
     // (capped), then by index. Stretches: the annealing's threads each start

@@ -6,6 +6,7 @@
 #include <map>
 #include <thread>
 #include <tuple>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -17,10 +18,14 @@ using namespace mrf;
 
 namespace {
 const NeighbourCliques* find_edge(const SiteGraph& g, SiteIndex s, SiteIndex t) {
-  const auto& ng = g.neighbours();
-  for (auto e : boost::make_iterator_range(boost::out_edges(s, ng)))
-    if (boost::target(e, ng) == t) return &ng[e];
+  for (std::size_t k = 0; k < g.degree(s); ++k)
+    if (g.neighbours(s)[k] == t) return &g.cliques_with(s)[k];
   return nullptr;
+}
+
+template <class T>
+std::vector<T> copy(std::span<const T> a) {
+  return {a.begin(), a.end()};
 }
 }  // namespace
 
@@ -52,6 +57,31 @@ TEST(SiteGraph, TwoTrianglesShareAnEdge) {
   }
 }
 
+TEST(SiteGraph, NeighbourArraysAreSortedCompressedRows) {
+  // 0-1-2 and 0-2-3 share edge 0-2; pair (3, 4).
+  SiteGraph g(5, {{3, 4}}, {{0, 1, 2}, {2, 3, 0}});
+  EXPECT_EQ(copy(g.neighbour_offsets()), (std::vector<std::uint32_t>{0, 3, 5, 8, 11, 12}));
+  EXPECT_EQ(copy(g.neighbour_sites()), (std::vector<SiteIndex>{1, 2, 3, 0, 2, 0, 1, 3, 0, 2, 4, 3}));
+  std::vector<std::pair<int, int>> cliques;  // (triples, pairs)
+  for (const NeighbourCliques& c : g.neighbour_cliques()) cliques.push_back({c.triples, c.pairs});
+  EXPECT_EQ(cliques, (std::vector<std::pair<int, int>>{
+                         {1, 0}, {2, 0}, {1, 0}, {1, 0}, {1, 0}, {2, 0}, {1, 0}, {1, 0}, {1, 0}, {1, 0}, {0, 1}, {0, 1}}));
+  // Rows are views into the whole arrays.
+  for (SiteIndex s = 0; s < 5; ++s) {
+    const std::uint32_t begin = g.neighbour_offsets()[s];
+    EXPECT_EQ(g.neighbours(s).data(), g.neighbour_sites().data() + begin);
+    EXPECT_EQ(g.cliques_with(s).data(), g.neighbour_cliques().data() + begin);
+    EXPECT_EQ(g.neighbours(s).size(), g.degree(s));
+    EXPECT_EQ(g.cliques_with(s).size(), g.degree(s));
+  }
+  // A graph without sites has one offset and no entries.
+  const SiteGraph none;
+  EXPECT_EQ(copy(none.neighbour_offsets()), std::vector<std::uint32_t>{0});
+  EXPECT_TRUE(none.neighbour_sites().empty());
+  EXPECT_TRUE(none.neighbour_cliques().empty());
+  EXPECT_EQ(copy(SiteGraph(0, {}, {}).neighbour_offsets()), std::vector<std::uint32_t>{0});
+}
+
 TEST(SiteGraph, SiteWithoutCliquesHasNoNeighbours) {
   SiteGraph g(3, {}, {});
   for (SiteIndex s = 0; s < 3; ++s) EXPECT_EQ(g.degree(s), 0u);
@@ -80,14 +110,12 @@ TEST(SiteGraph, LargeGraphMatchesANaiveConstruction) {
   // same arrays, entry for entry.
   for (int threads : {2, 3, 0}) {
     const SiteGraph p(static_cast<std::size_t>(w) * h, pairs, triangles, threads);
-    const NeighbourGraph &a = g.neighbours(), &b = p.neighbours();
-    EXPECT_EQ(a.m_forward.m_rowstart, b.m_forward.m_rowstart) << threads;
-    EXPECT_EQ(a.m_forward.m_column, b.m_forward.m_column) << threads;
+    EXPECT_EQ(copy(g.neighbour_offsets()), copy(p.neighbour_offsets())) << threads;
+    EXPECT_EQ(copy(g.neighbour_sites()), copy(p.neighbour_sites())) << threads;
+    const auto a = g.neighbour_cliques(), b = p.neighbour_cliques();
+    ASSERT_EQ(a.size(), b.size()) << threads;
     std::size_t differ = 0;
-    for (std::size_t e = 0; e < boost::num_edges(a); ++e) {
-      const auto ea = NeighbourGraph::edge_descriptor(0, e);
-      differ += a[ea].triples != b[ea].triples || a[ea].pairs != b[ea].pairs;
-    }
+    for (std::size_t e = 0; e < a.size(); ++e) differ += a[e].triples != b[e].triples || a[e].pairs != b[e].pairs;
     EXPECT_EQ(differ, 0u) << threads;
     EXPECT_EQ(p.max_clique_sums().triples, g.max_clique_sums().triples) << threads;
     EXPECT_EQ(p.max_clique_sums().pairs, g.max_clique_sums().pairs) << threads;
@@ -98,13 +126,13 @@ TEST(SiteGraph, LargeGraphMatchesANaiveConstruction) {
       for (int b = 0; b < 3; ++b)
         if (a != b) ++expect[t[a]][t[b]].first;
   for (const Pair& p : pairs) ++expect[p[0]][p[1]].second, ++expect[p[1]][p[0]].second;
-  const NeighbourGraph& n = g.neighbours();
   std::size_t wrong = 0;
   std::uint64_t max_triples = 0, max_pairs = 0;
   for (SiteIndex s = 0; s < g.size(); ++s) {
     std::map<SiteIndex, std::pair<int, int>> got;
-    for (auto e : boost::make_iterator_range(boost::out_edges(s, n)))
-      got[boost::target(e, n)] = {n[e].triples, n[e].pairs};
+    for (std::size_t k = 0; k < g.degree(s); ++k)
+      got[g.neighbours(s)[k]] = {g.cliques_with(s)[k].triples, g.cliques_with(s)[k].pairs};
+    wrong += !std::ranges::is_sorted(g.neighbours(s));
     wrong += got != expect[s];
     std::uint64_t triples = 0, pairs = 0;
     for (const auto& [t, counts] : expect[s]) triples += counts.first, pairs += counts.second;
@@ -190,12 +218,10 @@ TEST(SiteGraph, ColourClassesAreTheGreedyColouringInSiteOrderByDegree) {
     }
   // Greedy in site order: no neighbour shares a site's colour, and every
   // smaller colour is taken by a neighbour of smaller index.
-  const NeighbourGraph& n = g.neighbours();
   std::size_t wrong = 0;
   for (SiteIndex s = 0; s < g.size(); ++s) {
     std::vector<bool> below(static_cast<std::size_t>(colour[s]), false);
-    for (auto e : boost::make_iterator_range(boost::out_edges(s, n))) {
-      const SiteIndex t = boost::target(e, n);
+    for (const SiteIndex t : g.neighbours(s)) {
       wrong += colour[t] == colour[s];
       if (t < s && colour[t] < colour[s]) below[static_cast<std::size_t>(colour[t])] = true;
     }

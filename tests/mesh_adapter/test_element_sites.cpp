@@ -28,10 +28,8 @@ using VI = SurfaceMesh::Vertex_index;
 using EdgePair = std::array<std::uint32_t, 2>;
 
 std::set<mrf::SiteIndex> neighbours_of(const mrf::SiteGraph& g, mrf::SiteIndex s) {
-  std::set<mrf::SiteIndex> out;
-  for (const auto e : boost::make_iterator_range(boost::out_edges(s, g.neighbours())))
-    out.insert(static_cast<mrf::SiteIndex>(boost::target(e, g.neighbours())));
-  return out;
+  const auto row = g.neighbours(s);
+  return {row.begin(), row.end()};
 }
 
 std::multiset<mrf::SiteIndex> as_set(const mrf::Triple& t) { return {t[0], t[1], t[2]}; }

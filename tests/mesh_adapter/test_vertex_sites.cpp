@@ -21,10 +21,8 @@ namespace {
 using VI = SurfaceMesh::Vertex_index;
 
 std::set<mrf::SiteIndex> neighbours_of(const mrf::SiteGraph& g, mrf::SiteIndex s) {
-  std::set<mrf::SiteIndex> out;
-  for (const auto e : boost::make_iterator_range(boost::out_edges(s, g.neighbours())))
-    out.insert(static_cast<mrf::SiteIndex>(boost::target(e, g.neighbours())));
-  return out;
+  const auto row = g.neighbours(s);
+  return {row.begin(), row.end()};
 }
 
 // The unordered vertex set of a triple.
@@ -50,8 +48,7 @@ TEST(VertexSites, ClosedMeshNeighboursAreEdgeNeighbours) {
   EXPECT_EQ(sphere.number_of_vertices() + sphere.number_of_faces(), sphere.number_of_edges() + 2);
   // On a closed mesh every edge lies in exactly two triangles.
   for (mrf::SiteIndex s = 0; s < g.size(); ++s)
-    for (const auto e : boost::make_iterator_range(boost::out_edges(s, g.neighbours())))
-      EXPECT_EQ(g.neighbours()[e].triples, 2u);
+    for (const mrf::NeighbourCliques& c : g.cliques_with(s)) EXPECT_EQ(c.triples, 2u);
 }
 
 TEST(VertexSites, SampleDinoDegrees) {
@@ -142,8 +139,8 @@ TEST(VertexSites, SameGraphOnAnyNumberOfThreads) {
     for (int threads : {2, 0}) {
       const mrf::SiteGraph many = vertex_site_graph(m, threads);
       EXPECT_EQ(many.triples(), one.triples()) << threads << quads;
-      EXPECT_EQ(many.neighbours().m_forward.m_column, one.neighbours().m_forward.m_column) << threads << quads;
-      EXPECT_EQ(many.neighbours().m_forward.m_rowstart, one.neighbours().m_forward.m_rowstart) << threads << quads;
+      EXPECT_TRUE(std::ranges::equal(many.neighbour_sites(), one.neighbour_sites())) << threads << quads;
+      EXPECT_TRUE(std::ranges::equal(many.neighbour_offsets(), one.neighbour_offsets())) << threads << quads;
     }
     EXPECT_THROW(vertex_site_graph(m, -1), mrf::Error);
   }

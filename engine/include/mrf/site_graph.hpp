@@ -11,9 +11,6 @@
 #include <span>
 #include <vector>
 
-#include <boost/graph/compressed_sparse_row_graph.hpp>
-#include <boost/range/iterator_range.hpp>
-
 
 namespace mrf {
 
@@ -24,9 +21,9 @@ using Pair = std::array<SiteIndex, 2>;
 /// A 3-site clique (a triangle of a mesh).
 using Triple = std::array<SiteIndex, 3>;
 
-/// Per-neighbour multiplicities carried on each directed edge s -> t of the
-/// neighbour graph: how many 3-site and how many 2-site cliques contain both
-/// s and t. The Potts prior of eqs. (6)-(8) reads only these two numbers.
+/// The multiplicities of one neighbour relation s -> t: how many 3-site and
+/// how many 2-site cliques contain both s and t. The Potts prior of eqs.
+/// (6)-(8) reads only these two numbers.
 struct NeighbourCliques {
   std::uint16_t triples = 0;
   std::uint16_t pairs = 0;
@@ -51,15 +48,14 @@ struct ColourClasses {
   std::vector<std::size_t> begin;   ///< #classes + 1 offsets into sites
 };
 
-/// Boost.Graph CSR graph of the neighbourhood: both directions of every
-/// neighbour relation are stored, so out_edges(s) lists every neighbour of s once.
-using NeighbourGraph =
-    boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, NeighbourCliques,
-                                       boost::no_property, SiteIndex, SiteIndex>;
-
 /// n sites, their explicit 2- and 3-site clique lists, a per-site incidence
 /// index into each list, and the neighbour graph (two sites are neighbours when
-/// they share a clique).
+/// they share a clique) in compressed sparse rows.
+///
+/// The neighbour graph stores both directions of every relation: row s lists
+/// every neighbour of s once, in increasing order, and entry k of the rows
+/// carries the multiplicities of its relation (NeighbourCliques). It has
+/// #E < 2^32 − 1 entries (twice the number of neighbour pairs).
 ///
 /// Cliques are unordered: (a, b, c) and (b, c, a) are the same clique; a
 /// clique listed twice counts twice. A clique may not repeat a site.
@@ -92,12 +88,28 @@ class SiteGraph {
   /// Indices into triples() of the 3-site cliques that contain site s, in increasing order.
   std::span<const std::uint32_t> triples_of(SiteIndex s) const { return incidence().triples.of(s); }
 
-  /// The neighbour graph; its edge bundle gives the clique multiplicities.
-  const NeighbourGraph& neighbours() const { return graph_; }
+  /// Row offsets of the neighbour graph, n + 1 entries, offsets[0] = 0 and
+  /// offsets[n] = #E: row s is entries [offsets[s], offsets[s + 1]) of
+  /// neighbour_sites() and neighbour_cliques().
+  std::span<const std::uint32_t> neighbour_offsets() const { return offsets_; }
+  /// The neighbours of every site, row by row: #E site indices in [0, n).
+  std::span<const SiteIndex> neighbour_sites() const { return neighbour_sites_; }
+  /// The multiplicities of every neighbour relation, row by row: #E entries,
+  /// entry k for the relation of its row's site to neighbour_sites()[k].
+  std::span<const NeighbourCliques> neighbour_cliques() const { return neighbour_cliques_; }
+  /// The neighbours of site s in increasing order, degree(s) entries.
+  std::span<const SiteIndex> neighbours(SiteIndex s) const {
+    return {neighbour_sites_.data() + offsets_[s], neighbour_sites_.data() + offsets_[s + 1]};
+  }
+  /// The multiplicities of the relations of site s, degree(s) entries:
+  /// entry k for neighbours(s)[k].
+  std::span<const NeighbourCliques> cliques_with(SiteIndex s) const {
+    return {neighbour_cliques_.data() + offsets_[s], neighbour_cliques_.data() + offsets_[s + 1]};
+  }
   /// Number of neighbours of site s.
-  std::size_t degree(SiteIndex s) const { return boost::out_degree(s, graph_); }
+  std::size_t degree(SiteIndex s) const { return offsets_[s + 1] - offsets_[s]; }
   /// The largest, over the sites s, of Σ_t triples(s, t) and of Σ_t pairs(s, t)
-  /// (the edge bundles of s summed over its neighbours: twice the 3-site
+  /// (cliques_with(s) summed over the neighbours of s: twice the 3-site
   /// cliques containing s, and its 2-site cliques). Counters packed into
   /// 16-bit fields per label hold a site's counts when both are ≤ 65535.
   const NeighbourCliqueSums& max_clique_sums() const { return max_clique_sums_; }
@@ -132,7 +144,9 @@ class SiteGraph {
   std::vector<Triple> triples_;
   std::shared_ptr<Incidence> incidence_ = std::make_shared<Incidence>();
   std::shared_ptr<Colouring> colouring_ = std::make_shared<Colouring>();
-  NeighbourGraph graph_;
+  std::vector<std::uint32_t> offsets_ = {0};  // n + 1
+  std::vector<SiteIndex> neighbour_sites_;    // #E
+  std::vector<NeighbourCliques> neighbour_cliques_;  // #E
   NeighbourCliqueSums max_clique_sums_;
 };
 
