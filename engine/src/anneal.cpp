@@ -7,7 +7,6 @@
 #include <string>
 #include <thread>
 
-#include <mrf/detail/huge_pages.hpp>
 #include <mrf/detail/parallel.hpp>
 #include <mrf/error.hpp>
 #include <mrf/random.hpp>
@@ -164,7 +163,7 @@ class Sweeper {
         kinds_(kinds_of(energy.graph(), cliques_, counted_bits_)),
         field_bits_(field_bits(energy.graph(), C_)),
         shared_(threads > 1),
-        unary_(o.update == SiteUpdate::metropolis ? ordered_unary(energy, o.threads) : detail::HugeBuffer<double>()) {
+        unary_(o.update == SiteUpdate::metropolis ? ordered_unary(energy, o.threads) : std::vector<double>()) {
     if (kinds_ != Kinds::counted) return;
     if (C_ * counted_bits_ <= 32)
       init_counts(words32_);
@@ -211,10 +210,10 @@ class Sweeper {
   // reads it front to back instead of fetching each cache line once per
   // colour class with sites in it. At a million sites, C = 3, annealing
   // 0.55 → 0.47 s on one thread, 0.31 → 0.27 s on two.
-  static detail::HugeBuffer<double> ordered_unary(const Energy& energy, int threads) {
+  static std::vector<double> ordered_unary(const Energy& energy, int threads) {
     const std::vector<SiteIndex>& sites = energy.graph().colour_classes().sites;
     const std::size_t C = static_cast<std::size_t>(energy.labels());
-    detail::HugeBuffer<double> out(sites.size() * C);
+    std::vector<double> out(sites.size() * C);
     detail::for_chunks(sites.size(), std::size_t{1} << 15, detail::worker_count(threads, sites.size()),
                        [&](std::size_t begin, std::size_t end, std::size_t, std::size_t) {
                          for (std::size_t p = begin; p < end; ++p)
@@ -384,14 +383,14 @@ class Sweeper {
   // the neighbour graph's rows front to back; the writes by position go to
   // one window per colour class (ColourClasses orders a class by stretch).
   template <class Word>
-  void init_counts(detail::HugeBuffer<Word>& words) {
+  void init_counts(std::vector<Word>& words) {
     const std::vector<SiteIndex>& sites = energy_.graph().colour_classes().sites;
     const std::size_t n = sites.size();
     const std::size_t workers = detail::worker_count(o_.threads, n);
     constexpr std::size_t chunk = std::size_t{1} << 15;
-    position_ = detail::HugeBuffer<SiteIndex>(n);
-    ordered_labels_ = detail::HugeBuffer<Label>(n);
-    words = detail::HugeBuffer<Word>(n);
+    position_ = std::vector<SiteIndex>(n);
+    ordered_labels_ = std::vector<Label>(n);
+    words = std::vector<Word>(n);
     SiteIndex* const position = position_.data();
     detail::for_chunks(n, chunk, workers, [&](std::size_t p, std::size_t end, std::size_t, std::size_t) {
       for (; p < end; ++p) position[sites[p]] = static_cast<SiteIndex>(p);
@@ -460,15 +459,15 @@ class Sweeper {
   const Kinds kinds_;
   const unsigned field_bits_;
   const bool shared_;
-  const detail::HugeBuffer<double> unary_;  // colour order, Metropolis only
+  const std::vector<double> unary_;  // colour order, Metropolis only
   // The counted kind's state: each site's position in the colour order, and,
   // which its sweeps update (hence mutable, as the labels behind x_ are),
   // the labels by position and the count words (32-bit when C·W ≤ 32, else
   // 64-bit).
-  detail::HugeBuffer<SiteIndex> position_;
-  mutable detail::HugeBuffer<Label> ordered_labels_;
-  mutable detail::HugeBuffer<std::uint32_t> words32_;
-  mutable detail::HugeBuffer<std::uint64_t> words64_;
+  std::vector<SiteIndex> position_;
+  mutable std::vector<Label> ordered_labels_;
+  mutable std::vector<std::uint32_t> words32_;
+  mutable std::vector<std::uint64_t> words64_;
 };
 
 }  // namespace

@@ -11,7 +11,6 @@
 
 #include <mrf/detail/parallel.hpp>
 
-#include <mrf/detail/huge_pages.hpp>
 
 namespace mrf {
 
@@ -73,7 +72,7 @@ Energy::Energy(const SiteGraph& graph, const Model& model, const Eigen::MatrixXd
   if (!std::isfinite(beta_) || !std::isfinite(beta2_)) throw Error("beta is not finite");
   for (int l = 0; l < labels_; ++l)
     if (!std::isfinite(model.alpha[l])) throw Error("alpha of label " + std::to_string(l) + " is not finite");
-  unary_.resize(n * labels_);  // every entry is first written with its α below
+  unary_.resize(n * labels_);
   if (model.gaussians.empty()) {
     for (std::size_t s = 0; s < n; ++s)
       for (int l = 0; l < labels_; ++l) unary_[s * labels_ + l] = model.alpha[l];

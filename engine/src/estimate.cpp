@@ -16,7 +16,6 @@
 
 #include <mrf/error.hpp>
 
-#include <mrf/detail/huge_pages.hpp>
 
 namespace mrf {
 
@@ -76,9 +75,7 @@ namespace {
 
 // Per site s (row of 2C): A_t, then B_t, for every label t.
 std::vector<std::int32_t> agreement_counts(const SiteGraph& graph, const Labelling& labels, int C) {
-  std::vector<std::int32_t> agree;
-  detail::reserve_huge(agree, graph.size() * 2 * static_cast<std::size_t>(C));
-  agree.assign(graph.size() * 2 * static_cast<std::size_t>(C), 0);
+  std::vector<std::int32_t> agree(graph.size() * 2 * static_cast<std::size_t>(C), 0);
   for (SiteIndex s = 0; s < graph.size(); ++s) {
     std::int32_t* a = &agree[static_cast<std::size_t>(s) * 2 * C];
     const auto neighbours = graph.neighbours(s);

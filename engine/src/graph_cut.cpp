@@ -14,8 +14,6 @@
 
 #include <mrf/error.hpp>
 
-#include <mrf/detail/huge_pages.hpp>
-
 namespace mrf {
 namespace {
 
@@ -175,9 +173,9 @@ class FlowNetwork {
   std::size_t n_;
   Graph graph_;
   std::vector<std::uint32_t> row_;  // n + 1: first edge of each site's row; row_[n] = the source's
-  detail::HugeVector<Edge> reverse_;
+  std::vector<Edge> reverse_;
   std::vector<Edge> predecessor_;
-  detail::HugeVector<double> capacity_, residual_;
+  std::vector<double> capacity_, residual_;
   std::vector<boost::default_color_type> colour_;
   std::vector<long> distance_;
   std::vector<double> cost0_, cost1_;

@@ -13,7 +13,6 @@
 #include <string>
 #include <vector>
 
-#include <mrf/detail/huge_pages.hpp>
 #include <mrf/detail/parallel.hpp>
 #include <mrf/error.hpp>
 #include <mrf/random.hpp>
@@ -161,8 +160,8 @@ void bucket_sort(At at, std::size_t m, ValueRow* out, int depth) {
 // The values y[0..n) with their rows in increasing order of value, ties by
 // row: the order one std::sort of (value, row) pairs gives, in near-linear
 // time (bucket_sort).
-detail::HugeVector<ValueRow> sort_values(const double* y, std::size_t n) {
-  detail::HugeVector<ValueRow> out(n);
+std::vector<ValueRow> sort_values(const double* y, std::size_t n) {
+  std::vector<ValueRow> out(n);
   bucket_sort([&](std::size_t i) { return ValueRow{y[i], static_cast<std::uint32_t>(i)}; }, n, out.data(), 0);
   return out;
 }
@@ -170,8 +169,8 @@ detail::HugeVector<ValueRow> sort_values(const double* y, std::size_t n) {
 // The values of a scalar field in increasing order with their prefix sums:
 // what the sorted iterations read, computed once for every restart.
 struct SortedValues {
-  detail::HugeVector<ValueRow> v;  // (value, row)
-  detail::HugeVector<double> prefix;
+  std::vector<ValueRow> v;  // (value, row)
+  std::vector<double> prefix;
 
   SortedValues(const double* y, std::size_t n) : v(sort_values(y, n)), prefix(n + 1, 0.0) {
     for (std::size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + v[k].first;
@@ -185,9 +184,9 @@ struct SortedValues {
 // pass over all n values. centre: C values, updated in place; returns the
 // iterations made and fills assign (n cluster indices into centre).
 int lloyd_1d(const SortedValues& sorted, std::size_t n, int C, double* centre, int max_iterations,
-             detail::HugeVector<int>& assign) {
-  const detail::HugeVector<ValueRow>& v = sorted.v;
-  const detail::HugeVector<double>& prefix = sorted.prefix;
+             std::vector<int>& assign) {
+  const std::vector<ValueRow>& v = sorted.v;
+  const std::vector<double>& prefix = sorted.prefix;
   const std::size_t K = static_cast<std::size_t>(C);
   std::vector<int> by_centre(K), last_order(K, -1);  // cluster indices by increasing centre
   std::vector<std::size_t> begin(K + 1), last(K + 1, n + 1);  // range of by_centre[j] in v
@@ -246,7 +245,7 @@ int lloyd_1d(const SortedValues& sorted, std::size_t n, int C, double* centre, i
 // the sorted values of a scalar field, made on first use and kept for the
 // other restarts.
 struct Run {
-  detail::HugeVector<int> assign;  // n cluster indices
+  std::vector<int> assign;  // n cluster indices
   Eigen::MatrixXd centres;         // C by d
   int iterations = 0;
 };
@@ -257,9 +256,7 @@ Run kmeans_run(const Eigen::MatrixXd& y, int C, const KMeansOptions& options, st
   SplitMix64 rng(seed);
   Eigen::MatrixXd centres(C, d);
   // k-means++: each next centre drawn with probability ∝ squared distance.
-  // Work arrays of n entries get huge pages (detail::HugeVector): fresh 4 KiB
-  // pages cost more in faults than the passes over them.
-  detail::HugeVector<double> dist2(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
+  std::vector<double> dist2(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
   Eigen::Index first = static_cast<Eigen::Index>(rng.uniform() * static_cast<double>(n));
   centres.row(0) = y.row(std::min(first, n - 1));
   // d = 1 (the usual scalar attribute) runs on plain arrays: Eigen's 1-element
@@ -291,7 +288,7 @@ Run kmeans_run(const Eigen::MatrixXd& y, int C, const KMeansOptions& options, st
   }
 
   Run result;
-  detail::HugeVector<int>& assign = result.assign;
+  std::vector<int>& assign = result.assign;
   assign.assign(static_cast<std::size_t>(n), -1);
   if (y1) {
     // Sorted iterations from the start while the bucket sort's 24 n bytes of
@@ -400,7 +397,7 @@ void fill_empty_clusters(const Eigen::MatrixXd& y, int C, Run& run) {
 // Σ_i |y_i − m_{a_i}|², m_c the mean of cluster c's rows: the within-cluster
 // sum of squares that ranks the restarts. Column by column in row order, so
 // that a zero column adds exactly nothing.
-double within_sum_of_squares(const Eigen::MatrixXd& y, int C, const detail::HugeVector<int>& assign) {
+double within_sum_of_squares(const Eigen::MatrixXd& y, int C, const std::vector<int>& assign) {
   const Eigen::Index n = y.rows();
   std::vector<std::size_t> count(static_cast<std::size_t>(C), 0);
   for (Eigen::Index i = 0; i < n; ++i) ++count[assign[i]];
@@ -465,7 +462,7 @@ KMeansResult kmeans(const Eigen::MatrixXd& y, int C, const KMeansOptions& option
     }
   }
   const Eigen::MatrixXd& centres = best.centres;
-  const detail::HugeVector<int>& assign = best.assign;
+  const std::vector<int>& assign = best.assign;
   result.iterations = best.iterations;
   result.labels.assign(static_cast<std::size_t>(n), 0);
 

@@ -14,7 +14,6 @@
 
 #include "boost_site_graph.hpp"
 
-#include <mrf/detail/huge_pages.hpp>
 #include <mrf/detail/parallel.hpp>
 
 namespace mrf {
@@ -27,12 +26,10 @@ constexpr unsigned stretch_bits = 16;
 template <std::size_t K>
 void build_incidence(std::size_t n, const std::vector<std::array<SiteIndex, K>>& cliques,
                      std::vector<std::uint32_t>& offsets, std::vector<std::uint32_t>& incidence) {
-  detail::reserve_huge(offsets, n + 1);
   offsets.assign(n + 1, 0);
   for (const auto& c : cliques)
     for (SiteIndex s : c) ++offsets[s + 1];
   for (std::size_t s = 0; s < n; ++s) offsets[s + 1] += offsets[s];
-  detail::reserve_huge(incidence, offsets[n]);
   incidence.resize(offsets[n]);
   std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
   for (std::uint32_t i = 0; i < cliques.size(); ++i)
@@ -47,7 +44,7 @@ void build_incidence(std::size_t n, const std::vector<std::array<SiteIndex, K>>&
 // The other K − 1 sites of each K-site clique of every site s, in clique
 // order: entries[(K − 1)·offsets[s], (K − 1)·offsets[s + 1]).
 struct OtherSites {
-  detail::HugeVector<std::uint32_t> offsets;
+  std::vector<std::uint32_t> offsets;
   // Not zero-filled: its pages are first written by the filling threads, so
   // their page faults are taken in parallel too.
   std::unique_ptr<SiteIndex[]> entries;
@@ -71,7 +68,7 @@ OtherSites build_other_sites(std::size_t n, const std::vector<std::array<SiteInd
   // threads ran no faster than one).
   const std::size_t parts = cliques.size() < (std::size_t{1} << 16) ? 1 : workers;
   auto range = [&](std::size_t w) { return std::pair{n * w / parts, n * (w + 1) / parts}; };
-  detail::HugeVector<std::uint32_t>& offsets = out.offsets;
+  std::vector<std::uint32_t>& offsets = out.offsets;
   offsets.assign(n + 1, 0);
   detail::run_tasks(parts, parts, [&](std::size_t w, std::size_t) {
     const auto [begin, end] = range(w);
@@ -83,10 +80,9 @@ OtherSites build_other_sites(std::size_t n, const std::vector<std::array<SiteInd
   const std::size_t size = (K - 1) * std::size_t{offsets[n]};
   out.entries = std::make_unique_for_overwrite<SiteIndex[]>(size);
   SiteIndex* const other = out.entries.get();
-  detail::advise_huge_pages(other, size * sizeof(SiteIndex));
   detail::run_tasks(parts, parts, [&](std::size_t w, std::size_t) {
     const auto [begin, end] = range(w);
-    detail::HugeVector<std::uint32_t> fill(offsets.begin() + begin, offsets.begin() + end);
+    std::vector<std::uint32_t> fill(offsets.begin() + begin, offsets.begin() + end);
     for (const auto& c : cliques)
       for (std::size_t a = 0; a < K; ++a) {
         if (c[a] < begin || c[a] >= end) continue;
@@ -154,7 +150,6 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
   std::vector<std::uint32_t>& rowstart = offsets_;
   std::vector<SiteIndex>& targets = neighbour_sites_;
   std::vector<NeighbourCliques>& props = neighbour_cliques_;
-  detail::reserve_huge(rowstart, sites_ + 1);
   rowstart.resize(sites_ + 1);
   {
     const OtherSites tri = build_other_sites(sites_, triples_, workers);
@@ -171,7 +166,7 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
     {
       // Distinct neighbours, marked in an array per thread (site → the last
       // row that saw it).
-      std::vector<detail::HugeVector<SiteIndex>> seen(workers);
+      std::vector<std::vector<SiteIndex>> seen(workers);
       detail::for_chunks(sites_, chunk, workers, [&](std::size_t begin, std::size_t end, std::size_t, std::size_t w) {
         if (seen[w].empty()) seen[w].assign(sites_, std::numeric_limits<SiteIndex>::max());
         SiteIndex* mark = seen[w].data();
@@ -198,13 +193,10 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
     // Zero-filled by std::vector (fresh pages: a third of the build on one
     // thread), each array on a thread of its own.
     detail::run_tasks(std::min<std::size_t>(workers, 2), 2, [&](std::size_t task, std::size_t) {
-      if (task == 0) {
-        detail::reserve_huge(targets, edges);
+      if (task == 0)
         targets.resize(edges);
-      } else {
-        detail::reserve_huge(props, edges);
+      else
         props.resize(edges);
-      }
     });
     detail::for_chunks(sites_, chunk, workers, [&](std::size_t begin, std::size_t end, std::size_t, std::size_t) {
       std::vector<std::uint64_t> row;  // (site << 1) | is_pair
@@ -237,9 +229,7 @@ const ColourClasses& SiteGraph::colour_classes() const {
   if (!colouring_) return none;
   std::call_once(colouring_->built, [this] {
     const std::size_t n = sites_;
-    // Huge pages: on a million sites, 4 KiB pages cost more in faults than the
-    // colouring itself.
-    detail::HugeBuffer<SiteIndex> colour(n);  // every entry set by the colouring
+    std::vector<SiteIndex> colour(n);
     const std::size_t colours =
         n == 0 ? 0
                : boost::sequential_vertex_coloring(
@@ -264,7 +254,6 @@ const ColourClasses& SiteGraph::colour_classes() const {
     for (std::size_t k = 0; k + 1 < fill.size(); ++k) fill[k + 1] += fill[k];
     out.begin.resize(colours + 1);
     for (std::size_t c = 0; c <= colours; ++c) out.begin[c] = fill[c * stretches * degrees];
-    detail::reserve_huge(out.sites, n);
     out.sites.resize(n);
     for (std::size_t s = 0; s < n; ++s) out.sites[fill[key(s)]++] = static_cast<SiteIndex>(s);
   });

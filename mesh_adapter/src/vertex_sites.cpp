@@ -6,7 +6,6 @@
 #include <vector>
 
 #include <mrf/error.hpp>
-#include <mrf/detail/huge_pages.hpp>
 #include <mrf/detail/parallel.hpp>
 
 namespace mrf::mesh {
@@ -41,7 +40,7 @@ SiteGraph vertex_site_graph(const SurfaceMesh& mesh, int threads) {
   std::vector<Triple> triples;
   if (workers == 1) {
     // One pass: a triangle mesh has exactly F triples; polygons add more.
-    mrf::detail::reserve_huge(triples, F);
+    triples.reserve(F);
     std::vector<SiteIndex> ring;
     for (const auto f : mesh.faces()) {
       const auto h0 = mesh.halfedge(f), h1 = mesh.next(h0), h2 = mesh.next(h1);
@@ -58,7 +57,7 @@ SiteGraph vertex_site_graph(const SurfaceMesh& mesh, int threads) {
     // First as if every face were a triangle (a triple per face, at its
     // index), the common case, in one pass over chunks of faces; a chunk that
     // meets a polygon says so.
-    mrf::detail::reserve_huge(triples, F);
+    triples.reserve(F);
     triples.resize(F);
     std::vector<char> polygon(chunks, 0);
     detail::for_chunks(F, chunk, workers, [&](std::size_t i, std::size_t end, std::size_t c, std::size_t) {
@@ -84,7 +83,6 @@ SiteGraph vertex_site_graph(const SurfaceMesh& mesh, int threads) {
         first[c + 1] = count;
       });
       for (std::size_t c = 0; c < chunks; ++c) first[c + 1] += first[c];
-      mrf::detail::reserve_huge(triples, first[chunks]);
       triples.resize(first[chunks]);
       detail::for_chunks(F, chunk, workers, [&](std::size_t begin, std::size_t end, std::size_t c, std::size_t) {
         fan(begin, end, triples.data() + first[c]);

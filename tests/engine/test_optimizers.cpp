@@ -146,8 +146,7 @@ TEST(GraphCut, ExactBeatsAnnealingOnAPlantedGrid) {
   EXPECT_GT(test::agreement(exact.labels, truth), 0.97);
 }
 
-// Cuts on a graph whose flow network spans megabytes (its buffers then come
-// from their own huge-page mappings): with two labels expansion reaches the
+// Cuts on a graph whose flow network spans megabytes: with two labels expansion reaches the
 // exact minimum, and with three its result admits no improving single-site
 // change, since every such change is an expansion move.
 TEST(GraphCut, LargeNetworksKeepTheirGuarantees) {

@@ -97,7 +97,7 @@ TEST(SiteGraph, TorusGridIsSixRegular) {
   }
 }
 
-// A graph large enough for the huge-page buffers, against a naive
+// A graph of several chunks of sites, against a naive
 // construction: per site, a map from each neighbour to its clique counts.
 TEST(SiteGraph, LargeGraphMatchesANaiveConstruction) {
   const int w = 480, h = 400;  // 192,000 sites

@@ -8,7 +8,6 @@
 
 #include <Eigen/Core>
 
-#include <mrf/detail/huge_pages.hpp>
 #include <mrf/labelling.hpp>
 #include <mrf/model.hpp>
 #include <mrf/site_graph.hpp>
@@ -63,7 +62,7 @@ class Energy {
   const SiteGraph* graph_;
   int labels_;
   double beta_, beta2_;
-  detail::HugeBuffer<double> unary_;  // n by C, row-major
+  std::vector<double> unary_;  // n by C, row-major
 };
 
 /// E_obs(y | l) for one d-vector y and one Gaussian (no α).
