@@ -14,6 +14,8 @@
 
 #include <mrf/error.hpp>
 
+#include "huge_pages.hpp"
+
 namespace mrf {
 namespace {
 
@@ -173,9 +175,9 @@ class FlowNetwork {
   std::size_t n_;
   Graph graph_;
   std::vector<std::uint32_t> row_;  // n + 1: first edge of each site's row; row_[n] = the source's
-  std::vector<Edge> reverse_;
+  detail::HugeVector<Edge> reverse_;  // the edge arrays: huge pages
   std::vector<Edge> predecessor_;
-  std::vector<double> capacity_, residual_;
+  detail::HugeVector<double> capacity_, residual_;
   std::vector<boost::default_color_type> colour_;
   std::vector<long> distance_;
   std::vector<double> cost0_, cost1_;
