@@ -41,10 +41,9 @@ class Sweep {
         two_beta_(2.0 * energy.beta()), two_beta2_(2.0 * energy.beta2()) {
     // The neighbour rows in CSR form: row s is [offsets_[s], offsets_[s + 1])
     // of neighbours_ and cliques_.
-    const NeighbourGraph& g = energy.graph().neighbours();
-    offsets_ = g.m_forward.m_rowstart.data();
-    neighbours_ = g.m_forward.m_column.data();
-    cliques_ = boost::num_edges(g) ? &g[NeighbourGraph::edge_descriptor(0, 0)] : nullptr;
+    offsets_ = energy.graph().neighbour_offsets().data();
+    neighbours_ = energy.graph().neighbour_sites().data();
+    cliques_ = energy.graph().neighbour_cliques().data();
   }
 
   // Updates sites[0, count) in sweep `sweep` at temperature 1 / inv_t. Sites

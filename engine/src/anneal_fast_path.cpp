@@ -58,10 +58,9 @@ bool CountedMetropolis::applies(const Energy& energy, const AnnealOptions& optio
 CountedMetropolis::CountedMetropolis(const Energy& energy, Labelling& x, const AnnealOptions& options, bool shared)
     : energy_(energy), x_(x), seed_(options.seed), shared_(shared), C_(static_cast<unsigned>(energy.labels())),
       two_beta_(2.0 * energy.beta()), packed_(energy.labels()) {
-  const NeighbourGraph& g = energy.graph().neighbours();
-  offsets_ = g.m_forward.m_rowstart.data();
-  neighbours_ = g.m_forward.m_column.data();
-  cliques_ = boost::num_edges(g) ? &g[NeighbourGraph::edge_descriptor(0, 0)] : nullptr;
+  offsets_ = energy.graph().neighbour_offsets().data();
+  neighbours_ = energy.graph().neighbour_sites().data();
+  cliques_ = energy.graph().neighbour_cliques().data();
 
   const std::vector<SiteIndex>& sites = energy.graph().colour_classes().sites;
   const std::size_t n = sites.size();

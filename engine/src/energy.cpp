@@ -11,7 +11,6 @@
 
 #include <mrf/detail/parallel.hpp>
 
-#include <mrf/detail/huge_pages.hpp>
 
 namespace mrf {
 
@@ -65,7 +64,7 @@ Energy::Energy(const SiteGraph& graph, const Model& model, const Eigen::MatrixXd
   if (!std::isfinite(beta_) || !std::isfinite(beta2_)) throw Error("beta is not finite");
   for (int l = 0; l < labels_; ++l)
     if (!std::isfinite(model.alpha[l])) throw Error("alpha of label " + std::to_string(l) + " is not finite");
-  unary_.resize(n * labels_);  // every entry is first written with its α below
+  unary_.resize(n * labels_);
   if (model.gaussians.empty()) {
     for (std::size_t s = 0; s < n; ++s)
       for (int l = 0; l < labels_; ++l) unary_[s * labels_ + l] = model.alpha[l];
@@ -156,12 +155,13 @@ double Energy::total(const Labelling& labels, int threads) const {
 }
 
 double Energy::local(const Labelling& labels, SiteIndex s, Label l) const {
-  const NeighbourGraph& g = graph_->neighbours();
+  const auto neighbours = graph_->neighbours(s);
+  const auto cliques = graph_->cliques_with(s);
   long long agree3 = 0, agree2 = 0;
-  for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) {
-    if (labels[boost::target(e, g)] != l) continue;
-    agree3 += g[e].triples;
-    agree2 += g[e].pairs;
+  for (std::size_t k = 0; k < neighbours.size(); ++k) {
+    if (labels[neighbours[k]] != l) continue;
+    agree3 += cliques[k].triples;
+    agree2 += cliques[k].pairs;
   }
   return unary(s, l) - 2.0 * beta_ * static_cast<double>(agree3) - 2.0 * beta2_ * static_cast<double>(agree2);
 }

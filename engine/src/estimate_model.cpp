@@ -68,14 +68,13 @@ void estimate_spatial_prior(const SiteGraph& graph, const Eigen::MatrixXd& y, in
 // about one island expected in the whole graph, whatever its size (the
 // estimate's β leaves islands at a rate per site, so their number grows with n).
 double island_scale(const SiteGraph& graph, const std::vector<Gaussian>& gaussians, double beta, double beta2) {
-  const NeighbourGraph& g = graph.neighbours();
   const std::size_t n = graph.size();
   if (n < 2 || gaussians.size() < 2) return 1.0;
   std::vector<double> cost;
   cost.reserve(n);
   for (SiteIndex s = 0; s < n; ++s) {
     double a = 0.0, b = 0.0;
-    for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) a += g[e].triples, b += g[e].pairs;
+    for (const NeighbourCliques& c : graph.cliques_with(s)) a += c.triples, b += c.pairs;
     if (a + b > 0.0) cost.push_back(2.0 * beta * a + 2.0 * beta2 * b);
   }
   if (cost.empty()) return 1.0;

@@ -17,12 +17,13 @@ namespace mrf::detail {
 /// (2-site) cliques that hold s and u.
 inline void neighbourhood_counts(const SiteGraph& graph, const Labelling& labels, int C, SiteIndex s,
                                  std::int32_t* out) {
-  const NeighbourGraph& g = graph.neighbours();
+  const std::span<const SiteIndex> neighbours = graph.neighbours(s);
+  const std::span<const NeighbourCliques> cliques = graph.cliques_with(s);
   std::fill(out, out + 2 * C, 0);
-  for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) {
-    const Label t = labels[boost::target(e, g)];
-    out[t] += g[e].triples;
-    out[C + t] += g[e].pairs;
+  for (std::size_t k = 0; k < neighbours.size(); ++k) {
+    const Label t = labels[neighbours[k]];
+    out[t] += cliques[k].triples;
+    out[C + t] += cliques[k].pairs;
   }
 }
 

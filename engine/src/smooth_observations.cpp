@@ -12,7 +12,6 @@ Eigen::MatrixXd smooth_observations(const SiteGraph& graph, const Eigen::MatrixX
   if (static_cast<std::size_t>(y.rows()) != n)
     throw Error("observations have " + std::to_string(y.rows()) + " rows for " + std::to_string(n) + " sites");
   if (passes < 0) throw Error("smoothing passes must be >= 0");
-  const NeighbourGraph& g = graph.neighbours();
   Eigen::MatrixXd smooth = y, next(y.rows(), y.cols());
   for (int pass = 0; pass < passes; ++pass) {
     // Column by column on plain arrays (column-major storage): a row
@@ -22,8 +21,8 @@ Eigen::MatrixXd smooth_observations(const SiteGraph& graph, const Eigen::MatrixX
       double* to = next.col(j).data();
       for (SiteIndex s = 0; s < n; ++s) {
         double sum = from[s];
-        for (auto e : boost::make_iterator_range(boost::out_edges(s, g))) sum += from[boost::target(e, g)];
-        to[s] = sum / static_cast<double>(1 + boost::out_degree(s, g));
+        for (SiteIndex t : graph.neighbours(s)) sum += from[t];
+        to[s] = sum / static_cast<double>(1 + graph.degree(s));
       }
     }
     smooth.swap(next);

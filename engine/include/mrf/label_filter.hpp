@@ -22,7 +22,7 @@ enum class FilterRule {
 
 /// Applies `passes` synchronous passes of the filter (each reads the previous
 /// pass's labels only).
-/// \param graph  n sites; neighbours as in graph.neighbours()
+/// \param graph  n sites; neighbours as in graph.neighbours(s)
 /// \param labels n labels, each < C
 /// \param C      number of labels
 /// \param threads threads (0 = all cores); the labels are the same for any number
