@@ -375,4 +375,15 @@ void check_distinct(const std::string& output, const std::string& input) {
   if (same) throw Error(output + ": output would overwrite the input '" + input + "'");
 }
 
+std::string lowercase_ascii(std::string_view text) {
+  std::string s(text);
+  for (char& c : s)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  return s;
+}
+
+std::string lowercase_extension(std::string_view path) {
+  return lowercase_ascii(fs::path(path).extension().string());
+}
+
 }  // namespace mrf

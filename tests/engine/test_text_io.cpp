@@ -435,4 +435,14 @@ TEST(TextIo, CheckDistinct) {
   EXPECT_NE(msg.find("overwrite the input"), std::string::npos) << msg;
 }
 
+TEST(TextIo, LowercaseExtension) {
+  EXPECT_EQ(mrf::lowercase_ascii("MeSh-\xC3\x89.PLY"), "mesh-\xC3\x89.ply");  // only ASCII letters change
+  EXPECT_EQ(mrf::lowercase_extension("dir/Mesh.PLY"), ".ply");
+  EXPECT_EQ(mrf::lowercase_extension("a.tar.GZ"), ".gz");
+  EXPECT_EQ(mrf::lowercase_extension("dir.OFF/mesh"), "");
+  EXPECT_EQ(mrf::lowercase_extension("dir/.ply"), "");  // a dot file has no extension
+  EXPECT_EQ(mrf::lowercase_extension("mesh."), ".");
+  EXPECT_EQ(mrf::lowercase_extension(""), "");
+}
+
 }  // namespace

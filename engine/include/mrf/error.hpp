@@ -17,14 +17,17 @@ class Error : public std::runtime_error {
   explicit Error(const std::string& what) : std::runtime_error(what) {}
 };
 
-/// A piece of the input quoted in an Error message: in single quotes, at most
-/// 40 characters (then "..."), every byte other than printable ASCII shown as
-/// '?', so that a message about a binary or garbled file stays one clean line.
-inline std::string quote_input(std::string_view text) {
-  std::string s = "'";
+/// A piece of the input as an Error message shows it: at most 40 characters
+/// (then "..."), every byte other than printable ASCII shown as '?', so that a
+/// message about a binary or garbled file stays one clean line.
+inline std::string printable_input(std::string_view text) {
+  std::string s;
   for (const char c : text.substr(0, 40)) s += c >= 0x20 && c < 0x7f ? c : '?';
   if (text.size() > 40) s += "...";
-  return s + "'";
+  return s;
 }
+
+/// printable_input(text) in single quotes.
+inline std::string quote_input(std::string_view text) { return "'" + printable_input(text) + "'"; }
 
 }  // namespace mrf

@@ -2,7 +2,8 @@
 #pragma once
 /// \file text_io.hpp
 /// Plain-text matrix input, label output and the writing of every output
-/// (atomic for regular files, in place for others, "-" standard output), with no mesh
+/// (atomic for regular files, in place for others, "-" standard output), file
+/// extensions as formats are matched against them, with no mesh
 /// knowledge. Every function throws mrf::Error with a one-line message that
 /// names the file (and line, for parse errors).
 
@@ -117,5 +118,15 @@ void check_writable(const std::string& path);
 /// links and hard links). The output "-" (standard output) is never an input.
 /// \throws mrf::Error naming both paths when they are the same file
 void check_distinct(const std::string& output, const std::string& input);
+
+/// text with the ASCII letters A..Z in lower case, every other byte as is
+/// (independent of the locale).
+std::string lowercase_ascii(std::string_view text);
+
+/// The extension of path's file name as std::filesystem::path::extension gives
+/// it, with its dot ("" for none and for a name such as ".ply" that only
+/// starts with one), by lowercase_ascii: ".ply" for "dir/Mesh.PLY". Every file
+/// format chosen by extension is matched against this.
+std::string lowercase_extension(std::string_view path);
 
 }  // namespace mrf

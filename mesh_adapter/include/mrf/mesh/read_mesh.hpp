@@ -61,7 +61,7 @@ inline constexpr std::string_view ply_face_property_prefix = "f:ply:";
 ///   properties other than vertex_indices and other elements are skipped; ASCII
 ///   values keep their decimal precision even where the type is float;
 /// - .obj: "v" and "f" records ("f 1/2/3 ..." and negative indices allowed);
-/// - .stl: ASCII or binary, read with CGAL; STL has no shared vertices, so
+/// - .stl: ASCII or binary; STL has no shared vertices, so
 ///   equal points are merged, numbered in order of first appearance.
 ///
 /// Every vertex of the file is kept, isolated ones included. Faces are kept as
