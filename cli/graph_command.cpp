@@ -10,9 +10,10 @@
 
 #include <mrf/clique_file.hpp>
 #include <mrf/error.hpp>
-#include <mrf/image.hpp>
+#include <mrf/grid_graph.hpp>
 #include <mrf/label.hpp>
 #include <mrf/mesh/render.hpp>
+#include <mrf/pgm.hpp>
 #include <mrf/text_io.hpp>
 
 #include "commands.hpp"

@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <mrf/image.hpp>
 #include <mrf/mesh/read_mesh.hpp>
+#include <mrf/pgm.hpp>
 #include <mrf/text_io.hpp>
 
 #include "cli_support.hpp"

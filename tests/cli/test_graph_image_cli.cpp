@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <mrf/image.hpp>
+#include <mrf/pgm.hpp>
 #include <mrf/random.hpp>
 #include <mrf/text_io.hpp>
 

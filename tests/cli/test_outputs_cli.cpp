@@ -20,7 +20,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <mrf/image.hpp>
+#include <mrf/pgm.hpp>
 
 #include "cli_support.hpp"
 #include "fifo_reader.hpp"

@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <mrf/image.hpp>
+#include <mrf/pgm.hpp>
 
 #include "cli_support.hpp"
 #include "test_support.hpp"

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <mrf/clique_file.hpp>
-#include <mrf/image.hpp>
+#include <mrf/grid_graph.hpp>
+#include <mrf/pgm.hpp>
 
 #include <gtest/gtest.h>
 

@@ -3,8 +3,8 @@
 // (read_matrix_data, read_clique_data, read_pgm_data) that the fuzz targets use.
 
 #include <mrf/clique_file.hpp>
-#include <mrf/image.hpp>
 #include <mrf/memory_limit.hpp>
+#include <mrf/pgm.hpp>
 #include <mrf/text_io.hpp>
 
 #include <filesystem>

@@ -11,7 +11,7 @@
 
 #include <mrf/energy.hpp>
 #include <mrf/error.hpp>
-#include <mrf/image.hpp>
+#include <mrf/grid_graph.hpp>
 #include <mrf/kmeans.hpp>
 #include <mrf/label.hpp>
 #include <mrf/optimize.hpp>

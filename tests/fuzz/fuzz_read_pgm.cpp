@@ -2,7 +2,7 @@
 // libFuzzer target: mrf::read_pgm_data, the PGM (P2, P5) reader of `meshmrf
 // image` (read_pgm).
 
-#include <mrf/image.hpp>
+#include <mrf/pgm.hpp>
 
 #include "fuzz_support.hpp"
 

@@ -1,15 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-/// \file image.hpp
-/// Grey-level images as MRF sites: PGM input/output and the 4-neighbour grid.
+/// \file pgm.hpp
+/// Grey-level images: PGM input and output (grid_graph.hpp makes their sites).
 
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <mrf/site_graph.hpp>
 
 namespace mrf {
 
@@ -34,9 +32,5 @@ GreyImage read_pgm_data(std::string_view data, const std::string& name);
 /// Writes a binary PGM, as write_file_atomically writes (a regular file
 /// atomically, a pipe or device in place, "-" to standard output).
 void write_pgm(const std::string& path, const GreyImage& image);
-
-/// The 4-neighbour grid: one site per pixel (index y * width + x), one 2-site
-/// clique per horizontally or vertically adjacent pixel pair.
-SiteGraph grid_site_graph(std::size_t width, std::size_t height);
 
 }  // namespace mrf
