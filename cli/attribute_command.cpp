@@ -31,7 +31,7 @@ int run_attribute(const AttributeArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   Progress progress(a.quiet);
   check_outputs({a.out, a.render}, {a.mesh});
-  if (!a.render.empty()) picture_format("--render", a.render, {"png"});
+  if (!a.render.empty()) picture_format("--render", a.render, {PictureFormat::png});
   const mrf::mesh::RenderOptions picture = render_options(a.picture, "render-");
   // The options spell a spec KIND:MEASURE:RADIUS, parsed as `label -a` parses
   // it: the same specs are accepted, with the same meaning and messages.
@@ -85,12 +85,12 @@ std::function<int()> add_attribute_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "attribute", "Compute a per-vertex curvature or roughness field of MESH (one value per line, vertex order)");
   cmd->add_option("mesh", args->mesh, "Input mesh (.off, .ply, .obj, .stl)")->required();
-  cmd->add_option("--kind", args->kind,
-                  "curvature (normal cycle), curvature-jet (jet fitting), roughness (see docs/attributes.md)")
+  cmd->add_option("--kind", args->kind, mrf::enum_help(mrf::mesh::attribute_kind_names))
       ->capture_default_str()
-      ->check(CLI::IsMember({"curvature", "curvature-jet", "roughness"}));
+      ->check(CLI::IsMember(mrf::enum_names(mrf::mesh::attribute_kind_names)));
   cmd->add_option("--measure", args->measure,
-                  "max (default), min, mean, gauss or absmax; curvature kinds only (roughness has no measure)");
+                  mrf::enum_help(mrf::mesh::curvature_measure_names) +
+                      "; curvature kinds only (roughness has no measure)");
   cmd->add_option("--radius", args->radius,
                   "Neighbourhood radius P as a fraction of the bounding box's largest side, 0 to 10 (default 0 = "
                   "the ring neighbourhood: 1-ring; 2-ring for curvature-jet)");

@@ -291,19 +291,19 @@ void check_outputs(const std::vector<std::string>& outputs, const std::vector<st
   }
 }
 
-std::string picture_format(const std::string& option, const std::string& path,
-                           const std::vector<std::string>& formats) {
+PictureFormat picture_format(const std::string& option, const std::string& path,
+                             const std::vector<PictureFormat>& formats) {
   if (path == "-") return formats.front();
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  for (const std::string& f : formats)
-    if (ext == "." + f) return f;
+  const auto name = [](PictureFormat f) { return std::string(mrf::enum_name(picture_format_names, f)); };
+  const std::string ext = mrf::lowercase_extension(path);
+  for (const PictureFormat f : formats)
+    if (ext == "." + name(f)) return f;
   std::string accepted;
   for (std::size_t i = 0; i < formats.size(); ++i)
-    accepted += (i == 0 ? "." : i + 1 == formats.size() ? " or ." : ", .") + formats[i];
+    accepted += (i == 0 ? "." : i + 1 == formats.size() ? " or ." : ", .") + name(formats[i]);
   throw mrf::Error(option + " " + path + ": cannot write a picture " +
                    (ext.empty() ? std::string("without an extension") : "as '" + ext + "'") + "; formats accepted: " +
-                   accepted + " (or - for standard output, as ." + formats.front() + ")");
+                   accepted + " (or - for standard output, as ." + name(formats.front()) + ")");
 }
 
 void OutputSet::add(const std::string& path) {

@@ -3,6 +3,7 @@
 // What every labelling command shares: the model and optimizer options, the
 // run of the one label pipeline, output checks and all-or-nothing outputs.
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -11,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <mrf/enum_names.hpp>
 #include <mrf/label.hpp>
 #include <mrf/select_labels.hpp>
 
@@ -88,13 +90,20 @@ Labelling run_labelling(const ModelArgs& a, const mrf::LabelOptions& options, co
 /// (standard output). Empty paths are ignored.
 void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);
 
+/// The formats of picture outputs, named as their extensions (without the dot).
+enum class PictureFormat { png, pgm };
+inline constexpr std::array<mrf::EnumName<PictureFormat>, 2> picture_format_names{{
+    {PictureFormat::png, "png", ""},
+    {PictureFormat::pgm, "pgm", ""},
+}};
+
 /// The picture format of the output `path` of `option`, by its extension
-/// (case-insensitive, without the dot) among `formats` (as "png"); "-"
-/// (standard output) takes formats.front(), the command's default.
+/// (mrf::lowercase_extension) among `formats`; "-" (standard output) takes
+/// formats.front(), the command's default.
 /// \throws mrf::Error "OPTION PATH: ..." naming the formats accepted, for any
 ///         other extension or none
-std::string picture_format(const std::string& option, const std::string& path,
-                           const std::vector<std::string>& formats);
+PictureFormat picture_format(const std::string& option, const std::string& path,
+                             const std::vector<PictureFormat>& formats);
 
 /// Outputs written so far in this run; removed again unless commit() is
 /// reached, so a failed run leaves no output behind. Only regular files (the

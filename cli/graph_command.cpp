@@ -102,10 +102,12 @@ int run_image(const ImageArgs& a) {
   Progress progress(a.model.quiet);
   const std::vector<std::string> outputs = {a.out, a.model.labels_file, a.model.report};
   check_outputs(outputs, {a.input});
-  const std::string format = a.out.empty() ? "" : picture_format("-o", a.out, {"pgm", "png"});
+  const std::optional<PictureFormat> format =
+      a.out.empty() ? std::nullopt
+                    : std::optional(picture_format("-o", a.out, {PictureFormat::pgm, PictureFormat::png}));
   progress.line("reading " + a.input);
   const mrf::GreyImage img = mrf::read_pgm(a.input);
-  if (format == "png" && std::max(img.width, img.height) > 16384)
+  if (format == PictureFormat::png && std::max(img.width, img.height) > 16384)
     throw mrf::Error("-o " + a.out + ": a PNG is at most 16384 pixels a side, " + a.input + " is " +
                      std::to_string(img.width) + "x" + std::to_string(img.height) + " (write .pgm)");
   const mrf::SiteGraph graph = mrf::grid_site_graph(img.width, img.height);
@@ -123,7 +125,7 @@ int run_image(const ImageArgs& a) {
                             for (std::size_t i = 0; i < r.labels.size(); ++i)
                               out.pixels[i] = static_cast<std::uint16_t>(
                                   C > 1 ? std::lround(255.0 * r.labels[i] / (C - 1)) : 0);
-                            if (format == "pgm") mrf::write_pgm(a.out, out);
+                            if (format == PictureFormat::pgm) mrf::write_pgm(a.out, out);
                             else mrf::mesh::write_png(a.out, grey_to_rgb(out));
                             written.add(a.out);
                           });

@@ -70,7 +70,13 @@ mrf::mesh::MeshFormat out_format(const LabelArgs& a) {
   if (!a.out_format.empty()) return mrf::mesh::parse_mesh_format(a.out_format);
   if (const auto f = mrf::mesh::mesh_format_of(a.out)) return *f;
   if (a.out == "-" || std::filesystem::path(a.out).extension().empty()) return mrf::mesh::MeshFormat::ply;
-  throw mrf::Error("-o " + a.out + ": not a mesh format meshmrf writes (.ply, .off, .obj; or --out-format ply|off|obj)");
+  std::string extensions, names;
+  for (const auto& [format, name, help] : mrf::mesh::mesh_format_names) {
+    extensions += (extensions.empty() ? "." : ", .") + std::string(name);
+    names += (names.empty() ? "" : "|") + std::string(name);
+  }
+  throw mrf::Error("-o " + a.out + ": not a mesh format meshmrf writes (" + extensions + "; or --out-format " + names +
+                   ")");
 }
 
 // One line per input element (input_sites): its site's value, or -1 for an
@@ -115,7 +121,7 @@ int run_label(const LabelArgs& a) {
   const std::vector<std::string> outputs = {a.out, a.model.labels_file, a.regions, a.render, a.model.report};
   const mrf::mesh::MeshFormat format = a.out.empty() ? mrf::mesh::MeshFormat::ply : out_format(a);
   check_outputs(outputs, {a.mesh, attribute});
-  if (!a.render.empty()) picture_format("--render", a.render, {"png"});
+  if (!a.render.empty()) picture_format("--render", a.render, {PictureFormat::png});
   const mrf::mesh::RenderOptions picture = render_options(a.picture, "render-");
   mrf::LabelOptions o = make_label_options(a.model, progress);
 
@@ -244,8 +250,7 @@ std::vector<std::string> expand_inputs(const std::vector<std::string>& inputs) {
     }
     std::vector<std::string> found;
     for (const fs::directory_entry& e : fs::directory_iterator(in, ec)) {
-      std::string ext = e.path().extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+      const std::string ext = mrf::lowercase_extension(e.path().string());
       if (e.is_regular_file(ec) && (ext == ".off" || ext == ".ply" || ext == ".obj" || ext == ".stl"))
         found.push_back(e.path().string());
     }
@@ -353,11 +358,9 @@ std::function<int()> add_label_command(CLI::App& app) {
                           ->capture_default_str()
                           ->check(integer_in(1, 1024));
   cmd->add_option("--sites", args->sites,
-                  "Mesh element carrying the labels: vertex (neighbours along edges, triangles as 3-site cliques), "
-                  "edge (edges of a triangle as a 3-site clique; order by (smaller, larger) vertex index) or face "
-                  "(faces sharing an edge as 2-site cliques)")
+                  "Mesh element carrying the labels: " + mrf::enum_help(mrf::mesh::site_kind_names))
       ->capture_default_str()
-      ->check(CLI::IsMember({"vertex", "edge", "face"}));
+      ->check(CLI::IsMember(mrf::enum_names(mrf::mesh::site_kind_names)));
   std::string builtins;
   for (const std::string& b : mrf::mesh::builtin_vertex_attributes()) builtins += (builtins.empty() ? "" : ", ") + b;
   cmd->add_option("-a,--attribute", args->attribute,
@@ -373,7 +376,7 @@ std::function<int()> add_label_command(CLI::App& app) {
                   ".ply (with a 'label' property per vertex, per face, or for edge sites per vertex by majority of "
                   "its edges plus an edge element), .off or .obj (colours only; see docs/cli.md)");
   cmd->add_option("--out-format", args->out_format, "Format of -o whatever its extension (default: from the extension; PLY for - and names without one)")
-      ->check(CLI::IsMember({"ply", "off", "obj"}));
+      ->check(CLI::IsMember(mrf::enum_names(mrf::mesh::mesh_format_names)));
   cmd->add_option("--render", args->render,
                   "Write a PNG of the labelled mesh as meshmrf render draws it (size, view and up from "
                   "--render-size, --render-view, --render-up)");

@@ -60,7 +60,7 @@ int run_render(const RenderArgs& a) {
   o.label_edges = !a.no_edges;
   o.legend = !a.no_legend;
   check_outputs({a.out}, {a.mesh, a.scalar});
-  picture_format("-o", a.out, {"png"});
+  picture_format("-o", a.out, {PictureFormat::png});
   progress.line("reading " + a.mesh);
   const mrf::mesh::MeshInput input = mrf::mesh::read_mesh(a.mesh);
   for (const std::string& w : input.warnings) progress.warning(w);

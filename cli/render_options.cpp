@@ -11,15 +11,14 @@ void add_picture_options(CLI::App* cmd, PictureArgs& a, const std::string& prefi
   cmd->add_option("--" + prefix + "size", a.size, "Picture size WIDTHxHEIGHT in pixels, each 1..16384")
       ->capture_default_str();
   cmd->add_option("--" + prefix + "view", a.view,
-                  "Seen from the front, side, top, iso (front, right and top), relative to the up axis; auto: iso, "
-                  "or front, side or top where that shows 1.1 times iso's projected area (a flat object face-on)")
+                  "Direction the mesh is seen from, relative to the up axis: " +
+                      mrf::enum_help(mrf::mesh::render_view_names))
       ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "front", "side", "top", "iso"}));
+      ->check(CLI::IsMember(mrf::enum_names(mrf::mesh::render_view_names)));
   cmd->add_option("--" + prefix + "up", a.up,
-                  "World axis drawn upwards: y (front seen from +z, x to the right), z (front from -y, x to the "
-                  "right; CAD meshes) or x (front from -z, y to the right)")
+                  "World axis drawn upwards: " + mrf::enum_help(mrf::mesh::render_up_names))
       ->capture_default_str()
-      ->check(CLI::IsMember({"x", "y", "z"}));
+      ->check(CLI::IsMember(mrf::enum_names(mrf::mesh::render_up_names)));
   if (!shading) return;
   CLI::Option* flat = cmd->add_flag("--flat", a.flat, "Flat shading: every face one shade (crease angle 0)");
   CLI::Option* smooth =
@@ -53,12 +52,8 @@ mrf::mesh::RenderOptions render_options(const PictureArgs& a, const std::string&
   const auto h = std::from_chars(text.data() + x + 1, end, o.height);
   if (w.ec != std::errc() || w.ptr != text.data() + x || h.ec != std::errc() || h.ptr != end) throw bad();
   if (o.width < 1 || o.width > 16384 || o.height < 1 || o.height > 16384) throw bad();
-  o.view = a.view == "front" ? O::View::front
-           : a.view == "side" ? O::View::side
-           : a.view == "top"  ? O::View::top
-           : a.view == "iso"  ? O::View::iso
-                              : O::View::automatic;
-  o.up = a.up == "x" ? O::Up::x : a.up == "z" ? O::Up::z : O::Up::y;
+  o.view = mrf::parse_enum(mrf::mesh::render_view_names, a.view, "--" + prefix + "view");
+  o.up = mrf::parse_enum(mrf::mesh::render_up_names, a.up, "--" + prefix + "up");
   o.crease_degrees = a.flat ? 0.0 : a.smooth ? 180.0 : a.crease;
   return o;
 }

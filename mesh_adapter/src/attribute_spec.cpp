@@ -30,29 +30,19 @@ std::vector<std::string_view> split(std::string_view s) {
   }
 }
 
-bool parse_kind(std::string_view s, AttributeKind& kind) {
-  for (const auto k : {AttributeKind::curvature, AttributeKind::curvature_jet, AttributeKind::roughness})
-    if (s == to_string(k)) {
-      kind = k;
-      return true;
-    }
+// Sets value to the value named s in table; false if none is.
+template <class E, std::size_t N>
+bool find_name(const std::array<EnumName<E>, N>& table, std::string_view s, E& value) {
+  for (const EnumName<E>& entry : table)
+    if (entry.name == s) return value = entry.value, true;
   return false;
 }
 
 }  // namespace
 
-std::string_view to_string(AttributeKind kind) {
-  switch (kind) {
-    case AttributeKind::curvature: return "curvature";
-    case AttributeKind::curvature_jet: return "curvature-jet";
-    case AttributeKind::roughness: return "roughness";
-  }
-  return "?";
-}
-
 bool is_geometric_attribute_spec(const std::string& text) {
   AttributeKind k;
-  return parse_kind(split(text).front(), k);
+  return find_name(attribute_kind_names, split(text).front(), k);
 }
 
 AttributeSpec parse_attribute_spec(const std::string& text) {
@@ -62,17 +52,14 @@ AttributeSpec parse_attribute_spec(const std::string& text) {
   const auto fields = split(text);
   if (fields.size() > 3) fail("too many fields (expected KIND[:MEASURE[:RADIUS]])");
   AttributeSpec spec;
-  if (!parse_kind(fields[0], spec.kind))
-    fail("unknown kind \"" + std::string(fields[0]) + "\" (expected curvature, curvature-jet or roughness)");
+  if (!find_name(attribute_kind_names, fields[0], spec.kind))
+    fail("unknown kind \"" + std::string(fields[0]) + "\" (expected " + enum_name_list(attribute_kind_names) + ")");
   if (fields.size() > 1 && !fields[1].empty()) {
     if (spec.kind == AttributeKind::roughness)
       fail("roughness takes no measure, got \"" + std::string(fields[1]) + "\" (write roughness::RADIUS)");
-    bool found = false;
-    for (const auto m : {CurvatureMeasure::max, CurvatureMeasure::min, CurvatureMeasure::mean,
-                         CurvatureMeasure::gauss, CurvatureMeasure::absmax})
-      if (fields[1] == to_string(m)) spec.measure = m, found = true;
-    if (!found)
-      fail("unknown measure \"" + std::string(fields[1]) + "\" (expected max, min, mean, gauss or absmax)");
+    if (!find_name(curvature_measure_names, fields[1], spec.measure))
+      fail("unknown measure \"" + std::string(fields[1]) + "\" (expected " + enum_name_list(curvature_measure_names) +
+           ")");
   }
   if (fields.size() > 2 && !fields[2].empty()) {
     const std::string_view r = fields[2];

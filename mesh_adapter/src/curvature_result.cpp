@@ -3,17 +3,6 @@
 
 namespace mrf::mesh {
 
-std::string_view to_string(CurvatureMeasure m) {
-  switch (m) {
-    case CurvatureMeasure::max: return "max";
-    case CurvatureMeasure::min: return "min";
-    case CurvatureMeasure::mean: return "mean";
-    case CurvatureMeasure::gauss: return "gauss";
-    case CurvatureMeasure::absmax: return "absmax";
-  }
-  return "?";
-}
-
 const Eigen::VectorXd& CurvatureResult::values(CurvatureMeasure m) const {
   switch (m) {
     case CurvatureMeasure::max: return kappa_max;

@@ -90,19 +90,12 @@ SiteGraph edge_site_graph(const SurfaceMesh& mesh, int threads) {
 }  // namespace
 
 SiteKind parse_site_kind(std::string_view name) {
-  if (name == "vertex") return SiteKind::vertex;
-  if (name == "edge") return SiteKind::edge;
-  if (name == "face") return SiteKind::face;
-  throw Error("sites '" + std::string(name) + "': unknown site kind (known: vertex, edge, face)");
-}
-
-std::string_view to_string(SiteKind kind) {
-  switch (kind) {
-    case SiteKind::vertex: return "vertex";
-    case SiteKind::edge: return "edge";
-    case SiteKind::face: return "face";
+  std::string known;
+  for (const auto& [kind, kind_name, help] : site_kind_names) {
+    if (kind_name == name) return kind;
+    known += (known.empty() ? "" : ", ") + std::string(kind_name);
   }
-  return "vertex";
+  throw Error("sites '" + std::string(name) + "': unknown site kind (known: " + known + ")");
 }
 
 std::size_t site_count(const SurfaceMesh& mesh, SiteKind kind) {

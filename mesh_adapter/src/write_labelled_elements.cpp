@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <cctype>
 #include <charconv>
 #include <cstring>
 #include <ostream>
@@ -262,30 +261,19 @@ std::vector<std::uint8_t> vertex_labels_from_edges(const SurfaceMesh& mesh,
   return out;
 }
 
-std::string_view to_string(MeshFormat format) {
-  switch (format) {
-    case MeshFormat::ply: return "ply";
-    case MeshFormat::off: return "off";
-    case MeshFormat::obj: return "obj";
-  }
-  return "ply";
-}
-
 MeshFormat parse_mesh_format(std::string_view name) {
-  if (name == "ply") return MeshFormat::ply;
-  if (name == "off") return MeshFormat::off;
-  if (name == "obj") return MeshFormat::obj;
-  throw Error("mesh format '" + std::string(name) + "': unknown (known: ply, off, obj)");
+  std::string known;
+  for (const auto& [format, format_name, help] : mesh_format_names) {
+    if (format_name == name) return format;
+    known += (known.empty() ? "" : ", ") + std::string(format_name);
+  }
+  throw Error("mesh format '" + std::string(name) + "': unknown (known: " + known + ")");
 }
 
 std::optional<MeshFormat> mesh_format_of(std::string_view path) {
-  const std::size_t slash = path.find_last_of('/'), dot = path.find_last_of('.');
-  if (dot == std::string_view::npos || (slash != std::string_view::npos && dot < slash)) return std::nullopt;
-  std::string ext(path.substr(dot + 1));
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == "ply") return MeshFormat::ply;
-  if (ext == "off") return MeshFormat::off;
-  if (ext == "obj") return MeshFormat::obj;
+  const std::string ext = lowercase_extension(path);
+  for (const auto& [format, name, help] : mesh_format_names)
+    if (ext == "." + std::string(name)) return format;
   return std::nullopt;
 }
 

@@ -204,6 +204,7 @@ TEST(MeshFormats, ByNameAndExtension) {
   EXPECT_EQ(mesh_format_of("x.txt"), std::nullopt);
   EXPECT_EQ(mesh_format_of("-"), std::nullopt);
   EXPECT_EQ(mesh_format_of("dir.ply/x"), std::nullopt);
+  EXPECT_EQ(mesh_format_of("dir/.ply"), std::nullopt);  // a dot file has no extension
 }
 
 // python3-meshio reads the vertex- and face-labelled PLYs (point or cell data

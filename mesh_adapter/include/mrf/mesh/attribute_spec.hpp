@@ -17,6 +17,7 @@
 /// Examples: "curvature" (= curvature:max, 1-ring), "curvature:max:0.06",
 /// "curvature-jet:mean", "roughness::0.01".
 
+#include <array>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -31,8 +32,15 @@ namespace mrf::mesh {
 
 enum class AttributeKind { curvature, curvature_jet, roughness };
 
-/// "curvature", "curvature-jet" or "roughness".
-std::string_view to_string(AttributeKind kind);
+/// The names of the attribute kinds, each with its estimator.
+inline constexpr std::array<EnumName<AttributeKind>, 3> attribute_kind_names{{
+    {AttributeKind::curvature, "curvature", "normal cycle"},
+    {AttributeKind::curvature_jet, "curvature-jet", "jet fitting"},
+    {AttributeKind::roughness, "roughness", "see docs/attributes.md"},
+}};
+
+/// The name of kind in attribute_kind_names: "curvature", "curvature-jet" or "roughness".
+constexpr std::string_view to_string(AttributeKind kind) { return enum_name(attribute_kind_names, kind); }
 
 struct AttributeSpec {
   AttributeKind kind = AttributeKind::curvature;

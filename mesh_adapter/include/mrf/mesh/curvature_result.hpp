@@ -3,11 +3,14 @@
 /// \file curvature_result.hpp
 /// Per-vertex principal curvatures, shared by every curvature estimator.
 
+#include <array>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include <mrf/enum_names.hpp>
 
 namespace mrf::mesh {
 
@@ -20,8 +23,17 @@ enum class CurvatureMeasure {
   absmax,  ///< |κ|max = max(|κmax|, |κmin|)
 };
 
-/// Name of a measure as written in attribute specs: "max", "min", "mean", "gauss", "absmax".
-std::string_view to_string(CurvatureMeasure m);
+/// The names of the measures as written in attribute specs (max is the default).
+inline constexpr std::array<EnumName<CurvatureMeasure>, 5> curvature_measure_names{{
+    {CurvatureMeasure::max, "max", "default"},
+    {CurvatureMeasure::min, "min", ""},
+    {CurvatureMeasure::mean, "mean", ""},
+    {CurvatureMeasure::gauss, "gauss", ""},
+    {CurvatureMeasure::absmax, "absmax", ""},
+}};
+
+/// Name of a measure in curvature_measure_names: "max", "min", "mean", "gauss", "absmax".
+constexpr std::string_view to_string(CurvatureMeasure m) { return enum_name(curvature_measure_names, m); }
 
 /// Principal curvatures of #V vertices.
 ///

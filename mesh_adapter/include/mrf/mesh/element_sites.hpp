@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include <mrf/enum_names.hpp>
 #include <mrf/site_graph.hpp>
 #include <mrf/mesh/read_mesh.hpp>
 #include <mrf/mesh/surface_mesh.hpp>
@@ -20,13 +21,20 @@ namespace mrf::mesh {
 /// The mesh element that carries one site (and one label) each.
 enum class SiteKind { vertex, edge, face };
 
-/// Parses "vertex", "edge" or "face" (exact, lower case).
+/// The names of the site kinds, each with the cliques its sites form.
+inline constexpr std::array<EnumName<SiteKind>, 3> site_kind_names{{
+    {SiteKind::vertex, "vertex", "neighbours along edges, triangles as 3-site cliques"},
+    {SiteKind::edge, "edge", "edges of a triangle as a 3-site clique; order by (smaller, larger) vertex index"},
+    {SiteKind::face, "face", "faces sharing an edge as 2-site cliques"},
+}};
+
+/// Parses a name of site_kind_names (exact, lower case).
 /// \param name  site kind name
 /// \throws mrf::Error "sites 'NAME': unknown site kind (known: vertex, edge, face)"
 SiteKind parse_site_kind(std::string_view name);
 
-/// "vertex", "edge" or "face".
-std::string_view to_string(SiteKind kind);
+/// The name of kind in site_kind_names: "vertex", "edge" or "face".
+constexpr std::string_view to_string(SiteKind kind) { return enum_name(site_kind_names, kind); }
 
 /// Number of sites of that kind: #V, #E or #F.
 /// \param mesh  mesh without removed elements

@@ -32,6 +32,7 @@
 
 #include <Eigen/Core>
 
+#include <mrf/enum_names.hpp>
 #include <mrf/mesh/element_sites.hpp>
 #include <mrf/mesh/surface_mesh.hpp>
 
@@ -62,6 +63,23 @@ struct RenderOptions {
   /// Colour of the pixels the mesh does not cover.
   std::array<std::uint8_t, 3> background{255, 255, 255};
 };
+
+/// The names of the up axes, with the front each gives (see the file comment).
+inline constexpr std::array<EnumName<RenderOptions::Up>, 3> render_up_names{{
+    {RenderOptions::Up::x, "x", "front from -z, y to the right"},
+    {RenderOptions::Up::y, "y", "front seen from +z, x to the right"},
+    {RenderOptions::Up::z, "z", "front from -y, x to the right; CAD meshes"},
+}};
+
+/// The names of the views ("auto" for automatic; see RenderOptions::view).
+inline constexpr std::array<EnumName<RenderOptions::View>, 5> render_view_names{{
+    {RenderOptions::View::automatic, "auto",
+     "iso, or front, side or top where that shows 1.1 times iso's projected area: a flat object face-on"},
+    {RenderOptions::View::front, "front", ""},
+    {RenderOptions::View::side, "side", ""},
+    {RenderOptions::View::top, "top", ""},
+    {RenderOptions::View::iso, "iso", "front, right and top"},
+}};
 
 /// An 8-bit RGB picture, rows from top to bottom, 3 bytes per pixel.
 struct Image {

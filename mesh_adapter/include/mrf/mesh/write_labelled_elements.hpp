@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include <mrf/enum_names.hpp>
 #include <mrf/mesh/element_sites.hpp>
 #include <mrf/mesh/read_mesh.hpp>
 #include <mrf/mesh/surface_mesh.hpp>
@@ -30,15 +31,23 @@ std::vector<std::uint8_t> vertex_labels_from_edges(const SurfaceMesh& mesh,
 /// The file formats of a labelled mesh.
 enum class MeshFormat { ply, off, obj };
 
-/// "ply", "off" or "obj".
-std::string_view to_string(MeshFormat format);
+/// The names of the formats, which are also their extensions (without the dot).
+inline constexpr std::array<EnumName<MeshFormat>, 3> mesh_format_names{{
+    {MeshFormat::ply, "ply", ""},
+    {MeshFormat::off, "off", ""},
+    {MeshFormat::obj, "obj", ""},
+}};
 
-/// Parses "ply", "off" or "obj" (exact, lower case).
+/// The name of format in mesh_format_names: "ply", "off" or "obj".
+constexpr std::string_view to_string(MeshFormat format) { return enum_name(mesh_format_names, format); }
+
+/// Parses a name of mesh_format_names (exact, lower case).
 /// \throws mrf::Error "mesh format 'NAME': unknown (known: ply, off, obj)"
 MeshFormat parse_mesh_format(std::string_view name);
 
-/// The format named by the extension of path (.ply, .off, .obj, any case),
-/// or none for any other extension or none at all.
+/// The format named by the extension of path (.ply, .off, .obj, any case; as
+/// mrf::lowercase_extension finds it), or none for any other extension or
+/// none at all.
 std::optional<MeshFormat> mesh_format_of(std::string_view path);
 
 /// Grey of a face or edge that carries no site (skipped on reading): not a
