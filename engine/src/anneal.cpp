@@ -20,6 +20,7 @@ namespace {
 
 using detail::BlockResult;
 using detail::CountedMetropolis;
+using detail::propose;
 
 // Sites per block: the unit of work and of energy summation. Blocks are fixed
 // by the colour order alone, so the sums do not depend on the thread count.
@@ -67,8 +68,7 @@ class Sweep {
       const SiteIndex s = sites[i];
       const std::uint64_t r = stream_bits(key, s);
       const unsigned cur = x[s];
-      unsigned prop = cur + 1 + below(r, C_ - 1);  // < 2C
-      if (prop >= C_) prop -= C_;
+      const unsigned prop = propose(r, cur, C_);
       std::int32_t d3 = 0, d2 = 0;
       for (SiteIndex e = offsets_[s]; e < offsets_[s + 1]; ++e) {
         const unsigned t = x[neighbours_[e]];

@@ -98,8 +98,7 @@ BlockResult CountedMetropolis::run(const SiteIndex* sites, std::size_t first, st
     const SiteIndex s = sites[i];
     const std::uint64_t r = stream_bits(key, s);
     const unsigned cur = x[s];
-    unsigned prop = cur + 1 + below(r, C_ - 1);  // < 2C
-    if (prop >= C_) prop -= C_;
+    const unsigned prop = propose(r, cur, C_);
     const std::uint64_t word = words[first + i];
     const std::int32_t d3 =
         packed_.count(word, static_cast<Label>(prop)) - packed_.count(word, static_cast<Label>(cur));

@@ -9,10 +9,18 @@
 #include <vector>
 
 #include <mrf/anneal.hpp>
+#include <mrf/random.hpp>
 
 #include "packed_counts.hpp"
 
 namespace mrf::detail {
+
+/// The proposed label: uniform among the C − 1 labels other than cur, from
+/// the low 32 bits of r (the high 32 give the uniform of the decision).
+inline unsigned propose(std::uint64_t r, unsigned cur, unsigned C) {
+  const unsigned prop = cur + 1 + below(r, C - 1);  // < 2C
+  return prop >= C ? prop - C : prop;
+}
 
 /// What the updates of a block of sites changed: the sum of the accepted Δ,
 /// in site order, and the number of changed labels.

@@ -35,6 +35,18 @@ using mrf::test::error_of;
 using mrf::test::TempDir;
 inline std::string slurp(const std::string& path) { return mrf::test::read_text(path); }
 
+// Awkward coordinates (1/3, 1e-300, -1e300), a quad, a triangle and an isolated
+// vertex: vertices 0..5, faces (0 1 2 3) and (1 4 2); edges 01 03 12 14 23 24.
+inline SurfaceMesh sample_mesh() {
+  using VI = SurfaceMesh::Vertex_index;
+  SurfaceMesh m;
+  const double c[6][3] = {{0.1, 0.2, 0.3}, {1.0 / 3, 0, 0}, {1, 1, 1e-300}, {0, 1, -1e300}, {2, 0.5, 0}, {7, 8, 9}};
+  for (const auto& p : c) m.add_vertex(Point(p[0], p[1], p[2]));
+  m.add_face(VI(0), VI(1), VI(2), VI(3));
+  m.add_face(VI(1), VI(4), VI(2));
+  return m;
+}
+
 // Little- or big-endian binary records.
 class Bytes {
  public:

@@ -21,16 +21,6 @@ namespace {
 
 using VI = SurfaceMesh::Vertex_index;
 
-// A quad, a triangle and an isolated vertex; edges 01 03 12 14 23 24.
-SurfaceMesh sample_mesh() {
-  SurfaceMesh m;
-  const double c[6][3] = {{0.1, 0.2, 0.3}, {1.0 / 3, 0, 0}, {1, 1, 1e-300}, {0, 1, -1e300}, {2, 0.5, 0}, {7, 8, 9}};
-  for (const auto& p : c) m.add_vertex(Point(p[0], p[1], p[2]));
-  m.add_face(VI(0), VI(1), VI(2), VI(3));
-  m.add_face(VI(1), VI(4), VI(2));
-  return m;
-}
-
 void expect_same_mesh(const SurfaceMesh& a, const SurfaceMesh& b) {
   ASSERT_EQ(a.number_of_vertices(), b.number_of_vertices());
   ASSERT_EQ(a.number_of_faces(), b.number_of_faces());

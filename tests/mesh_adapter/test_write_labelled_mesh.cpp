@@ -32,16 +32,6 @@ TEST(Palette, OkabeItoOrderAndCycle) {
   EXPECT_EQ(label_colour(255), label_colour(15));
 }
 
-// A mesh with awkward coordinates, a quad, a triangle and an isolated vertex.
-SurfaceMesh sample_mesh() {
-  SurfaceMesh m;
-  const double c[6][3] = {{0.1, 0.2, 0.3}, {1.0 / 3, 0, 0}, {1, 1, 1e-300}, {0, 1, -1e300}, {2, 0.5, 0}, {7, 8, 9}};
-  for (const auto& p : c) m.add_vertex(Point(p[0], p[1], p[2]));
-  m.add_face(VI(0), VI(1), VI(2), VI(3));
-  m.add_face(VI(1), VI(4), VI(2));
-  return m;
-}
-
 void expect_round_trip(bool binary) {
   TempDir dir;
   const SurfaceMesh mesh = sample_mesh();
