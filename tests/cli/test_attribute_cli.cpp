@@ -100,7 +100,7 @@ TEST(AttributeCli, RoughnessLocalisesNoisedHalf) {
     m.point(v) = mesh::Point(p.x() + a * d[0], p.y() + a * d[1], p.z() + a * d[2]);
   }
   write_off(dir / "noised.off", m);
-  if (const char* keep = std::getenv("MESHMRF_KEEP")) write_off(keep, m);
+  if (const char* keep = std::getenv("MESHMRF_KEEP")) write_off(std::string(keep), m);
   // The paper's estimation (section 6, as for its Figure 6 roughness labelling), pinned so that
   // the test measures the roughness map, not a change of the default estimation: the
   // Gaussian-mixture EM estimation fits the long upper tail of the rough class with a broad
