@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
           mrf::LabelOptions o;
           o.labels = 2;
           o.seed = static_cast<std::uint64_t>(seed);
-          o.estimation = estimation;
+          o.estimation.strategy = estimation;
           o.optimizer.method = c.method;
           o.optimizer.polish = c.polish;
           o.optimizer.schedule.threads = 1;

@@ -116,14 +116,14 @@ mrf::LabelOptions options_for(const Strategy& st, int C, std::uint64_t seed) {
   mrf::LabelOptions o;
   o.labels = C;
   o.seed = seed;
-  o.estimation = st.estimation;
+  o.estimation.strategy = st.estimation;
   o.optimizer.schedule.threads = 1;
   o.optimizer.polish = st.optimizer == 1;
   o.optimizer.method = st.optimizer < 2 ? mrf::Optimizer::anneal : mrf::Optimizer::automatic;
   if (st.smoothing > 0) o.smoothing_passes = st.smoothing;
-  o.ice_reestimate_prior = st.ice_prior;
-  o.spatial_iterations = st.spatial_iterations;
-  if (st.old_auto) o.estimation = C <= 2 ? mrf::Estimation::em : mrf::Estimation::paper;
+  o.estimation.ice_reestimate_prior = st.ice_prior;
+  o.estimation.spatial_iterations = st.spatial_iterations;
+  if (st.old_auto) o.estimation.strategy = C <= 2 ? mrf::Estimation::em : mrf::Estimation::paper;
   return o;
 }
 

@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
     options.labels = C;
     // As cli/common.cpp sets them.
     options.observation = v.paper ? mrf::ObservationEnergy::paper : mrf::ObservationEnergy::nll;
-    options.estimation = v.paper ? mrf::Estimation::paper : mrf::Estimation::automatic;
+    options.estimation.strategy = v.paper ? mrf::Estimation::paper : mrf::Estimation::automatic;
     options.optimizer.method = v.paper ? mrf::Optimizer::anneal : mrf::Optimizer::automatic;
     options.optimizer.schedule.threads = v.threads;
     mrf::LabelResult result;

@@ -181,10 +181,10 @@ mrf::LabelOptions make_label_options(const ModelArgs& a, Progress& progress) {
   o.labels = labels;
   if (given(a.seed_option)) o.seed = a.seed;
   if (given(a.observation_option)) o.observation = mrf::parse_observation_energy(a.observation);
-  if (given(a.estimation_option)) o.estimation = mrf::parse_estimation(a.estimation);
+  if (given(a.estimation_option)) o.estimation.strategy = mrf::parse_estimation(a.estimation);
   if (given(a.filter_passes_option)) o.filter_passes = a.filter_passes;
-  o.beta = a.beta;
-  o.beta2 = a.beta2;
+  o.estimation.beta = a.beta;
+  o.estimation.beta2 = a.beta2;
   if (given(a.optimizer_option)) o.optimizer.method = mrf::parse_optimizer(a.optimizer);
   if (given(a.polish_option)) o.optimizer.polish = a.polish;
   if (given(a.t1_option)) o.optimizer.schedule.t1 = a.t1;

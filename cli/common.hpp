@@ -32,7 +32,7 @@ struct ModelArgs {
   std::string observation{mrf::to_string(mrf::LabelOptions{}.observation)};
   std::string preset{mrf::to_string(mrf::LabelPreset::standard)};
   std::string optimizer{mrf::to_string(mrf::LabelOptions{}.optimizer.method)};
-  std::string estimation{mrf::to_string(mrf::LabelOptions{}.estimation)};
+  std::string estimation{mrf::to_string(mrf::LabelOptions{}.estimation.strategy)};
   bool polish = false, certify = false;
   int filter_passes = mrf::LabelOptions{}.filter_passes;
   int threads = mrf::LabelOptions{}.optimizer.schedule.threads;

@@ -18,10 +18,6 @@
 
 namespace mrf {
 
-std::string_view to_string(PriorMethod m) {
-  return m == PriorMethod::derin_elliott ? "derin-elliott" : "pseudo-likelihood";
-}
-
 namespace {
 
 // The distinct neighbourhood configurations (A_1..A_C, B_1..B_C) of the sites

@@ -30,7 +30,7 @@ double normal_upper_quantile(double p) {
 // unlike the smoothed k-means labels, whose β would be ridge-bounded and
 // over-smooth), then scaled and raised to the island bound.
 void estimate_spatial_prior(const SiteGraph& graph, const Eigen::MatrixXd& y, int C, const EstimationOptions& o,
-                            EstimatedModel& out) {
+                            const EstimationInputs& in, EstimatedModel& out) {
   const std::size_t n = graph.size();
   PseudoLikelihoodOptions po = o.pseudo_likelihood;
   const std::vector<double> alpha = o.alpha.value_or(std::vector<double>(static_cast<std::size_t>(C), po.alpha1));
@@ -44,7 +44,7 @@ void estimate_spatial_prior(const SiteGraph& graph, const Eigen::MatrixXd& y, in
         best = l;
     cls[s] = static_cast<Label>(best);
   }
-  cls = filter_labels(graph, std::move(cls), C, o.filter, o.filter_passes, o.threads);
+  cls = filter_labels(graph, std::move(cls), C, in.filter, in.filter_passes, in.threads);
   PriorEstimate& prior = out.report.prior;
   prior = estimate_prior_mpl(graph, cls, C, po);
   double scale = o.spatial_beta_scale;
@@ -96,22 +96,22 @@ double island_scale(const SiteGraph& graph, const std::vector<Gaussian>& gaussia
 }
 
 EstimatedModel estimate_model(const SiteGraph& graph, const Eigen::MatrixXd& y, const Labelling& labels, int C,
-                              const EstimationOptions& o) {
+                              const EstimationOptions& o, const EstimationInputs& in) {
   if (o.alpha && static_cast<int>(o.alpha->size()) != C)
     throw Error("alpha has " + std::to_string(o.alpha->size()) + " values for " + std::to_string(C) + " labels");
   if (!(o.spatial_beta_scale > 0.0) || !std::isfinite(o.spatial_beta_scale))
     throw Error("spatial beta scale must be > 0");
   EstimatedModel out;
-  out.model.observation = o.observation;
+  out.model.observation = in.observation;
   switch (resolve_estimation(o.strategy)) {
     case Estimation::em: {
       // μ, Σ and α = −ln w from the mixture; β by pseudo-likelihood on the
       // filtered field with α held at the value the labelling will use.
-      if (!o.mixture || static_cast<int>(o.mixture->weights.size()) != C)
+      if (!in.mixture || static_cast<int>(in.mixture->weights.size()) != C)
         throw Error("estimation em needs the mixture of the " + std::to_string(C) + " labels");
-      out.model.gaussians = o.mixture->gaussians;
+      out.model.gaussians = in.mixture->gaussians;
       std::vector<double> alpha(static_cast<std::size_t>(C));
-      for (int l = 0; l < C; ++l) alpha[l] = -std::log(o.mixture->weights[l]);
+      for (int l = 0; l < C; ++l) alpha[l] = -std::log(in.mixture->weights[l]);
       out.model.alpha = o.alpha.value_or(alpha);
       PseudoLikelihoodOptions po = o.pseudo_likelihood;
       po.alpha = out.model.alpha;
@@ -120,7 +120,7 @@ EstimatedModel estimate_model(const SiteGraph& graph, const Eigen::MatrixXd& y, 
     }
     case Estimation::spatial:
       out.model.gaussians = estimate_gaussians(y, labels, C, o.gaussian, out.report.warnings);
-      estimate_spatial_prior(graph, y, C, o, out);
+      estimate_spatial_prior(graph, y, C, o, in, out);
       break;
     default:  // paper, and the first model of ice
       out.model.gaussians = estimate_gaussians(y, labels, C, o.gaussian, out.report.warnings);

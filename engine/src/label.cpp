@@ -16,7 +16,7 @@ namespace mrf {
 
 LabelOptions LabelOptions::paper() {
   LabelOptions o;
-  o.estimation = Estimation::paper;
+  o.estimation.strategy = Estimation::paper;
   o.observation = ObservationEnergy::paper;
   o.optimizer.method = Optimizer::anneal;
   o.optimizer.polish = false;
@@ -67,10 +67,11 @@ void check_options(const SiteGraph& graph, const Eigen::MatrixXd& y, const Label
     throw Error("number of labels must be in [1, " + std::to_string(max_labels) + "], got " + std::to_string(C));
   if (static_cast<std::size_t>(C) > n)
     throw Error("number of labels " + std::to_string(C) + " exceeds the " + std::to_string(n) + " sites");
-  if (o.alpha && static_cast<int>(o.alpha->size()) != C)
-    throw Error("alpha has " + std::to_string(o.alpha->size()) + " values for " + std::to_string(C) + " labels");
-  if (o.spatial_iterations < 1) throw Error("spatial iterations must be >= 1");
-  if (!(o.spatial_beta_scale > 0.0) || !std::isfinite(o.spatial_beta_scale))
+  const EstimationOptions& e = o.estimation;
+  if (e.alpha && static_cast<int>(e.alpha->size()) != C)
+    throw Error("alpha has " + std::to_string(e.alpha->size()) + " values for " + std::to_string(C) + " labels");
+  if (e.spatial_iterations < 1) throw Error("spatial iterations must be >= 1");
+  if (!(e.spatial_beta_scale > 0.0) || !std::isfinite(e.spatial_beta_scale))
     throw Error("spatial beta scale must be > 0");
   if (o.smoothing_passes.value_or(0) < 0) throw Error("smoothing passes must be >= 0");
 }
@@ -128,27 +129,6 @@ void record_mixture(const MixtureResult& mixture, LabelResult& r) {
   r.warnings.insert(r.warnings.end(), mixture.warnings.begin(), mixture.warnings.end());
 }
 
-// The options of estimate_model (step 3), from those of label.
-EstimationOptions estimation_options(const LabelOptions& o, Estimation strategy, FilterRule rule,
-                                     const MixtureResult* mixture) {
-  EstimationOptions e;
-  e.strategy = strategy;
-  e.observation = o.observation;
-  e.gaussian = o.gaussian;
-  e.derin_elliott = o.derin_elliott;
-  e.pseudo_likelihood = o.pseudo_likelihood;
-  e.spatial_beta_scale = o.spatial_beta_scale;
-  e.spatial_island_bound = o.spatial_island_bound;
-  e.filter = rule;
-  e.filter_passes = o.filter_passes;
-  e.beta = o.beta;
-  e.beta2 = o.beta2;
-  e.alpha = o.alpha;
-  e.mixture = mixture;
-  e.threads = o.optimizer.schedule.threads;
-  return e;
-}
-
 // The MAP labelling (step 4), and for ice (and spatial with
 // spatial_iterations > 1) the rounds of re-estimation and relabelling after it.
 struct Optimization {
@@ -182,7 +162,7 @@ std::pair<std::unique_ptr<Energy>, OptimizeOptions> prepare_round(const SiteGrap
 
 // α, β re-estimated from a labelling for ICE: Derin–Elliott, or maximum
 // pseudo-likelihood when Derin–Elliott finds no usable set of equations.
-PriorEstimate reestimate_prior(const SiteGraph& graph, const Labelling& labels, int C, const LabelOptions& o,
+PriorEstimate reestimate_prior(const SiteGraph& graph, const Labelling& labels, int C, const EstimationOptions& o,
                                bool& used_mpl) {
   PriorEstimate de = estimate_prior(graph, labels, C, o.derin_elliott);
   used_mpl = de.fallback;
@@ -213,21 +193,22 @@ void iterate_estimation(const SiteGraph& graph, const Eigen::MatrixXd& y, const 
   const int C = o.labels;
   const bool ice = strategy == Estimation::ice;
   const std::string name = ice ? "ice" : "spatial";
-  const int max_iterations = ice ? o.ice_max_iterations : o.spatial_iterations;
+  const EstimationOptions& e = o.estimation;
+  const int max_iterations = ice ? e.ice_max_iterations : e.spatial_iterations;
   for (int it = 2; it <= max_iterations; ++it) {
     Model next_model = cur.model;
     std::vector<std::string> gaussian_warnings;
-    next_model.gaussians = estimate_gaussians(y, cur.result.labels, C, o.gaussian, gaussian_warnings);
+    next_model.gaussians = estimate_gaussians(y, cur.result.labels, C, e.gaussian, gaussian_warnings);
     bool used_mpl = false;
     PriorEstimate prior = cur.prior;
-    if (ice && o.ice_reestimate_prior) {
-      prior = reestimate_prior(graph, cur.result.labels, C, o, used_mpl);
+    if (ice && e.ice_reestimate_prior) {
+      prior = reestimate_prior(graph, cur.result.labels, C, e, used_mpl);
       ++cur.prior_reestimations;
       cur.pseudo_likelihood_fallbacks += used_mpl;
     }
-    next_model.alpha = o.alpha.value_or(prior.alpha);
-    next_model.beta = o.beta.value_or(prior.beta);
-    next_model.beta2 = o.beta2.value_or(prior.beta2);
+    next_model.alpha = e.alpha.value_or(prior.alpha);
+    next_model.beta = e.beta.value_or(prior.beta);
+    next_model.beta2 = e.beta2.value_or(prior.beta2);
     auto [next_energy, next_oo] = prepare_round(graph, y, o, next_model, it, cur.cut_fallback);
     OptimizeResult next = optimize(*next_energy, cur.result.labels, next_oo);
     const std::vector<std::size_t> before = label_counts(cur.result.labels, C), after = label_counts(next.labels, C);
@@ -247,7 +228,7 @@ void iterate_estimation(const SiteGraph& graph, const Eigen::MatrixXd& y, const 
     cur.energy = std::move(next_energy);
     cur.options = next_oo;
     cur.iterations = it;
-    if (static_cast<double>(changed) <= o.ice_tolerance * static_cast<double>(n)) break;
+    if (static_cast<double>(changed) <= e.ice_tolerance * static_cast<double>(n)) break;
   }
   if (cur.pseudo_likelihood_fallbacks > 0)
     cur.warnings.push_back("ice: Derin-Elliott found no usable equations on " +
@@ -305,7 +286,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
     if (o.on_stage) o.on_stage(s);
   };
   LabelResult r;
-  r.estimation = resolve_estimation(o.estimation);
+  r.estimation = resolve_estimation(o.estimation.strategy);
   const bool em = r.estimation == Estimation::em;
   Stopwatch clock;
 
@@ -327,8 +308,8 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
   r.seconds.filter = clock.lap();
 
   stage("estimate");
-  EstimatedModel estimated = estimate_model(graph, y, r.filtered_labels, C,
-                                            estimation_options(o, r.estimation, rule, em ? &mixture : nullptr));
+  const EstimationInputs inputs{o.observation, rule, o.filter_passes, em ? &mixture : nullptr, threads};
+  EstimatedModel estimated = estimate_model(graph, y, r.filtered_labels, C, o.estimation, inputs);
   r.beta_scale = estimated.report.beta_scale;
   r.warnings.insert(r.warnings.end(), estimated.report.warnings.begin(), estimated.report.warnings.end());
   r.seconds.estimate = clock.lap();

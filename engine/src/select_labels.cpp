@@ -50,7 +50,7 @@ SelectLabelsResult select_labels(const SiteGraph& graph, const Eigen::MatrixXd& 
   if (sel.min_labels < 1 || sel.max_labels > max_labels || sel.min_labels > sel.max_labels)
     throw Error("label range " + std::to_string(sel.min_labels) + ":" + std::to_string(sel.max_labels) +
                 " must satisfy 1 <= A <= B <= " + std::to_string(max_labels));
-  if (options.alpha) throw Error("a fixed alpha cannot be combined with an automatic number of labels");
+  if (options.estimation.alpha) throw Error("a fixed alpha cannot be combined with an automatic number of labels");
   const std::size_t usable =
       std::min<std::size_t>(graph.size(), count_distinct_rows(y, static_cast<std::size_t>(sel.max_labels)));
   if (static_cast<std::size_t>(sel.min_labels) > usable)
@@ -77,7 +77,7 @@ SelectLabelsResult select_labels(const SiteGraph& graph, const Eigen::MatrixXd& 
       out.warnings.push_back("labels " + std::to_string(C) + " skipped: " + e.what());
       continue;
     }
-    const LabelScore sc = score_labelling(graph, y, r.labels, C, sel.criterion, o.gaussian);
+    const LabelScore sc = score_labelling(graph, y, r.labels, C, sel.criterion, o.estimation.gaussian);
     out.scores.push_back(sc);
     empty.push_back(empty_labels(label_counts(r.labels, C)));
     if (sel.on_candidate) sel.on_candidate(C, sc.score);

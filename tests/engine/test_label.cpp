@@ -39,7 +39,7 @@ TEST_P(PlantedPartition, MrfIsFarMoreAccurateThanKMeans) {
               acc_kmeans, acc_mrf, r.model.beta);
   for (double a : r.model.alpha) std::printf(" %.3f", a);
   std::printf(", %zu equations)\n", r.prior.equations);
-  o.estimation = Estimation::ice;
+  o.estimation.strategy = Estimation::ice;
   const LabelResult ice = label(g, y, o);
   const double acc_ice = test::best_match_accuracy(ice.labels, truth, C);
   std::printf("  with ICE estimation: accuracy %.4f after %d labellings\n", acc_ice, ice.estimation_iterations);
@@ -68,8 +68,8 @@ TEST(Label, SameSeedSameOutputAndOverridesApply) {
   const LabelResult a = label(g, y, o), b = label(g, y, o);
   EXPECT_EQ(a.labels, b.labels);
   EXPECT_EQ(a.trace, b.trace);
-  o.beta = 0.25;
-  o.alpha = std::vector<double>{0.0, 0.5};
+  o.estimation.beta = 0.25;
+  o.estimation.alpha = std::vector<double>{0.0, 0.5};
   std::vector<std::string> stages;
   o.on_stage = [&](std::string_view s) { stages.emplace_back(s); };
   const LabelResult c = label(g, y, o);
@@ -107,7 +107,7 @@ TEST(Label, GraphWithoutCliquesWarns) {
   for (const Estimation e : {Estimation::paper, Estimation::automatic}) {
     LabelOptions o = test::paper_nll_options();
     o.labels = 2;
-    o.estimation = e;
+    o.estimation.strategy = e;
     const LabelResult r = label(none, y, o);
     bool warned = false;
     for (const std::string& w : r.warnings) warned |= w.find("no cliques") != std::string::npos;

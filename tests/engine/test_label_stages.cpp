@@ -40,11 +40,9 @@ TEST(EstimateModel, IsTheModelOfLabel) {
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 2.0}, 1.0, 4);
   for (const Estimation e : {Estimation::paper, Estimation::spatial}) {
     LabelOptions o = test::paper_nll_options();
-    o.estimation = e;
+    o.estimation.strategy = e;
     const LabelResult r = label(g, y, o);
-    EstimationOptions eo;
-    eo.strategy = e;
-    const EstimatedModel m = estimate_model(g, y, r.filtered_labels, 2, eo);
+    const EstimatedModel m = estimate_model(g, y, r.filtered_labels, 2, o.estimation);
     EXPECT_EQ(m.model.beta, r.model.beta) << to_string(e);
     EXPECT_EQ(m.model.alpha, r.model.alpha) << to_string(e);
     EXPECT_EQ(m.model.gaussians[1].mean, r.model.gaussians[1].mean) << to_string(e);
@@ -72,6 +70,11 @@ TEST(EnumNames, EveryNameParsesBackAndOthersAreRefused) {
   for (const auto& e : label_preset_names) EXPECT_EQ(parse_label_preset(e.name), e.value) << e.name;
   EXPECT_EQ(to_string(Optimizer::automatic), "auto");
   EXPECT_EQ(to_string(Estimation::automatic), "auto");
+  // The report's estimation.method and estimation.grouping (docs/cli.md).
+  EXPECT_EQ(to_string(PriorMethod::derin_elliott), "derin-elliott");
+  EXPECT_EQ(to_string(PriorMethod::pseudo_likelihood), "pseudo-likelihood");
+  EXPECT_EQ(to_string(DerinElliottGrouping::configuration), "configuration");
+  EXPECT_EQ(to_string(DerinElliottGrouping::difference), "difference");
   try {
     parse_optimizer("annealing");
     ADD_FAILURE() << "no error";
@@ -86,7 +89,7 @@ TEST(EnumNames, EveryNameParsesBackAndOthersAreRefused) {
 
 TEST(LabelPresets, PaperIsThePapersPipeline) {
   const LabelOptions p = preset_options(LabelPreset::paper);
-  EXPECT_EQ(p.estimation, Estimation::paper);
+  EXPECT_EQ(p.estimation.strategy, Estimation::paper);
   EXPECT_EQ(p.observation, ObservationEnergy::paper);
   EXPECT_EQ(p.optimizer.method, Optimizer::anneal);
   EXPECT_FALSE(p.optimizer.polish);

@@ -62,7 +62,7 @@ TEST(RobustStarts, FourQuadrantImageFindsAllFourForEverySeed) {
     LabelOptions o = test::paper_nll_options();
     o.labels = 4;
     o.seed = seed;
-    o.estimation = Estimation::automatic;
+    o.estimation.strategy = Estimation::automatic;
     o.optimizer.method = Optimizer::automatic;
     const LabelResult r = label(q.graph, q.y, o);
     EXPECT_GT(test::best_match_accuracy(r.labels, q.truth, 4), 0.95) << "seed " << seed;
@@ -114,7 +114,7 @@ TEST(RobustStarts, EmptyLabelsOfTheResultAreNamedInWarnings) {
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 4.0}, 1.0, 5);
   LabelOptions o = test::paper_nll_options();
   o.labels = 40;
-  o.estimation = Estimation::automatic;
+  o.estimation.strategy = Estimation::automatic;
   o.optimizer.method = Optimizer::automatic;
   const LabelResult r = label(g, y, o);
   const std::size_t empty = static_cast<std::size_t>(std::count(r.label_counts.begin(), r.label_counts.end(), 0));
@@ -248,7 +248,7 @@ TEST(RobustStarts, SelectLabelsMarksExcludedC) {
   for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 16) / 8);
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 4.0}, 1.0, 5);
   LabelOptions o = test::paper_nll_options();
-  o.estimation = Estimation::automatic;
+  o.estimation.strategy = Estimation::automatic;
   o.optimizer.method = Optimizer::automatic;
   SelectLabelsOptions sel;
   sel.min_labels = 2;

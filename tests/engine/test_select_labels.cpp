@@ -117,16 +117,16 @@ TEST(Collapse, UnbalancedTwoRegionsKeepBothLabels) {
     const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.0}, 1.0, 300 + seed);
     LabelOptions o = cut_options();
     o.seed = seed;
-    o.estimation = Estimation::automatic;
+    o.estimation.strategy = Estimation::automatic;
     const LabelResult r = label(test::torus_grid(w, w), y, o);
     EXPECT_EQ(r.estimation, Estimation::spatial);
     LabelOptions em = o;
-    em.estimation = Estimation::em;
+    em.estimation.strategy = Estimation::em;
     const LabelResult e = label(test::torus_grid(w, w), y, em);
     EXPECT_GT(std::min(e.label_counts[0], e.label_counts[1]), truth.size() / 8);
     EXPECT_GT(test::best_match_accuracy(e.labels, truth, 2), 0.95);
     LabelOptions paper = o;
-    paper.estimation = Estimation::paper;
+    paper.estimation.strategy = Estimation::paper;
     const LabelResult p = label(test::torus_grid(w, w), y, paper);
     std::printf("  paper estimation: counts %zu/%zu, accuracy %.4f, beta %.3f, alpha %.3f %.3f\n", p.label_counts[0],
                 p.label_counts[1], test::best_match_accuracy(p.labels, truth, 2), p.model.beta, p.model.alpha[0],
@@ -147,7 +147,7 @@ TEST(Strategies, EmAndIceReportTheirIterationsAndParameters) {
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.5, 3.0}, 1.0, 9);
   LabelOptions o = cut_options();
   o.labels = 3;
-  o.estimation = Estimation::em;
+  o.estimation.strategy = Estimation::em;
   const LabelResult em = label(g, y, o);
   EXPECT_GT(em.mixture_iterations, 0);
   EXPECT_EQ(em.prior.method, PriorMethod::pseudo_likelihood);
@@ -156,7 +156,7 @@ TEST(Strategies, EmAndIceReportTheirIterationsAndParameters) {
   EXPECT_GT(em.model.beta, 0.0);
   EXPECT_GT(test::best_match_accuracy(em.labels, truth, 3), 0.95);
 
-  o.estimation = Estimation::ice;
+  o.estimation.strategy = Estimation::ice;
   const LabelResult ice = label(g, y, o);
   EXPECT_GE(ice.estimation_iterations, 2);
   EXPECT_GE(ice.prior_reestimations, ice.estimation_iterations - 1);
@@ -185,8 +185,8 @@ struct TwoBands {
 
 LabelOptions spatial_without_island_bound() {
   LabelOptions o = cut_options();
-  o.estimation = Estimation::spatial;
-  o.spatial_island_bound = false;
+  o.estimation.strategy = Estimation::spatial;
+  o.estimation.spatial_island_bound = false;
   return o;
 }
 
@@ -199,30 +199,30 @@ TEST(Spatial, BetaIsTheScaledPseudoLikelihoodEstimate) {
   const SiteGraph& g = t.graph;
   const Eigen::MatrixXd& y = t.y;
   LabelOptions o = spatial_without_island_bound();
-  o.spatial_beta_scale = 1.0;
+  o.estimation.spatial_beta_scale = 1.0;
   const double plain = label(g, y, o).model.beta;
   EXPECT_GT(plain, 0.0);
-  o.spatial_beta_scale = 1.7;
+  o.estimation.spatial_beta_scale = 1.7;
   const LabelResult scaled = label(g, y, o);
   EXPECT_DOUBLE_EQ(scaled.model.beta, 1.7 * plain);
   EXPECT_EQ(scaled.beta_scale, 1.7);
   // Unset, the scale is 1: the plain estimate; the island bound, on unless
   // turned off, never lowers it.
   LabelOptions unset = cut_options();
-  unset.estimation = Estimation::spatial;
+  unset.estimation.strategy = Estimation::spatial;
   const LabelResult bounded = label(g, y, unset);
   EXPECT_GE(bounded.model.beta, plain);
-  unset.spatial_island_bound = false;
+  unset.estimation.spatial_island_bound = false;
   EXPECT_EQ(label(g, y, unset).model.beta, plain);
   for (double bad : {0.0, -1.0, std::nan("")}) {
-    o.spatial_beta_scale = bad;
+    o.estimation.spatial_beta_scale = bad;
     EXPECT_THROW(label(g, y, o), Error) << bad;
   }
   // Other strategies ignore it.
-  o.estimation = Estimation::paper;
-  o.spatial_beta_scale = 1.0;
+  o.estimation.strategy = Estimation::paper;
+  o.estimation.spatial_beta_scale = 1.0;
   const double paper = label(g, y, o).model.beta;
-  o.spatial_beta_scale = 2.0;
+  o.estimation.spatial_beta_scale = 2.0;
   const LabelResult other = label(g, y, o);
   EXPECT_EQ(other.model.beta, paper);
   EXPECT_EQ(other.beta_scale, 1.0);
@@ -239,7 +239,7 @@ TEST(Spatial, IslandBoundRemovesSingleSiteIslands) {
   const Eigen::MatrixXd& y = t.y;
   LabelOptions o = spatial_without_island_bound();
   const LabelResult off = label(g, y, o);
-  o.spatial_island_bound = true;
+  o.estimation.spatial_island_bound = true;
   const LabelResult on = label(g, y, o);
   const std::size_t regions_off = find_regions(g, off.labels).count(), regions_on = find_regions(g, on.labels).count();
   const double acc_off = test::best_match_accuracy(off.labels, truth, 2), acc_on = test::best_match_accuracy(on.labels, truth, 2);
@@ -265,7 +265,7 @@ TEST(Spatial, KeepsFourUnbalancedBandsAtLowContrast) {
   const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 1.0, 2.0, 3.0}, 1.0, 77);
   LabelOptions o = cut_options();
   o.labels = 4;
-  o.estimation = Estimation::spatial;
+  o.estimation.strategy = Estimation::spatial;
   const LabelResult r = label(g, y, o);
   EXPECT_EQ(r.estimation, Estimation::spatial);
   EXPECT_EQ(r.prior.method, PriorMethod::pseudo_likelihood);
@@ -275,7 +275,7 @@ TEST(Spatial, KeepsFourUnbalancedBandsAtLowContrast) {
   EXPECT_LT(r.model.beta, 1.0);
   const double acc = test::best_match_accuracy(r.labels, truth, 4);
   LabelOptions weighted = o;
-  weighted.alpha = std::vector<double>{-std::log(0.4), -std::log(0.3), -std::log(0.2), -std::log(0.1)};
+  weighted.estimation.alpha = std::vector<double>{-std::log(0.4), -std::log(0.3), -std::log(0.2), -std::log(0.1)};
   const LabelResult p = label(g, y, weighted);
   const double acc_weighted = test::best_match_accuracy(p.labels, truth, 4);
   std::printf("4:3:2:1 bands, dmu/sigma 1: spatial accuracy %.4f (beta %.3f, counts %zu %zu %zu %zu); "
@@ -289,22 +289,22 @@ TEST(Spatial, KeepsFourUnbalancedBandsAtLowContrast) {
   // ICE on the Gaussians: the Gaussians of the first labelling are not those
   // of k-means, so a second labelling is made; at most spatial_iterations;
   // capping the loop where it stopped gives the same labels; same seed, same labels.
-  o.spatial_iterations = 3;
+  o.estimation.spatial_iterations = 3;
   const LabelResult ice = label(g, y, o);
   EXPECT_GE(ice.estimation_iterations, 2);
   EXPECT_LE(ice.estimation_iterations, 3);
   EXPECT_EQ(label(g, y, o).labels, ice.labels);
   LabelOptions capped = o;
-  capped.spatial_iterations = ice.estimation_iterations;
+  capped.estimation.spatial_iterations = ice.estimation_iterations;
   EXPECT_EQ(label(g, y, capped).labels, ice.labels);
   EXPECT_NE(ice.model.gaussians[0].mean, r.model.gaussians[0].mean);
   EXPECT_GT(test::best_match_accuracy(ice.labels, truth, 4), 0.93);
-  o.spatial_iterations = 0;
+  o.estimation.spatial_iterations = 0;
   EXPECT_THROW(label(g, y, o), Error);
 
   // The automatic strategy is spatial; smoothing can be turned off (k-means on raw values).
-  o.spatial_iterations = 1;
-  o.estimation = Estimation::automatic;
+  o.estimation.spatial_iterations = 1;
+  o.estimation.strategy = Estimation::automatic;
   EXPECT_EQ(label(g, y, o).estimation, Estimation::spatial);
   o.smoothing_passes = 0;
   EXPECT_NO_THROW(label(g, y, o));

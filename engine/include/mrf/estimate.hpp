@@ -3,6 +3,7 @@
 /// \file estimate.hpp
 /// Parameter estimation on a given label field (Lavoué & Wolf 2008, §6).
 
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -11,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include <mrf/enum_names.hpp>
 #include <mrf/labelling.hpp>
 #include <mrf/model.hpp>
 #include <mrf/site_graph.hpp>
@@ -45,6 +47,15 @@ enum class DerinElliottGrouping {
   difference,
 };
 
+/// The names of the groupings (report field `estimation.grouping`).
+inline constexpr std::array<EnumName<DerinElliottGrouping>, 2> derin_elliott_grouping_names{{
+    {DerinElliottGrouping::configuration, "configuration", "by the full neighbourhood configuration"},
+    {DerinElliottGrouping::difference, "difference", "by the agreement difference of the label pair"},
+}};
+
+/// "configuration" or "difference".
+constexpr std::string_view to_string(DerinElliottGrouping g) { return enum_name(derin_elliott_grouping_names, g); }
+
 struct DerinElliottOptions {
   DerinElliottGrouping grouping = DerinElliottGrouping::configuration;
   /// An equation (xs, x's, neighbourhood) is used only when both labellings
@@ -64,8 +75,14 @@ enum class PriorMethod {
   pseudo_likelihood,
 };
 
+/// The names of the estimators (report field `estimation.method`).
+inline constexpr std::array<EnumName<PriorMethod>, 2> prior_method_names{{
+    {PriorMethod::derin_elliott, "derin-elliott", "least squares on histogram equations"},
+    {PriorMethod::pseudo_likelihood, "pseudo-likelihood", "maximum pseudo-likelihood"},
+}};
+
 /// "derin-elliott" or "pseudo-likelihood".
-std::string_view to_string(PriorMethod m);
+constexpr std::string_view to_string(PriorMethod m) { return enum_name(prior_method_names, m); }
 
 struct PriorEstimate {
   /// C entries; alpha[0] = options.alpha1 (unless the caller fixed every α).

@@ -81,30 +81,54 @@ inline Estimation parse_estimation(std::string_view name) {
 /// The strategy that runs for `e`: Estimation::automatic is spatial, any other is itself.
 constexpr Estimation resolve_estimation(Estimation e) { return e == Estimation::automatic ? Estimation::spatial : e; }
 
+/// How the model is estimated: the strategy and the settings of its estimators.
+/// mrf::label reads all of it (LabelOptions::estimation); estimate_model reads
+/// all but the later rounds of ice and spatial (spatial_iterations, ice_*),
+/// which mrf::label makes.
 struct EstimationOptions {
-  /// The strategy (Estimation::automatic runs spatial). ice estimates its first
-  /// model as paper does: its later rounds are the caller's (mrf::label).
-  Estimation strategy = Estimation::spatial;
-  /// The observation energy of the model returned.
-  ObservationEnergy observation = ObservationEnergy::nll;
+  /// The strategy; Estimation::automatic runs spatial. For ice, estimate_model
+  /// gives the first model, as paper does.
+  Estimation strategy = Estimation::automatic;
   GaussianOptions gaussian;
   /// α, β of paper and ice.
   DerinElliottOptions derin_elliott;
-  /// β of em and spatial (α held; `alpha` of these options is replaced).
+  /// β of em and spatial (α held; `alpha` of these options is replaced), and
+  /// α, β of ice when Derin–Elliott has no equations.
   PseudoLikelihoodOptions pseudo_likelihood;
-  /// spatial: β (β₂) is this many times the pseudo-likelihood estimate (> 0), before the island bound.
+  /// spatial: β (β₂) is this many times the pseudo-likelihood estimate (> 0;
+  /// 1 = the estimate), before the island bound.
   double spatial_beta_scale = 1.0;
   /// spatial: raise β (β₂) further, if needed, until about one single-site
-  /// island is expected in the whole graph (docs/algorithm.md, "Island bound").
+  /// island is expected in the whole graph: the estimate's β leaves islands at
+  /// a rate per site, so their number grows with the mesh (docs/algorithm.md,
+  /// "Island bound"; docs/benchmarks.md §3).
   bool spatial_island_bound = true;
-  /// spatial: the filter applied to the per-site classification whose β is
-  /// estimated (the one that made the start labels).
-  FilterRule filter = FilterRule::median;
-  int filter_passes = 1;
-  /// Caller-given parameters replace the estimates; a given α is also the one
-  /// held by the β estimate of em and spatial.
+  /// spatial: labellings made at most (the first included); each later one
+  /// re-estimates the Gaussians from the previous labelling (α, β kept) and stops
+  /// early when at most ice_tolerance · n labels change. 1 = no re-estimation
+  /// (the planted suite shows no gain from more, docs/benchmarks.md §3).
+  int spatial_iterations = 1;
+  /// ice: labellings made at most (the first included).
+  int ice_max_iterations = 10;
+  /// ice (and spatial rounds): stop when at most ice_tolerance · n labels changed in a round.
+  double ice_tolerance = 1e-3;
+  /// ice: also re-estimate α, β (β₂) from each labelling (else only the Gaussians).
+  bool ice_reestimate_prior = true;
+  /// Caller-given parameters replace the estimates; a given α (C entries) is
+  /// also the one held by the β estimate of em and spatial.
   std::optional<double> beta, beta2;
   std::optional<std::vector<double>> alpha;
+};
+
+/// What estimate_model takes from the pipeline around it rather than from the
+/// user's settings.
+struct EstimationInputs {
+  /// The observation energy of the model returned.
+  ObservationEnergy observation = ObservationEnergy::nll;
+  /// spatial: the filter that made the start labels, applied again to the
+  /// per-site classification whose β is estimated.
+  FilterRule filter = FilterRule::median;
+  int filter_passes = 1;
   /// em: the mixture fitted to the observations, whose μ_l, Σ_l and α_l = −ln w_l
   /// the model takes (required for em; not owned, read during the call only).
   const MixtureResult* mixture = nullptr;
@@ -135,7 +159,7 @@ struct EstimatedModel {
 /// \param C            number of labels, 1 ≤ C ≤ n; a given options.alpha has C entries
 /// \throws mrf::Error on bad sizes, em without a mixture, or as the estimators it calls
 EstimatedModel estimate_model(const SiteGraph& graph, const Eigen::MatrixXd& observations, const Labelling& labels,
-                              int C, const EstimationOptions& options = {});
+                              int C, const EstimationOptions& options = {}, const EstimationInputs& inputs = {});
 
 /// The factor by which β, β₂ of a model with these Gaussians must grow so that
 /// about one single-site island is expected in the whole graph (≥ 1;

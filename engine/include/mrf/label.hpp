@@ -59,36 +59,11 @@ struct LabelOptions {
   /// When the averaged values have fewer than C distinct rows (a tiny or
   /// nearly constant graph), k-means runs on the raw observations (warning).
   std::optional<int> smoothing_passes;
-  /// spatial: labellings made at most (the first included); each later one
-  /// re-estimates the Gaussians from the previous labelling (α, β kept) and stops
-  /// early when at most ice_tolerance · n labels change. 1 = no re-estimation
-  /// (the planted suite shows no gain from more, docs/benchmarks.md §3).
-  int spatial_iterations = 1;
-  /// spatial: β (β₂) is this many times the pseudo-likelihood estimate (> 0;
-  /// 1 = the estimate), before the island bound.
-  double spatial_beta_scale = 1.0;
-  /// spatial: raise β (β₂) further, if needed, until about one single-site
-  /// island is expected in the whole graph: the estimate's β leaves islands at
-  /// a rate per site, so their number grows with the mesh (docs/algorithm.md,
-  /// "Island bound"; docs/benchmarks.md §3).
-  bool spatial_island_bound = true;
-  GaussianOptions gaussian;
-  DerinElliottOptions derin_elliott;
-  /// Maximum pseudo-likelihood: β of `em`, and α, β of `ice` when Derin–Elliott has no equations.
-  PseudoLikelihoodOptions pseudo_likelihood;
-  /// The mixture EM of `em` (its seed is ignored: the k-means labels of `seed` start it).
+  /// The estimation strategy (default Estimation::automatic = spatial), its
+  /// estimators' settings, caller-given α, β, β₂, and the rounds of ice and spatial.
+  EstimationOptions estimation;
+  /// The mixture EM of Estimation::em (its seed is ignored: the k-means labels of `seed` start it).
   MixtureOptions mixture;
-  /// Caller-given parameters override the estimates.
-  std::optional<double> beta, beta2;
-  std::optional<std::vector<double>> alpha;
-  /// Default: Estimation::automatic (spatial).
-  Estimation estimation = Estimation::automatic;
-  /// ICE: labellings made at most (the first included).
-  int ice_max_iterations = 10;
-  /// ICE: stops when at most ice_tolerance · n labels changed in a round.
-  double ice_tolerance = 1e-3;
-  /// ICE: also re-estimate α, β (β₂) from each labelling (else only the Gaussians).
-  bool ice_reestimate_prior = true;
   /// The MAP optimizer and its schedule; the schedule's seed is replaced by one
   /// derived from `seed`, and its threads (default 0 = all cores; the result
   /// does not depend on it) also run k-means, the filter and the energy.
