@@ -127,9 +127,9 @@ Eigen::VectorXd compute_attribute(const SurfaceMesh& mesh, const AttributeSpec& 
       o.threads = spec.threads;
       if (spec.on_stage) o.on_stage = [&](std::string_view s) { stage("roughness: " + std::string(s)); };
       out.estimator =
-          "roughness after Lavoue 2007: window median of the relative change of the barycentric-cell "
-          "normal-cycle tensor under Taubin smoothing";
-      out.neighbourhood = ball ? "ball" : "1-ring";
+          "roughness after Lavoue 2007: window median of the normal displacement under Taubin smoothing, "
+          "in mean edge lengths";
+      out.neighbourhood = ball ? "ball" : "2-ring";
       out.smoothing_iterations = o.smoothing.iterations;
       out.smoothing_lambda = o.smoothing.lambda;
       out.smoothing_mu = o.smoothing.mu;

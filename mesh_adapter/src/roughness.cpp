@@ -2,12 +2,12 @@
 #include "mrf/mesh/roughness.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <utility>
+#include <vector>
 
-#include "estimators.hpp"
 #include "mesh_arrays.hpp"
 #include "mrf/error.hpp"
 #include "threads.hpp"
@@ -15,7 +15,8 @@
 namespace mrf::mesh {
 namespace {
 
-using Tensor = std::array<double, 6>;  // symmetric 3 × 3: xx xy xz yy yz zz
+// The default window: v and the vertices at most this many edges away.
+constexpr int window_rings = 2;
 
 struct alignas(128) Scratch {
   std::vector<std::uint32_t> stamp, queue;
@@ -34,90 +35,45 @@ std::vector<double> vertex_areas(const detail::MeshArrays& m) {
   return area;
 }
 
-// T(v) = 1/A(v) Σ_{e ∋ v} β(e) |e|/2 ê êᵀ, indexed by original vertex.
-std::vector<Tensor> cell_tensors(const detail::MeshArrays& m) {
-  const std::vector<double> area = vertex_areas(m);
-  std::vector<Tensor> t(m.nv, Tensor{});
-  for (const detail::EdgeRecord& e : m.edges) {
-    const double w = 0.5 * e.length;
-    for (const std::uint32_t v : e.vertex)
-      for (int j = 0; j < 6; ++j) t[v][j] += w * e.tensor[j];
-  }
-  std::vector<Tensor> out(m.nv, Tensor{});
-  for (std::uint32_t i = 0; i < m.nv; ++i) {
-    if (!(area[i] > 0.0)) continue;
-    for (int j = 0; j < 6; ++j) out[m.original_vertex[i]][j] = t[i][j] / area[i];
-  }
-  return out;
-}
-
-// Tangential part of the ball tensor, κmax t₁t₁ᵀ + κmin t₂t₂ᵀ, indexed by original vertex.
-std::vector<Tensor> ball_tensors(const detail::MeshArrays& m, double r, unsigned threads,
-                                 std::vector<std::string>* warnings) {
-  const CurvatureResult c = detail::normal_cycle_on(m, r, threads);
-  if (warnings) *warnings = c.warnings;
-  std::vector<Tensor> out(m.nv, Tensor{});
-  for (std::size_t v = 0; v < m.nv; ++v) {
-    const auto i = static_cast<Eigen::Index>(v);
-    // dir_min is the eigenvector of κmax and dir_max that of κmin (see normal_cycle_curvature.hpp).
-    const Eigen::Vector3d a = c.dir_min.row(i).transpose(), b = c.dir_max.row(i).transpose();
-    const Eigen::Matrix3d t = c.kappa_max(i) * a * a.transpose() + c.kappa_min(i) * b * b.transpose();
-    out[v] = {t(0, 0), t(0, 1), t(0, 2), t(1, 1), t(1, 2), t(2, 2)};
-  }
-  return out;
-}
-
-double frobenius(const Tensor& t) {
-  return std::sqrt(t[0] * t[0] + t[3] * t[3] + t[5] * t[5] + 2.0 * (t[1] * t[1] + t[2] * t[2] + t[4] * t[4]));
-}
-
 }  // namespace
 
 RoughnessResult roughness(const SurfaceMesh& mesh, const RoughnessOptions& o) {
-  for (const double x : {o.window, o.curvature_radius})
-    if (!std::isfinite(x) || x < 0.0)
-      throw Error("roughness: window and curvature radius must be finite numbers >= 0, got " + std::to_string(x));
+  if (!std::isfinite(o.window) || o.window < 0.0)
+    throw Error("roughness: the window must be a finite number >= 0, got " + std::to_string(o.window));
   detail::check_mesh(mesh, "roughness");
   const auto stage = [&](std::string_view s) {
     if (o.on_stage) o.on_stage(s);
   };
   stage("Taubin smoothing");
   const SurfaceMesh smooth = taubin_smooth(mesh, o.smoothing);
-  const detail::MeshArrays m = detail::build_mesh_arrays(mesh);
+  const detail::MeshArrays m = detail::build_mesh_arrays(mesh, false);
   const std::size_t n = m.nv;
   RoughnessResult res;
   res.roughness = Eigen::VectorXd::Zero(n);
   res.difference = Eigen::VectorXd::Zero(n);
   if (n == 0) return res;
-  if ((o.window > 0.0 || o.curvature_radius > 0.0) && !(m.bbox_max_side > 0.0))
-    throw Error("roughness: the mesh bounding box is a single point");
+  if (o.window > 0.0 && !(m.bbox_max_side > 0.0)) throw Error("roughness: the mesh bounding box is a single point");
 
-  std::vector<Tensor> t, ts;
-  stage("curvature tensors");
+  // D(v) = |(p(v) − p_S(v)) · n_S(v)| / ē_S: the normal part of what smoothing moves v
+  // by, in mean edge lengths of S (those of M grow with the noise). The tangential part
+  // is left out: on an irregular triangulation smoothing slides vertices along the
+  // surface without changing it.
+  stage("normal displacement");
+  std::vector<double> diff(n, 0.0), area(n, 0.0);  // D and A_S in internal order
   {
-    const detail::MeshArrays ms = detail::build_mesh_arrays(smooth);
-    if (o.curvature_radius > 0.0) {
-      // Both on the radius of the original mesh, so that S is probed at the same scale.
-      t = ball_tensors(m, o.curvature_radius * m.bbox_max_side, o.threads, &res.warnings);
-      ts = ball_tensors(ms, o.curvature_radius * m.bbox_max_side, o.threads, nullptr);
-    } else {
-      t = cell_tensors(m);
-      ts = cell_tensors(ms);
+    const detail::MeshArrays ms = detail::build_mesh_arrays(smooth, false);
+    const std::vector<double> area_s = vertex_areas(ms);
+    const double unit = ms.mean_edge_length > 0.0 ? 1.0 / ms.mean_edge_length : 0.0;
+    for (std::uint32_t i = 0; i < ms.nv; ++i) {
+      const std::uint32_t v = ms.original_vertex[i], k = m.internal_vertex[v];
+      const double d = std::abs((m.pos[k] - ms.pos[i]).dot(detail::vertex_normal(ms, i))) * unit;
+      diff[k] = d;
+      area[k] = area_s[i];
+      res.difference(v) = d;
     }
-  }
-  // D(v) = ‖T − T_s‖_F / max(‖T_s‖_F, ε); ε scales like a curvature, so D is scale-free.
-  const double eps = m.mean_edge_length > 0.0 ? 1e-6 / m.mean_edge_length : INFINITY;
-  for (std::size_t v = 0; v < n; ++v) {
-    Tensor d;
-    for (int j = 0; j < 6; ++j) d[j] = t[v][j] - ts[v][j];
-    res.difference(static_cast<Eigen::Index>(v)) = frobenius(d) / std::max(frobenius(ts[v]), eps);
   }
 
   stage("window median");
-  const std::vector<double> area = vertex_areas(m);
-  std::vector<double> diff(n);  // D in internal order
-  for (std::uint32_t i = 0; i < n; ++i) diff[i] = res.difference(m.original_vertex[i]);
-
   const double r = o.window * m.bbox_max_side;
   res.window_radius = r;
   const double r2 = r * r;
@@ -129,23 +85,24 @@ RoughnessResult roughness(const SurfaceMesh& mesh, const RoughnessOptions& o) {
     for (std::size_t i = begin; i < end; ++i) {
       const auto v = static_cast<std::uint32_t>(i);
       s.items.assign(1, {diff[v], area[v]});
-      if (r > 0.0) {
-        const std::uint32_t stamp = v + 1;
-        s.queue.assign(1, v);
-        s.stamp[v] = stamp;
-        for (std::size_t head = 0; head < s.queue.size(); ++head) {
-          const std::uint32_t u = s.queue[head];
-          for (std::uint32_t k = m.vv_begin[u]; k < m.vv_begin[u + 1]; ++k) {
-            const std::uint32_t w = m.vv_vertex[k];
-            if (s.stamp[w] == stamp || (m.pos[w] - m.pos[v]).squaredNorm() > r2) continue;
-            s.stamp[w] = stamp;
-            s.queue.push_back(w);
-            s.items.emplace_back(diff[w], area[w]);
-          }
+      // Breadth-first from v: the queue holds the rings of v in order; level_end
+      // is where the ring `depth` ends in it.
+      const std::uint32_t stamp = v + 1;
+      s.queue.assign(1, v);
+      s.stamp[v] = stamp;
+      std::size_t level_end = 1;
+      int depth = 0;
+      for (std::size_t head = 0; head < s.queue.size(); ++head) {
+        if (head == level_end) ++depth, level_end = s.queue.size();
+        if (r == 0.0 && depth == window_rings) break;
+        const std::uint32_t u = s.queue[head];
+        for (std::uint32_t k = m.vv_begin[u]; k < m.vv_begin[u + 1]; ++k) {
+          const std::uint32_t w = m.vv_vertex[k];
+          if (s.stamp[w] == stamp || (r > 0.0 && (m.pos[w] - m.pos[v]).squaredNorm() > r2)) continue;
+          s.stamp[w] = stamp;
+          s.queue.push_back(w);
+          s.items.emplace_back(diff[w], area[w]);
         }
-      } else {
-        for (std::uint32_t k = m.vv_begin[v]; k < m.vv_begin[v + 1]; ++k)
-          s.items.emplace_back(diff[m.vv_vertex[k]], area[m.vv_vertex[k]]);
       }
       // Area-weighted (lower) median; equal D values are interchangeable, so the
       // unstable sort does not affect the result.

@@ -119,7 +119,7 @@ TEST(AttributeCli, RoughnessLocalisesNoisedHalf) {
   std::printf("roughness localisation: %.4f of noised vertices in the rough label, %.4f of clean ones in the smooth label\n",
               noisy_share, clean_share);
   // Issue #3: >= 95 % of the noised vertices in one label and >= 95 % of the
-  // clean ones in the other (measured 0.9804 / 0.9835; the misplaced vertices
+  // clean ones in the other (measured 0.9849 / 0.9864; the misplaced vertices
   // are those adjacent to the other half).
   EXPECT_GE(noisy_share, 0.95);
   EXPECT_GE(clean_share, 0.95);

@@ -120,7 +120,7 @@ TEST(AttributeSpec, ComputeReportsSettingsAndMatchesTheEstimator) {
 
   const Eigen::VectorXd r = compute_attribute(m, parse_attribute_spec("roughness::0.02"), rep);
   EXPECT_EQ(rep.measure, "");
-  EXPECT_EQ(rep.smoothing_iterations, 10);
+  EXPECT_EQ(rep.smoothing_iterations, 1);
   EXPECT_GE(r.minCoeff(), 0.0);
 
   compute_attribute(m, parse_attribute_spec("curvature::0.001"), rep);
@@ -135,7 +135,7 @@ TEST(AttributeSpec, OnStageNamesEachStep) {
   spec.on_stage = [&](std::string_view s) { steps.emplace_back(s); };
   AttributeReport rep;
   const Eigen::VectorXd with = compute_attribute(m, spec, rep);
-  EXPECT_EQ(steps, (std::vector<std::string>{"roughness: Taubin smoothing", "roughness: curvature tensors",
+  EXPECT_EQ(steps, (std::vector<std::string>{"roughness: Taubin smoothing", "roughness: normal displacement",
                                              "roughness: window median"}));
   EXPECT_EQ(with, compute_attribute(m, parse_attribute_spec("roughness"), rep));  // progress changes nothing
   steps.clear();

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -45,18 +46,63 @@ TEST(Roughness, NearZeroOnCleanSphereAndMonotoneInNoise) {
     std::cout << "[roughness icosphere(5), noise " << a << " edge] mean = " << means.back()
               << ", max = " << r.roughness.maxCoeff() << "\n";
   }
-  // R is a relative change of the curvature tensor: on the clean sphere only
-  // Taubin's tangential drift of the vertices changes it, by about 2 %.
-  EXPECT_LT(means[0], 0.03);
+  // R is a normal displacement in mean edge lengths: on the clean sphere only
+  // the slight shrinkage of one λ|μ step moves the vertices, by about 0.1 % of an edge.
+  EXPECT_LT(means[0], 0.002);
   for (std::size_t i = 1; i < means.size(); ++i) EXPECT_GT(means[i], means[i - 1] * 1.2) << i;
-  EXPECT_GT(means[1], 20 * means[0]);
+  EXPECT_GT(means[1], 5 * means[0]);
+}
+
+// Noise along the normal of amplitude a mean edge lengths gives R proportional to a
+// (within 15 % from 0.1 to 1 edge; a little less at 1, where one smoothing step leaves
+// part of the noise in S): the measure reads the noise in the unit it is given in.
+TEST(Roughness, ProportionalToNormalNoise) {
+  const SurfaceMesh clean = icosphere(5, 1.0);
+  const double e = mean_edge_length(clean);
+  std::vector<double> per_edge;
+  for (const double a : {0.1, 0.3, 1.0}) {
+    SurfaceMesh m = clean;
+    std::mt19937_64 rng(11);
+    for (auto v : m.vertices()) {
+      const Eigen::Vector3d p = test::point_of(clean, v.idx());
+      const Eigen::Vector3d q = p + a * e * test::uniform_pm1(rng) * p.normalized();
+      m.point(v) = Point(q.x(), q.y(), q.z());
+    }
+    per_edge.push_back(roughness(m).roughness.mean() / a);
+    std::cout << "[roughness icosphere(5), normal noise " << a << " edge] mean R / a = " << per_edge.back() << "\n";
+  }
+  for (const double x : per_edge) {
+    EXPECT_GT(x, 0.85 * per_edge[1]);
+    EXPECT_LT(x, 1.15 * per_edge[1]);
+  }
+}
+
+// Smoothing slides the vertices of an irregular flat grid along the plane; that
+// is not roughness, and only the normal part of the displacement counts.
+TEST(Roughness, ZeroOnIrregularFlatGrid) {
+  SurfaceMesh m;
+  std::mt19937_64 rng(5);
+  const int k = 12;
+  std::vector<SurfaceMesh::Vertex_index> v;
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j < k; ++j)
+      v.push_back(m.add_vertex(Point(i + 0.3 * test::uniform_pm1(rng), j + 0.3 * test::uniform_pm1(rng), 2.0)));
+  for (int i = 0; i + 1 < k; ++i)
+    for (int j = 0; j + 1 < k; ++j) {
+      const auto a = v[i * k + j], b = v[(i + 1) * k + j], c = v[(i + 1) * k + j + 1], d = v[i * k + j + 1];
+      m.add_face(a, b, c);
+      m.add_face(a, c, d);
+    }
+  const RoughnessResult r = roughness(m);
+  EXPECT_LT(r.difference.maxCoeff(), 1e-12);  // rounding only
+  EXPECT_LT(r.roughness.maxCoeff(), 1e-12);
 }
 
 TEST(Roughness, DimensionlessUnderScaling) {
   const SurfaceMesh clean = icosphere(4, 1.0);
-  const SurfaceMesh m = test::add_noise(clean, 0.1 * mean_edge_length(clean), 5, [](std::size_t) { return true; });
+  const SurfaceMesh m = test::add_noise(clean, 0.3 * mean_edge_length(clean), 5, [](std::size_t) { return true; });
   const RoughnessResult base = roughness(m, {.window = 0.05});
-  ASSERT_GT(base.roughness.mean(), 0.1);
+  ASSERT_GT(base.roughness.mean(), 0.02);
   for (const double s : {1e-3, 1e3}) {
     const RoughnessResult r = roughness(test::scaled(m, s), {.window = 0.05});
     EXPECT_LT((r.roughness - base.roughness).cwiseAbs().maxCoeff(), 1e-9 * base.roughness.maxCoeff()) << s;

@@ -12,7 +12,7 @@
 ///            for roughness
 ///   RADIUS   p, fraction of the largest bounding-box side, 0 <= p <= 10;
 ///            0 or absent = the ring neighbourhood of the kind: 1-ring tensor
-///            for curvature, 2-ring for curvature-jet, 1-ring window for
+///            for curvature, 2-ring for curvature-jet, 2-ring window for
 ///            roughness
 /// Examples: "curvature" (= curvature:max, 1-ring), "curvature:max:0.06",
 /// "curvature-jet:mean", "roughness::0.01".
