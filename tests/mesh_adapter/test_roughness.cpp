@@ -115,16 +115,20 @@ TEST(Roughness, LocalisesNoiseOnHalfTheSphere) {
   const double e = mean_edge_length(clean);
   const SurfaceMesh m =
       test::add_noise(clean, 0.2 * e, 3, [&](std::size_t i) { return test::point_of(clean, i).x() > 0.0; });
-  const RoughnessResult r = roughness(m, {.window = 0.05});  // r = 0.1, about 3 edges
-  // Away from the seam, every noisy vertex is rougher than every clean one.
-  double min_noisy = INFINITY, max_clean = 0.0;
-  for (auto v : m.vertices()) {
-    const double x = test::point_of(clean, v.idx()).x();
-    if (x > 0.15) min_noisy = std::min(min_noisy, r.roughness(v.idx()));
-    if (x < -0.15) max_clean = std::max(max_clean, r.roughness(v.idx()));
+  // The ball r = 0.1 (about 3 edges) and the default 2-ring window.
+  for (const double w : {0.05, 0.0}) {
+    const RoughnessResult r = roughness(m, {.window = w});
+    // Away from the seam, every noisy vertex is rougher than every clean one.
+    double min_noisy = INFINITY, max_clean = 0.0;
+    for (auto v : m.vertices()) {
+      const double x = test::point_of(clean, v.idx()).x();
+      if (x > 0.15) min_noisy = std::min(min_noisy, r.roughness(v.idx()));
+      if (x < -0.15) max_clean = std::max(max_clean, r.roughness(v.idx()));
+    }
+    std::cout << "[roughness half-noisy sphere, window " << w << "] min noisy = " << min_noisy
+              << ", max clean = " << max_clean << "\n";
+    EXPECT_GT(min_noisy, max_clean) << w;
   }
-  std::cout << "[roughness half-noisy sphere] min noisy = " << min_noisy << ", max clean = " << max_clean << "\n";
-  EXPECT_GT(min_noisy, max_clean);
 }
 
 TEST(Roughness, ThreadsGiveBitIdenticalResults) {
