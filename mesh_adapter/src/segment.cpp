@@ -1,0 +1,225 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <mrf/mesh/segment.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <queue>
+#include <tuple>
+#include <unordered_map>
+#include <utility>
+
+#include <CGAL/Polygon_mesh_processing/compute_normal.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+
+#include <mrf/error.hpp>
+#include <mrf/regions.hpp>
+#include <mrf/mesh/element_attribute.hpp>
+#include <mrf/mesh/element_sites.hpp>
+
+namespace mrf::mesh {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// The region adjacency graph of a partition of the faces, and greedy merging
+// on it by the energy of segment.hpp. Regions are merged into the larger one
+// (ties: the lower id); a merged-away region is dead.
+class RegionMerger {
+ public:
+  RegionMerger(const Eigen::MatrixXd& y, const std::vector<std::uint32_t>& region, std::size_t count, double price)
+      : n_(count, 0), sum_(count, Eigen::VectorXd::Zero(y.cols())), adjacent_(count),
+        stamp_(count, 0), parent_(count), price_(price), alive_(count) {
+    for (std::uint32_t r = 0; r < count; ++r) parent_[r] = r;
+    for (Eigen::Index f = 0; f < y.rows(); ++f) {
+      const std::uint32_t r = region[static_cast<std::size_t>(f)];
+      ++n_[r];
+      sum_[r] += y.row(f).transpose();
+    }
+    inverse_faces_ = 1.0 / static_cast<double>(y.rows());
+  }
+
+  // Adds boundary of weight w (w_e ℓ_e / √A) between regions a != b.
+  void add_boundary(std::uint32_t a, std::uint32_t b, double w) {
+    adjacent_[a][b] += w;
+    adjacent_[b][a] += w;
+  }
+
+  // The change of E by merging a and b.
+  double merge_cost(std::uint32_t a, std::uint32_t b) const {
+    const double na = static_cast<double>(n_[a]), nb = static_cast<double>(n_[b]);
+    const double ward = na * nb / (na + nb) * (sum_[a] / na - sum_[b] / nb).squaredNorm();
+    return ward * inverse_faces_ - price_ * adjacent_[a].at(b);
+  }
+
+  // Absorbs every region of fewer than min_size faces into the neighbour of
+  // lowest merge cost, smallest region first (ties: lower id).
+  void absorb_small(std::size_t min_size) {
+    using Entry = std::pair<std::size_t, std::uint32_t>;  // size, region
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+    for (std::uint32_t r = 0; r < n_.size(); ++r)
+      if (n_[r] < min_size) queue.push({n_[r], r});
+    while (!queue.empty()) {
+      const auto [size, r] = queue.top();
+      queue.pop();
+      if (parent_[r] != r || n_[r] != size || adjacent_[r].empty()) continue;  // stale, or a whole component
+      std::uint32_t best = 0;
+      double best_cost = INFINITY;
+      for (const auto& [s, w] : adjacent_[r]) {
+        const double c = merge_cost(r, s);
+        if (c < best_cost || (c == best_cost && s < best)) best = s, best_cost = c;
+      }
+      const std::uint32_t kept = merge(r, best);
+      if (n_[kept] < min_size) queue.push({n_[kept], kept});
+    }
+  }
+
+  // Merges the cheapest pair again and again while more than `parts` regions
+  // are alive, or (parts == 0) while the cheapest merge lowers E.
+  void merge_greedily(std::size_t parts) {
+    using Entry = std::tuple<double, std::uint32_t, std::uint32_t, std::uint32_t, std::uint32_t>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+    auto push = [&](std::uint32_t a, std::uint32_t b) {
+      if (a > b) std::swap(a, b);
+      queue.push({merge_cost(a, b), a, b, stamp_[a], stamp_[b]});
+    };
+    for (std::uint32_t a = 0; a < n_.size(); ++a)
+      if (parent_[a] == a)
+        for (const auto& [b, w] : adjacent_[a])
+          if (a < b) push(a, b);
+    while (!queue.empty() && (parts == 0 || alive_ > parts)) {
+      const auto [cost, a, b, sa, sb] = queue.top();
+      queue.pop();
+      if (parent_[a] != a || parent_[b] != b || stamp_[a] != sa || stamp_[b] != sb) continue;
+      if (parts == 0 && cost >= 0) break;
+      const std::uint32_t kept = merge(a, b);
+      for (const auto& [c, w] : adjacent_[kept]) push(kept, c);
+    }
+  }
+
+  std::uint32_t root(std::uint32_t r) const {
+    while (parent_[r] != r) r = parent_[r];
+    return r;
+  }
+  std::size_t alive() const { return alive_; }
+
+ private:
+  std::uint32_t merge(std::uint32_t a, std::uint32_t b) {
+    if (n_[a] < n_[b] || (n_[a] == n_[b] && b < a)) std::swap(a, b);  // keep a
+    n_[a] += n_[b];
+    sum_[a] += sum_[b];
+    for (const auto& [c, w] : adjacent_[b]) {
+      if (c == a) continue;
+      adjacent_[a][c] += w;
+      auto& back = adjacent_[c];
+      back.erase(b);
+      back[a] += w;
+    }
+    adjacent_[a].erase(b);
+    adjacent_[b].clear();
+    parent_[b] = a;
+    ++stamp_[a];
+    --alive_;
+    return a;
+  }
+
+  std::vector<std::size_t> n_;
+  std::vector<Eigen::VectorXd> sum_;
+  std::vector<std::unordered_map<std::uint32_t, double>> adjacent_;
+  std::vector<std::uint32_t> stamp_, parent_;
+  double price_ = 0, inverse_faces_ = 0;
+  std::size_t alive_ = 0;
+};
+
+}  // namespace
+
+SegmentResult segment(const MeshInput& input, const SegmentOptions& options) {
+  const auto t = std::chrono::steady_clock::now();
+  const AttributeOptions attribute_options{static_cast<unsigned>(std::max(0, options.label.optimizer.schedule.threads)),
+                                           {}};
+  const Eigen::MatrixXd y = element_attribute(input, SiteKind::face, options.attribute, nullptr, attribute_options);
+  const double attribute_seconds = seconds_since(t);
+  SegmentResult result = segment(input, y, options);
+  result.seconds.attribute = attribute_seconds;
+  result.seconds.total += attribute_seconds;
+  return result;
+}
+
+SegmentResult segment(const MeshInput& input, const Eigen::MatrixXd& attribute, const SegmentOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const SurfaceMesh& mesh = input.mesh;
+  const std::size_t faces = mesh.number_of_faces();
+  if (faces == 0) throw Error(input.path + ": no faces to segment");
+  if (static_cast<std::size_t>(attribute.rows()) != faces || attribute.cols() < 1)
+    throw Error("segment: the attribute has " + std::to_string(attribute.rows()) + " rows, expected one per face (" +
+                std::to_string(faces) + ")");
+  if (!(options.log_normalisation >= 0) || !std::isfinite(options.log_normalisation))
+    throw Error("segment: log_normalisation must be a finite number >= 0");
+  if (!(options.min_part >= 0 && options.min_part < 1)) throw Error("segment: min_part must be in [0, 1)");
+  if (!(options.boundary_price >= 0) || !std::isfinite(options.boundary_price))
+    throw Error("segment: boundary_price must be a finite number >= 0");
+  if (!(options.concave_angle > 0) || !std::isfinite(options.concave_angle))
+    throw Error("segment: concave_angle must be a finite number > 0");
+
+  SegmentResult result;
+  Eigen::MatrixXd y = attribute;
+  if (options.attribute == "sdf" && options.log_normalisation > 0 && y.cols() == 1) {
+    const double a = options.log_normalisation;
+    for (Eigen::Index f = 0; f < y.rows(); ++f) y(f, 0) = std::log1p(a * std::max(0.0, y(f, 0))) / std::log1p(a);
+  }
+
+  auto t = std::chrono::steady_clock::now();
+  const int threads = options.label.optimizer.schedule.threads;
+  const SiteGraph graph = site_graph(mesh, SiteKind::face, threads);
+  result.seconds.graph = seconds_since(t);
+
+  t = std::chrono::steady_clock::now();
+  LabelOptions label_options = options.label;
+  label_options.labels = std::min<int>(options.labels, static_cast<int>(faces));
+  result.labels = label_options.labels;
+  result.labelling = label(graph, y, label_options);
+  result.seconds.label = seconds_since(t);
+
+  t = std::chrono::steady_clock::now();
+  const Regions regions = find_regions(graph, result.labelling.labels);
+  result.regions = regions.count();
+  const double scale = 1.0 / std::sqrt(std::max(CGAL::Polygon_mesh_processing::area(mesh), 1e-300));
+  RegionMerger merger(y, regions.region, regions.count(), options.boundary_price);
+  for (const auto e : mesh.edges()) {
+    if (mesh.is_border(e)) continue;
+    const auto h = mesh.halfedge(e, 0);
+    const std::uint32_t a = regions.region[mesh.face(h).idx()], b = regions.region[mesh.face(mesh.opposite(h)).idx()];
+    if (a == b) continue;
+    // The signed dihedral angle of element_attribute's "dihedral": < 0 concave.
+    const Vector n1 = CGAL::Polygon_mesh_processing::compute_face_normal(mesh.face(h), mesh);
+    const Vector n2 = CGAL::Polygon_mesh_processing::compute_face_normal(mesh.face(mesh.opposite(h)), mesh);
+    const Vector u = mesh.point(mesh.target(h)) - mesh.point(mesh.source(h));
+    const double length = std::sqrt(u.squared_length());
+    const double sine = length > 0 ? CGAL::scalar_product(CGAL::cross_product(n1, n2), u) / length : 0.0;
+    const double angle = std::atan2(sine, CGAL::scalar_product(n1, n2));
+    const double w = std::isfinite(angle) && angle < 0 ? std::exp(angle / options.concave_angle) : 1.0;
+    merger.add_boundary(a, b, w * length * scale);
+  }
+  merger.absorb_small(static_cast<std::size_t>(std::ceil(options.min_part * static_cast<double>(faces))));
+  merger.merge_greedily(options.parts);
+
+  // Parts numbered in order of their lowest face.
+  std::vector<std::uint32_t> id(regions.count(), UINT32_MAX);
+  result.segments.resize(faces);
+  for (std::size_t f = 0; f < faces; ++f) {
+    const std::uint32_t r = merger.root(regions.region[f]);
+    if (id[r] == UINT32_MAX) {
+      id[r] = static_cast<std::uint32_t>(result.sizes.size());
+      result.sizes.push_back(0);
+    }
+    result.segments[f] = id[r];
+    ++result.sizes[id[r]];
+  }
+  result.seconds.merge = seconds_since(t);
+  result.seconds.total = seconds_since(start);
+  return result;
+}
+
+}  // namespace mrf::mesh
