@@ -13,8 +13,10 @@
 // Each is scored by the Rand-index error against every human segmentation of
 // the mesh (1 − the fraction of unordered face pairs on which the two agree),
 // averaged over the humans; the set's score is the mean over meshes. Segment
-// counts are compared with the median count of the humans. Single thread,
-// wall-clock seconds; not a test.
+// counts are compared with the median count of the humans; "human" is the
+// mean error of the humans against each other (over their pairs), the
+// agreement a segmentation can hope for. --write DIR writes segment's parts as
+// DIR/ID.seg. Single thread, wall-clock seconds; not a test.
 
 #include <algorithm>
 #include <chrono>
@@ -91,7 +93,7 @@ struct Row {
   std::string id;
   std::size_t faces = 0, humans = 0;
   double human_count = 0;  // median over the humans
-  double ours = 0, cgal = 0, one = 0;
+  double ours = 0, cgal = 0, one = 0, human = 0;  // human: each human against the others
   std::size_t ours_count = 0, cgal_count = 0, regions = 0;
   double ours_seconds = 0, cgal_seconds = 0, sdf_seconds = 0;
 };
@@ -155,7 +157,8 @@ int main(int argc, char** argv) try {
   std::printf("segment: C %d, parts %s, min part %g, price %g, concave %g, log %g; CGAL %d clusters\n",
               options.labels, options.parts ? std::to_string(options.parts).c_str() : "auto", options.min_part,
               options.boundary_price, options.concave_angle, options.log_normalisation, cgal_clusters);
-  std::printf("%-5s %6s %3s | %6s | %7s %5s %5s | %7s %5s | %7s | %6s %6s %6s\n", "mesh", "faces", "hum", "human#",
+  std::printf("%-5s %6s %3s | %6s %6s | %7s %5s %5s | %7s %5s | %7s | %6s %6s %6s\n", "mesh", "faces", "hum", "human",
+              "human#",
               "segment", "#", "reg", "CGAL", "#", "one", "s seg", "s CGAL", "s SDF");
   std::vector<Row> rows;
   for (const std::string& id : ids) {
@@ -217,27 +220,36 @@ int main(int argc, char** argv) try {
       row.cgal_seconds = now() - t;
       for (std::size_t f = 0; f < row.faces; ++f) theirs[f] = static_cast<std::uint32_t>(segment[f]);
     }
+    double human_pairs = 0;
+    for (std::size_t i = 0; i < humans.size(); ++i)
+      for (std::size_t j = i + 1; j < humans.size(); ++j) {
+        row.human += rand_index_error(humans[i], humans[j]);
+        ++human_pairs;
+      }
+    if (human_pairs > 0) row.human /= human_pairs;
     const std::vector<std::uint32_t> one(row.faces, 0);
     for (const auto& h : humans) {
       row.ours += rand_index_error(ours.segments, h) / static_cast<double>(humans.size());
       row.cgal += rand_index_error(theirs, h) / static_cast<double>(humans.size());
       row.one += rand_index_error(one, h) / static_cast<double>(humans.size());
     }
-    std::printf("%-5s %6zu %3zu | %6.1f | %7.3f %5zu %5zu | %7.3f %5zu | %7.3f | %6.2f %6.2f %6.2f\n", id.c_str(),
-                row.faces, row.humans, row.human_count, row.ours, row.ours_count, row.regions,
+    const std::string sdf_time = row.sdf_seconds > 0 ? std::to_string(row.sdf_seconds).substr(0, 5) : "cache";
+    std::printf("%-5s %6zu %3zu | %6.3f %6.1f | %7.3f %5zu %5zu | %7.3f %5zu | %7.3f | %6.2f %6.2f %6s\n", id.c_str(),
+                row.faces, row.humans, row.human, row.human_count, row.ours, row.ours_count, row.regions,
                 cgal ? row.cgal : NAN, row.cgal_count, row.one, row.ours_seconds, row.cgal_seconds,
-                row.sdf_seconds);
+                sdf_time.c_str());
     std::fflush(stdout);
     rows.push_back(row);
   }
 
-  double ours = 0, theirs = 0, one = 0;
+  double ours = 0, theirs = 0, one = 0, human = 0;
   std::vector<double> ours_counts, cgal_counts, human_counts, ratios;
   std::size_t within = 0;
   for (const Row& r : rows) {
     ours += r.ours / static_cast<double>(rows.size());
     theirs += r.cgal / static_cast<double>(rows.size());
     one += r.one / static_cast<double>(rows.size());
+    human += r.human / static_cast<double>(rows.size());
     ours_counts.push_back(static_cast<double>(r.ours_count));
     cgal_counts.push_back(static_cast<double>(r.cgal_count));
     human_counts.push_back(r.human_count);
@@ -247,7 +259,7 @@ int main(int argc, char** argv) try {
   }
   const std::string set = "set of " + std::to_string(rows.size()) + " meshes";
   std::printf("\n%-28s %9s %17s\n", set.c_str(), "RI error", "segments (median)");
-  std::printf("%-28s %9s %17.1f\n", "humans", "", meshmrf_bench::median(human_counts));
+  std::printf("%-28s %9.3f %17.1f\n", "humans against each other", human, meshmrf_bench::median(human_counts));
   std::printf("%-28s %9.3f %17.1f\n", "mrf::mesh::segment", ours, meshmrf_bench::median(ours_counts));
   if (cgal) std::printf("%-28s %9.3f %17.1f\n", "CGAL SDF segmentation", theirs, meshmrf_bench::median(cgal_counts));
   std::printf("%-28s %9.3f %17d\n", "one segment", one, 1);

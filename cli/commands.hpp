@@ -17,6 +17,8 @@ std::function<int()> add_attribute_command(CLI::App& app);
 std::function<int()> add_graph_command(CLI::App& app);
 /// `meshmrf image`: a PGM image on its 4-neighbour grid.
 std::function<int()> add_image_command(CLI::App& app);
+/// `meshmrf segment`: the parts of a mesh, one id per face.
+std::function<int()> add_segment_command(CLI::App& app);
 /// `meshmrf render`: a PNG of a labelled mesh or of a vertex scalar field.
 std::function<int()> add_render_command(CLI::App& app);
 

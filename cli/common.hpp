@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,8 @@
 #include <mrf/enum_names.hpp>
 #include <mrf/label.hpp>
 #include <mrf/select_labels.hpp>
+#include <mrf/text_io.hpp>
+#include <mrf/mesh/element_sites.hpp>
 
 #include "progress.hpp"
 
@@ -124,6 +127,26 @@ class OutputSet {
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t);
+
+/// Writes one line per input element (`sites`, as mrf::mesh::input_sites
+/// gives them): the value of its site, or -1 for an element without a site;
+/// atomically.
+template <typename T>
+void write_per_input_element(const std::string& path, const std::vector<mrf::SiteIndex>& sites,
+                             const std::vector<T>& values) {
+  mrf::write_file_atomically(
+      path,
+      [&](std::ostream& os) {
+        std::string text;
+        text.reserve(sites.size() * 3);
+        for (const mrf::SiteIndex s : sites) {
+          text += s == mrf::mesh::no_site ? std::string("-1") : std::to_string(static_cast<unsigned long>(values[s]));
+          text += '\n';
+        }
+        os.write(text.data(), static_cast<std::streamsize>(text.size()));
+      },
+      false);
+}
 
 /// "done in … s: …" (with the β of the graph's 3-site cliques and the β₂ of
 /// its 2-site ones, each named) and "wrote …" lines.

@@ -79,25 +79,6 @@ mrf::mesh::MeshFormat out_format(const LabelArgs& a) {
                    ")");
 }
 
-// One line per input element (input_sites): its site's value, or -1 for an
-// element without a site.
-template <typename T>
-void write_per_input_element(const std::string& path, const std::vector<mrf::SiteIndex>& sites,
-                             const std::vector<T>& values) {
-  mrf::write_file_atomically(
-      path,
-      [&](std::ostream& os) {
-        std::string text;
-        text.reserve(sites.size() * 3);
-        for (const mrf::SiteIndex s : sites) {
-          text += s == mrf::mesh::no_site ? std::string("-1") : std::to_string(unsigned(values[s]));
-          text += '\n';
-        }
-        os.write(text.data(), static_cast<std::streamsize>(text.size()));
-      },
-      false);
-}
-
 // Region sizes binned by powers of two: [1], [2, 3], [4, 7], ...
 nlohmann::json size_histogram(const std::vector<std::size_t>& sizes) {
   std::vector<std::size_t> bins;

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   std::function<int()> run_attribute = meshmrf_cli::add_attribute_command(app);
   std::function<int()> run_graph = meshmrf_cli::add_graph_command(app);
   std::function<int()> run_image = meshmrf_cli::add_image_command(app);
+  std::function<int()> run_segment = meshmrf_cli::add_segment_command(app);
   std::function<int()> run_render = meshmrf_cli::add_render_command(app);
   // The first word is the command: name a wrong one (CLI11 would only say
   // that a command is required), and take `help [COMMAND]` for --help.
@@ -68,6 +69,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("attribute")) return run_attribute();
     if (app.got_subcommand("graph")) return run_graph();
     if (app.got_subcommand("image")) return run_image();
+    if (app.got_subcommand("segment")) return run_segment();
     if (app.got_subcommand("render")) return run_render();
   } catch (const mrf::Error& e) {
     std::fprintf(stderr, "meshmrf: error: %s\n", e.what());

@@ -27,8 +27,9 @@ struct SegmentOptions {
   double log_normalisation = 5.0;
   /// Clusters C of the MRF labelling (1 ≤ C ≤ 255).
   int labels = 5;
-  /// Parts wanted: merging stops at this many (fewer only when there are fewer
-  /// connected regions); 0 = auto, merging stops when no merge saves energy.
+  /// Parts wanted: merging stops at this many (fewer only when the labelling
+  /// has fewer connected regions, or absorbing the small ones leaves fewer);
+  /// 0 = auto, merging stops when no merge lowers the energy.
   std::size_t parts = 0;
   /// Regions of fewer faces than this fraction of the mesh are absorbed into
   /// the neighbour they fit best before any other merge: islands the
