@@ -3,7 +3,7 @@
 // Benchmark's layout) and against CGAL's SDF segmentation on the same values:
 //
 //   bench_psb PSB_DIR [--cache DIR] [--only ID,ID,...] [--labels C] [--parts N]
-//             [--min-part F] [--price L] [--concave A] [--log A] [--cgal-clusters K] [--no-cgal] [--write DIR]
+//             [--min-part F] [--price L] [--concave A] [--log A] [--seed S] [--cgal-clusters K] [--no-cgal] [--write DIR]
 //
 // PSB_DIR holds off/ID.off and seg/ID/*.seg (one segment id per face, file
 // order). For every mesh: CGAL::sdf_values once (or read from --cache DIR,
@@ -111,7 +111,7 @@ std::vector<std::string> split(const std::string& text) {
 int main(int argc, char** argv) try {
   if (argc < 2) {
     std::fprintf(stderr, "usage: bench_psb PSB_DIR [--cache DIR] [--only ID,...] [--labels C] [--parts N] "
-                         "[--min-part F] [--price L] [--concave A] [--log A] [--cgal-clusters K] [--no-cgal] [--write DIR]\n");
+                         "[--min-part F] [--price L] [--concave A] [--log A] [--seed S] [--cgal-clusters K] [--no-cgal] [--write DIR]\n");
     return 2;
   }
   const fs::path dir = argv[1];
@@ -135,6 +135,7 @@ int main(int argc, char** argv) try {
     else if (arg == "--price") options.boundary_price = std::stod(value());
     else if (arg == "--concave") options.concave_angle = std::stod(value());
     else if (arg == "--log") options.log_normalisation = std::stod(value());
+    else if (arg == "--seed") options.label.seed = std::stoull(value());
     else if (arg == "--cgal-clusters") cgal_clusters = std::stoi(value());
     else if (arg == "--no-cgal") cgal = false;
     else if (arg == "--write") write_dir = value();
