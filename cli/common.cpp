@@ -86,7 +86,7 @@ void check_clique_weights(const ModelArgs& a, const mrf::SiteGraph& graph) {
 void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& sites, const std::string& order) {
   cmd->add_option("-k", a.labels_spec,
                   "Number of labels C (1 to 255, at most the number of " + sites +
-                      "), or auto: label with every C of --k-range and keep the best by the ICL criterion "
+                      "), or auto: label with every C of --k-range and keep the best by --k-criterion "
                       "(docs/algorithm.md)")
       ->required()
       ->check(CLI::Validator(
@@ -111,6 +111,11 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& sites, co
                                return std::string();
                              },
                              "A:B"));
+  a.k_criterion_option =
+      cmd->add_option("--k-criterion", a.k_criterion,
+                      "With -k auto: the score C is chosen by: " + mrf::enum_help(mrf::label_criterion_names))
+          ->capture_default_str()
+          ->check(CLI::IsMember(mrf::enum_names(mrf::label_criterion_names)));
   cmd->add_option("--labels", a.labels_file, "Write the labels, one integer per line, in " + order);
   cmd->add_option("--report", a.report, "Write a JSON report (parameters, energies, timings)");
   a.seed_option = cmd->add_option("--seed", a.seed, "Random seed (k-means and annealing); same seed, same output")
@@ -164,6 +169,7 @@ std::optional<mrf::SelectLabelsOptions> label_selection(const ModelArgs& a) {
   if (parse_labels_spec(a.labels_spec) != 0) return std::nullopt;
   mrf::SelectLabelsOptions s;
   std::tie(s.min_labels, s.max_labels) = parse_k_range(a.k_range);
+  s.criterion = mrf::parse_label_criterion(a.k_criterion);
   return s;
 }
 
@@ -171,6 +177,8 @@ mrf::LabelOptions make_label_options(const ModelArgs& a, Progress& progress) {
   const int labels = parse_labels_spec(a.labels_spec);
   if (labels != 0 && a.k_range_option && a.k_range_option->count() > 0)
     throw mrf::Error("--k-range needs -k auto");
+  if (labels != 0 && a.k_criterion_option && a.k_criterion_option->count() > 0)
+    throw mrf::Error("--k-criterion needs -k auto");
   const int top = labels != 0 ? labels : parse_k_range(a.k_range).second;
   if (a.certify && top > 2)
     throw mrf::Error("--certify needs -k 1 or 2, or -k auto with --k-range up to 2 (the exact minimum is a single cut)");

@@ -25,6 +25,7 @@ struct ModelArgs {
   // -k: an integer C, or "auto" (choose C in --k-range; see select_labels).
   std::string labels_spec;
   std::string k_range = "2:8";
+  std::string k_criterion{mrf::to_string(mrf::SelectLabelsOptions{}.criterion)};
   std::uint64_t seed = mrf::LabelOptions{}.seed;
   int iterations = mrf::LabelOptions{}.optimizer.schedule.iterations;
   double t1 = mrf::LabelOptions{}.optimizer.schedule.t1, cooling = mrf::LabelOptions{}.optimizer.schedule.cooling;
@@ -38,7 +39,7 @@ struct ModelArgs {
   int threads = mrf::LabelOptions{}.optimizer.schedule.threads;
   bool quiet = false;
   std::string labels_file, report;
-  CLI::Option* k_range_option = nullptr;
+  CLI::Option *k_range_option = nullptr, *k_criterion_option = nullptr;
   // Options given on the command line override the preset; the others keep its values.
   CLI::Option *optimizer_option = nullptr, *observation_option = nullptr, *polish_option = nullptr,
               *estimation_option = nullptr, *seed_option = nullptr, *filter_passes_option = nullptr,

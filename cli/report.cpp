@@ -40,6 +40,7 @@ nlohmann::json make_report(const ReportInput& in) {
                         {"score", sc.score},
                         {"log_likelihood", sc.log_likelihood},
                         {"log_pseudo_likelihood", sc.log_pseudo_likelihood},
+                        {"log_observation_pseudo_likelihood", sc.log_observation_pseudo_likelihood},
                         {"parameters", sc.parameters},
                         {"excluded", sc.excluded.empty() ? json(nullptr) : json(sc.excluded)}});
     selection = {{"criterion", std::string(mrf::to_string(in.selection_options->criterion))},

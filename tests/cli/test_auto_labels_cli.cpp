@@ -94,7 +94,7 @@ TEST(AutoLabelsCli, ChoosesTheTrueCAndReportsEveryScore) {
   const nlohmann::json& sel = j["label_selection"];
   ASSERT_TRUE(sel.is_object()) << j.dump();
   EXPECT_EQ(sel["chosen"], 3);
-  EXPECT_EQ(sel["criterion"], "icl");
+  EXPECT_EQ(sel["criterion"], "pl");
   EXPECT_EQ(sel["range"], nlohmann::json::array({2, 5}));
   ASSERT_EQ(sel["scores"].size(), 4u);
   double best = 1e300;
@@ -102,13 +102,30 @@ TEST(AutoLabelsCli, ChoosesTheTrueCAndReportsEveryScore) {
   for (std::size_t i = 0; i < 4; ++i) {
     const nlohmann::json& s = sel["scores"][i];
     EXPECT_EQ(s["labels"], static_cast<int>(i) + 2);
-    for (const char* key : {"labels_used", "score", "log_likelihood", "log_pseudo_likelihood", "parameters"})
+    for (const char* key : {"labels_used", "score", "log_likelihood", "log_pseudo_likelihood",
+                            "log_observation_pseudo_likelihood", "parameters"})
       EXPECT_TRUE(s.contains(key)) << key;
     if (s["score"].get<double>() < best) best = s["score"], best_c = s["labels"];
   }
   EXPECT_EQ(best_c, 3);
   const Eigen::MatrixXd labels = read_matrix_file(dir / "l.txt");
   EXPECT_LE(labels.maxCoeff(), 2.0);
+
+  // --k-criterion names the score; icl finds the same C here and has no
+  // observation pseudo-likelihood. At the true C the observations are independent
+  // Gaussians given the labels, so pl keeps ρ = 0 and the Gaussians: icl's score.
+  const test::Run icl = run_cli(dir, "label '" + mesh + "' -k auto --k-range 2:5 --k-criterion icl -q -a '" +
+                                         planted.attribute + "' --report '" + (dir / "i.json") + "'");
+  ASSERT_EQ(icl.exit_code, 0) << icl.err;
+  const nlohmann::json ji = nlohmann::json::parse(test::read_text(dir / "i.json"))["label_selection"];
+  EXPECT_EQ(ji["criterion"], "icl");
+  EXPECT_EQ(ji["chosen"], 3);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(ji["scores"][i]["log_observation_pseudo_likelihood"], 0.0);
+    EXPECT_EQ(ji["scores"][i]["log_likelihood"], sel["scores"][i]["log_likelihood"]);
+  }
+  EXPECT_NEAR(ji["scores"][1]["score"].get<double>(), sel["scores"][1]["score"].get<double>(), 1e-6);
+  EXPECT_EQ(ji["scores"][1]["parameters"], sel["scores"][1]["parameters"]);
 
   // A given C has no selection in the report.
   const test::Run fixed = run_cli(dir, "label '" + mesh + "' -k 3 -q -a '" + planted.attribute + "' --report '" +
@@ -128,6 +145,8 @@ TEST(AutoLabelsCli, BadLabelRangesFailWithOneLine) {
   expect_one_line_failure(dir, base + "2:256", "at most 255");
   expect_one_line_failure(dir, base + "5:2", "must not exceed");
   expect_one_line_failure(dir, "label '" + mesh + "' -k 3 --k-range 2:4", "needs -k auto");
+  expect_one_line_failure(dir, "label '" + mesh + "' -k 3 --k-criterion icl", "--k-criterion needs -k auto");
+  expect_one_line_failure(dir, base + "2:4 --k-criterion aic", "--k-criterion");
   expect_one_line_failure(dir, "label '" + mesh + "' -k bogus", "-k");
   expect_one_line_failure(dir, "label '" + mesh + "' -k 256", "-k");
   expect_one_line_failure(dir, "label '" + mesh + "' -k auto --certify", "--certify");

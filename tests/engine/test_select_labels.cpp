@@ -88,6 +88,20 @@ TEST(AutoLabels, ScoreCountsParametersAndRejectsBadRanges) {
   for (std::size_t k = 0; k < speckled.size(); k += 7) speckled[k] = static_cast<Label>(1 - speckled[k]);
   EXPECT_LT(score_labelling(g, y, speckled, 2, LabelCriterion::icl).log_pseudo_likelihood,
             i.log_pseudo_likelihood - 20.0);
+  // pl: the same PL; observations independent given the labels, so the
+  // autoregression explains almost nothing more: ρ = 0 and the Gaussian law are
+  // kept, per label a mean and a variance, as bic and icl.
+  const LabelScore p = score_labelling(g, y, truth, 3, LabelCriterion::pl);
+  EXPECT_EQ(s.log_observation_pseudo_likelihood, 0.0);
+  EXPECT_EQ(p.log_pseudo_likelihood, i.log_pseudo_likelihood);
+  EXPECT_EQ(p.log_likelihood, s.log_likelihood);
+  EXPECT_GE(p.log_observation_pseudo_likelihood, s.log_likelihood);
+  EXPECT_LT(p.log_observation_pseudo_likelihood, s.log_likelihood + 5.0);
+  EXPECT_EQ(p.parameters, s.parameters);
+  EXPECT_NEAR(p.score, -2.0 * (p.log_observation_pseudo_likelihood + p.log_pseudo_likelihood) +
+                           p.parameters * std::log(400.0), 1e-9);
+  EXPECT_EQ(parse_label_criterion("pl"), LabelCriterion::pl);
+  EXPECT_EQ(SelectLabelsOptions{}.criterion, LabelCriterion::pl);
 
   for (auto [lo, hi] : {std::pair{0, 3}, std::pair{3, 2}, std::pair{2, 256}}) {
     SelectLabelsOptions sel;
@@ -104,6 +118,66 @@ TEST(AutoLabels, ScoreCountsParametersAndRejectsBadRanges) {
   EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(),
                           [](const std::string& w) { return w.find("4 to 5 not tried") != std::string::npos; }))
       << (r.warnings.empty() ? std::string() : r.warnings.front());
+}
+
+namespace {
+
+// A w by w torus grid field y_s = f(column, row of s) + N(0, noise²).
+template <class F>
+Eigen::MatrixXd grid_field(int w, F f, double noise, std::uint64_t seed) {
+  const Eigen::MatrixXd e = test::planted_observations(Labelling(static_cast<std::size_t>(w) * w, 0), {0.0}, noise, seed);
+  Eigen::MatrixXd y(e.rows(), 1);
+  for (Eigen::Index s = 0; s < y.rows(); ++s) y(s, 0) = f(static_cast<int>(s % w), static_cast<int>(s / w)) + e(s, 0);
+  return y;
+}
+
+int chosen_by(LabelCriterion c, const SiteGraph& g, const Eigen::MatrixXd& y, int lo, int hi) {
+  SelectLabelsOptions sel;
+  sel.min_labels = lo, sel.max_labels = hi;
+  sel.criterion = c;
+  const SelectLabelsResult r = select_labels(g, y, cut_options(), sel);
+  std::printf("  %s:", std::string(to_string(c)).c_str());
+  for (const LabelScore& s : r.scores) std::printf(" [C %d: %.1f]", s.labels, s.score);
+  std::printf(" -> %d\n", r.chosen);
+  return r.chosen;
+}
+
+}  // namespace
+
+// A smooth, skewed, unimodal field with no jump (exp of a smooth wave): one
+// region of one kind. icl (observations independent given the labels) keeps
+// adding labels that cut it into coherent bands of value; pl (the default)
+// predicts each site from its same-label neighbours and keeps C ≤ 2.
+TEST(AutoLabels, SmoothSkewedFieldGetsFewLabels) {
+  const int w = 60;
+  const double k = 2.0 * std::acos(-1.0) / w;
+  const Eigen::MatrixXd y =
+      grid_field(w, [k](int i, int j) { return std::exp(std::sin(k * i) + std::cos(k * j)); }, 0.05, 3);
+  const SiteGraph g = test::torus_grid(w, w);
+  SelectLabelsOptions sel;
+  sel.min_labels = 1, sel.max_labels = 6;
+  const SelectLabelsResult r = select_labels(g, y, cut_options(), sel);
+  EXPECT_LE(r.chosen, 2);
+  EXPECT_EQ(chosen_by(LabelCriterion::pl, g, y, 1, 6), r.chosen);
+  EXPECT_GT(chosen_by(LabelCriterion::icl, g, y, 1, 6), 3);  // what pl is for
+}
+
+// Three bands 3 apart, each with the same smooth wave of amplitude 1 along the
+// bands and little noise: piecewise smooth, three regions. pl finds the three
+// where the field jumps; icl also cuts the wave into bands of value.
+TEST(AutoLabels, PiecewiseSmoothBandsGetTheirNumber) {
+  const int w = 60;
+  const Labelling truth = bands(w, {1.0 / 3, 1.0 / 3, 1.0 / 3});
+  const double k = 2.0 * std::acos(-1.0) / w;
+  const Eigen::MatrixXd y = grid_field(
+      w, [&](int i, int j) { return 3.0 * truth[static_cast<std::size_t>(j * w + i)] + std::sin(k * j); }, 0.2, 4);
+  const SiteGraph g = test::torus_grid(w, w);
+  SelectLabelsOptions sel;
+  sel.min_labels = 2, sel.max_labels = 6;
+  const SelectLabelsResult r = select_labels(g, y, cut_options(), sel);
+  EXPECT_EQ(r.chosen, 3);
+  EXPECT_GT(test::best_match_accuracy(r.result.labels, truth, 3), 0.97);
+  chosen_by(LabelCriterion::icl, g, y, 2, 6);
 }
 
 // The collapse of issue #6: two regions of about 3 : 1 at Δμ/σ = 1. The
