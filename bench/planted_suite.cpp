@@ -41,7 +41,7 @@
 // default strategy, and the time of each strategy.
 //
 // Automatic C: for every case, the default strategy labels with C = 2 … 8 and
-// each labelling is scored by both criteria of mrf::score_labelling (bic, icl),
+// each labelling is scored by every criterion of mrf::score_labelling (bic, icl, pl),
 // exactly as mrf::select_labels does; the table gives how often each criterion
 // picks the true C.
 
@@ -220,14 +220,15 @@ int main(int argc, char** argv) {
   std::vector<std::vector<Outcome>> oracle_results(cases.size(), std::vector<Outcome>(oracle_betas.size()));
   std::vector<double> strategy_seconds(S, 0.0);
   // Automatic C, per case: the C chosen by each criterion and its accuracy.
-  const std::vector<mrf::LabelCriterion> criteria = {mrf::LabelCriterion::bic, mrf::LabelCriterion::icl};
+  const std::vector<mrf::LabelCriterion> criteria = {mrf::LabelCriterion::bic, mrf::LabelCriterion::icl,
+                                                     mrf::LabelCriterion::pl};
   constexpr int k_lo = 2, k_hi = 8;
   std::vector<std::vector<int>> chosen(cases.size(), std::vector<int>(criteria.size(), 0));
   std::vector<std::vector<double>> chosen_acc(cases.size(), std::vector<double>(criteria.size(), 0.0));
   double auto_seconds = 0.0;
   const double t_start = now();
   if (print_cases)
-    std::printf("%-14s %2s %2s %-5s %4s %6s | acc per strategy (regions/true) | auto C (bic, icl)\n", "mesh", "C",
+    std::printf("%-14s %2s %2s %-5s %4s %6s | acc per strategy (regions/true) | auto C (bic, icl, pl)\n", "mesh", "C",
                 "d", "sizes", "snr", "true_R");
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& cs = cases[k];
@@ -308,7 +309,7 @@ int main(int argc, char** argv) {
       }
     }
     if (run_auto) {
-      // What select_labels does, scoring each labelling by both criteria.
+      // What select_labels does, scoring each labelling by every criterion.
       const double t0 = now();
       std::vector<double> best(criteria.size(), 0.0);
       for (int C = k_lo; C <= k_hi; ++C) {
@@ -336,7 +337,7 @@ int main(int argc, char** argv) {
           std::printf("   failed      ");
         else
           std::printf(" %.3f (%5.1f)", o.acc, o.region_ratio);
-      if (run_auto) std::printf(" | %d %d", chosen[k][0], chosen[k][1]);
+      if (run_auto) std::printf(" | %d %d %d", chosen[k][0], chosen[k][1], chosen[k][2]);
       std::printf("\n");
     }
   }
