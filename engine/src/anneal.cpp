@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include <mrf/error.hpp>
@@ -32,7 +33,9 @@ constexpr std::size_t block_size = 2048;
 // (Energy), is
 //   U_s(l) = u_s(l) − 2β Σ_t T_st [x_t = l] − 2β₂ Σ_t P_st [x_t = l],
 // over the neighbours t of s, with u_s the unary row and T_st (P_st) the
-// number of 3-site (2-site) cliques that hold s and t. All random bits of an
+// number of 3-site (2-site) cliques that hold s and t, or on a weighted graph
+// the sum of their weights (NeighbourWeights). The kernels are templates on
+// that relation type: integer counts keep integer sums. All random bits of an
 // update come from r = random_bits(seed, sweep, s), so a site's draw does not
 // depend on the order of the updates or on the thread that runs them.
 class Sweep {
@@ -45,14 +48,18 @@ class Sweep {
     offsets_ = energy.graph().neighbour_offsets().data();
     neighbours_ = energy.graph().neighbour_sites().data();
     cliques_ = energy.graph().neighbour_cliques().data();
+    weights_ = energy.graph().weighted() ? energy.graph().neighbour_weights().data() : nullptr;
   }
 
   // Updates sites[0, count) in sweep `sweep` at temperature 1 / inv_t. Sites
   // of one colour class share no clique, so blocks of a class may run at once.
   BlockResult run(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
     const std::uint64_t key = stream_key(o_.seed, static_cast<std::uint64_t>(sweep));
-    return o_.update == SiteUpdate::metropolis ? metropolis(sites, count, key, inv_t)
-                                               : heat_bath(sites, count, key, inv_t);
+    if (weights_)
+      return o_.update == SiteUpdate::metropolis ? metropolis(weights_, sites, count, key, inv_t)
+                                                 : heat_bath(weights_, sites, count, key, inv_t);
+    return o_.update == SiteUpdate::metropolis ? metropolis(cliques_, sites, count, key, inv_t)
+                                               : heat_bath(cliques_, sites, count, key, inv_t);
   }
 
  private:
@@ -61,7 +68,10 @@ class Sweep {
   // min(1, e^{−Δ/T}) (from the high 32), where
   //   Δ = U_s(l) − U_s(c) = u_s(l) − u_s(c) − 2β d₃ − 2β₂ d₂,
   //   d₃ = Σ_t T_st ([x_t = l] − [x_t = c]),  d₂ likewise with P_st.
-  BlockResult metropolis(const SiteIndex* sites, std::size_t count, std::uint64_t key, double inv_t) const {
+  template <class Relation>
+  BlockResult metropolis(const Relation* cliques, const SiteIndex* sites, std::size_t count, std::uint64_t key,
+                         double inv_t) const {
+    using Sum = std::conditional_t<std::is_same_v<Relation, NeighbourWeights>, double, std::int32_t>;
     BlockResult out;
     Label* const x = x_.data();  // a local: the label stores may alias any member
     for (std::size_t i = 0; i < count; ++i) {
@@ -69,12 +79,12 @@ class Sweep {
       const std::uint64_t r = stream_bits(key, s);
       const unsigned cur = x[s];
       const unsigned prop = propose(r, cur, C_);
-      std::int32_t d3 = 0, d2 = 0;
+      Sum d3 = 0, d2 = 0;
       for (SiteIndex e = offsets_[s]; e < offsets_[s + 1]; ++e) {
         const unsigned t = x[neighbours_[e]];
         const std::int32_t sel = std::int32_t{t == prop} - std::int32_t{t == cur};
-        d3 += sel * cliques_[e].triples;
-        d2 += sel * cliques_[e].pairs;
+        d3 += sel * cliques[e].triples;
+        d2 += sel * cliques[e].pairs;
       }
       const double* u = energy_.unary_row(s);
       const double delta = u[prop] - u[cur] - two_beta_ * d3 - two_beta2_ * d2;
@@ -90,10 +100,13 @@ class Sweep {
   // Heat bath: draw l with probability e^{−U_s(l)/T} / Σ_m e^{−U_s(m)/T}, by
   // inverting the cumulative weights at the uniform from the high 53 bits of
   // r. The weights are taken relative to the lowest U_s, so none overflows.
-  BlockResult heat_bath(const SiteIndex* sites, std::size_t count, std::uint64_t key, double inv_t) const {
+  template <class Relation>
+  BlockResult heat_bath(const Relation* cliques, const SiteIndex* sites, std::size_t count, std::uint64_t key,
+                        double inv_t) const {
+    using Sum = std::conditional_t<std::is_same_v<Relation, NeighbourWeights>, double, long>;
     BlockResult out;
     std::vector<double> local(C_), weight(C_);
-    std::vector<long> agree3(C_), agree2(C_);
+    std::vector<Sum> agree3(C_), agree2(C_);
     for (std::size_t i = 0; i < count; ++i) {
       const SiteIndex s = sites[i];
       const std::uint64_t r = stream_bits(key, s);
@@ -102,8 +115,8 @@ class Sweep {
       std::fill(agree2.begin(), agree2.end(), 0);
       for (SiteIndex e = offsets_[s]; e < offsets_[s + 1]; ++e) {
         const Label t = x_[neighbours_[e]];
-        agree3[t] += cliques_[e].triples;
-        agree2[t] += cliques_[e].pairs;
+        agree3[t] += cliques[e].triples;
+        agree2[t] += cliques[e].pairs;
       }
       const double* u = energy_.unary_row(s);
       double lowest = INFINITY;
@@ -137,6 +150,7 @@ class Sweep {
   const SiteIndex* offsets_;
   const SiteIndex* neighbours_;
   const NeighbourCliques* cliques_;
+  const NeighbourWeights* weights_;  // null on an unweighted graph
 };
 
 }  // namespace

@@ -51,7 +51,7 @@ inline bool accepts(const AcceptTable& table, std::uint64_t r, double z) {
 
 bool CountedMetropolis::applies(const Energy& energy, const AnnealOptions& options) {
   const SiteGraph& graph = energy.graph();
-  return options.update == SiteUpdate::metropolis && graph.pairs().empty() &&
+  return options.update == SiteUpdate::metropolis && graph.pairs().empty() && !graph.weighted() &&
          PackedCounts::fits(energy.labels(), graph.max_clique_sums().triples);
 }
 

@@ -38,8 +38,9 @@ struct BlockResult {
 /// so Δ, the decisions and the sums are those of the generic kernel.
 class CountedMetropolis {
  public:
-  /// True for Metropolis updates on a graph with 3-site cliques only whose
-  /// count sums fit PackedCounts.
+  /// True for Metropolis updates on an unweighted graph with 3-site cliques
+  /// only whose count sums fit PackedCounts (a weighted graph's sums are not
+  /// integers; it takes the generic kernel).
   static bool applies(const Energy& energy, const AnnealOptions& options);
 
   /// From the labels x (which run() then updates); shared: blocks run on

@@ -11,6 +11,8 @@
 
 #include <mrf/detail/parallel.hpp>
 
+#include "clique_relations.hpp"
+
 
 namespace mrf {
 
@@ -132,18 +134,35 @@ double Energy::unary_total(const Labelling& labels) const {
 double Energy::total(const Labelling& labels, int threads) const {
   check(labels);
   if (threads < 0) throw Error("threads must be >= 0");
-  // Clique sums are integers: accumulate exactly (so in any order, on any
-  // number of threads), scale once.
   const std::vector<Triple>& triples = graph_->triples();
   constexpr std::size_t chunk = std::size_t{1} << 16;
+  const std::size_t workers = detail::worker_count(threads, triples.size());
+  auto agree = [&](const Triple& t) {
+    return (labels[t[0]] == labels[t[1]]) + (labels[t[1]] == labels[t[2]]) + (labels[t[0]] == labels[t[2]]);
+  };
+  if (graph_->weighted()) {
+    // Per chunk, then chunk by chunk in order: the same sum on any number of threads.
+    const std::span<const double> w3 = graph_->triple_weights(), w2 = graph_->pair_weights();
+    std::vector<double> part(detail::chunk_count(triples.size(), chunk), 0.0);
+    detail::for_chunks(triples.size(), chunk, workers, [&](std::size_t begin, std::size_t end, std::size_t task,
+                                                           std::size_t) {
+      double equal = 0.0;
+      for (std::size_t i = begin; i < end; ++i) equal += w3[i] * agree(triples[i]);
+      part[task] = equal;
+    });
+    double equal3 = 0.0, equal2 = 0.0;
+    for (double p : part) equal3 += p;
+    const std::vector<Pair>& pairs = graph_->pairs();
+    for (std::size_t i = 0; i < pairs.size(); ++i) equal2 += w2[i] * (labels[pairs[i][0]] == labels[pairs[i][1]]);
+    return unary_total(labels) - 2.0 * beta_ * equal3 - 2.0 * beta2_ * equal2;
+  }
+  // Clique sums are integers: accumulate exactly (so in any order, on any
+  // number of threads), scale once.
   std::vector<long long> part(detail::chunk_count(triples.size(), chunk), 0);
-  detail::for_chunks(triples.size(), chunk, detail::worker_count(threads, triples.size()),
-                     [&](std::size_t begin, std::size_t end, std::size_t task, std::size_t) {
+  detail::for_chunks(triples.size(), chunk, workers, [&](std::size_t begin, std::size_t end, std::size_t task,
+                                                         std::size_t) {
     long long equal = 0;
-    for (std::size_t i = begin; i < end; ++i) {
-      const Triple& t = triples[i];
-      equal += (labels[t[0]] == labels[t[1]]) + (labels[t[1]] == labels[t[2]]) + (labels[t[0]] == labels[t[2]]);
-    }
+    for (std::size_t i = begin; i < end; ++i) equal += agree(triples[i]);
     part[task] = equal;
   });
   long long equal3 = 0, equal2 = 0;
@@ -156,14 +175,17 @@ double Energy::total(const Labelling& labels, int threads) const {
 
 double Energy::local(const Labelling& labels, SiteIndex s, Label l) const {
   const auto neighbours = graph_->neighbours(s);
-  const auto cliques = graph_->cliques_with(s);
-  long long agree3 = 0, agree2 = 0;
-  for (std::size_t k = 0; k < neighbours.size(); ++k) {
-    if (labels[neighbours[k]] != l) continue;
-    agree3 += cliques[k].triples;
-    agree2 += cliques[k].pairs;
-  }
-  return unary(s, l) - 2.0 * beta_ * static_cast<double>(agree3) - 2.0 * beta2_ * static_cast<double>(agree2);
+  return detail::with_relations(*graph_, [&](const auto* relations) {
+    using Sum = detail::RelationSum<decltype(*relations)>;
+    const auto* cliques = relations + graph_->neighbour_offsets()[s];
+    Sum agree3 = 0, agree2 = 0;
+    for (std::size_t k = 0; k < neighbours.size(); ++k) {
+      if (labels[neighbours[k]] != l) continue;
+      agree3 += cliques[k].triples;
+      agree2 += cliques[k].pairs;
+    }
+    return unary(s, l) - 2.0 * beta_ * static_cast<double>(agree3) - 2.0 * beta2_ * static_cast<double>(agree2);
+  });
 }
 
 }  // namespace mrf

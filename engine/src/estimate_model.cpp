@@ -11,6 +11,8 @@
 #include <mrf/energy.hpp>
 #include <mrf/error.hpp>
 
+#include "clique_relations.hpp"
+
 namespace mrf {
 namespace {
 
@@ -60,8 +62,8 @@ void estimate_spatial_prior(const SiteGraph& graph, const Eigen::MatrixXd& y, in
 
 // A site of label a inside a region of a becomes a single-site island of label
 // b when its observation favours b by more than the prior cost of standing
-// alone, 2βA_s + 2β₂B_s (A_s, B_s: the site's 3- and 2-site clique counts
-// summed over its neighbours). With y_s ~ N(μ_a, Σ_a) the log-likelihood gain
+// alone, 2βA_s + 2β₂B_s (A_s, B_s: the site's 3- and 2-site clique counts,
+// or their weights on a weighted graph, summed over its neighbours). With y_s ~ N(μ_a, Σ_a) the log-likelihood gain
 // is about δZ − δ²/2, δ the Mahalanobis distance of μ_b from μ_a, so the chance
 // is P(Z > t/δ + δ/2) at cost t. The factor makes the median site's cost at
 // least δ(q − δ/2) for every ordered pair, q = the normal quantile of 1/n:
@@ -72,11 +74,14 @@ double island_scale(const SiteGraph& graph, const std::vector<Gaussian>& gaussia
   if (n < 2 || gaussians.size() < 2) return 1.0;
   std::vector<double> cost;
   cost.reserve(n);
-  for (SiteIndex s = 0; s < n; ++s) {
-    double a = 0.0, b = 0.0;
-    for (const NeighbourCliques& c : graph.cliques_with(s)) a += c.triples, b += c.pairs;
-    if (a + b > 0.0) cost.push_back(2.0 * beta * a + 2.0 * beta2 * b);
-  }
+  detail::with_relations(graph, [&](const auto* relations) {
+    for (SiteIndex s = 0; s < n; ++s) {
+      double a = 0.0, b = 0.0;
+      for (std::uint32_t e = graph.neighbour_offsets()[s]; e < graph.neighbour_offsets()[s + 1]; ++e)
+        a += relations[e].triples, b += relations[e].pairs;
+      if (a + b > 0.0) cost.push_back(2.0 * beta * a + 2.0 * beta2 * b);
+    }
+  });
   if (cost.empty()) return 1.0;
   std::nth_element(cost.begin(), cost.begin() + static_cast<std::ptrdiff_t>(cost.size() / 2), cost.end());
   const double median = cost[cost.size() / 2];

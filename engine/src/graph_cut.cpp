@@ -14,6 +14,7 @@
 
 #include <mrf/error.hpp>
 
+#include "clique_relations.hpp"
 #include "huge_pages.hpp"
 
 namespace mrf {
@@ -184,19 +185,24 @@ class FlowNetwork {
 };
 
 // Calls f(s, k, t, w_st) once per unordered neighbour pair s < t, k the
-// position of t among the neighbours of s.
+// position of t among the neighbours of s, w_st = 2 (β T_st + β₂ P_st) with
+// T_st, P_st the (weighted) multiplicities of the relation: −w_st δ(x_s, x_t)
+// is the relation's part of U. A relation of weight 0 gives w_st = 0, an edge
+// of capacity 0.
 template <class F>
 void for_each_pair(const Energy& energy, F&& f) {
   const SiteGraph& g = energy.graph();
-  for (SiteIndex s = 0; s < g.size(); ++s) {
-    const auto neighbours = g.neighbours(s);
-    const auto cliques = g.cliques_with(s);
-    for (std::uint32_t k = 0; k < neighbours.size(); ++k) {
-      const SiteIndex t = neighbours[k];
-      if (t <= s) continue;
-      f(s, k, t, 2.0 * (energy.beta() * cliques[k].triples + energy.beta2() * cliques[k].pairs));
+  detail::with_relations(g, [&](const auto* relations) {
+    for (SiteIndex s = 0; s < g.size(); ++s) {
+      const auto neighbours = g.neighbours(s);
+      const auto* cliques = relations + g.neighbour_offsets()[s];
+      for (std::uint32_t k = 0; k < neighbours.size(); ++k) {
+        const SiteIndex t = neighbours[k];
+        if (t <= s) continue;
+        f(s, k, t, 2.0 * (energy.beta() * cliques[k].triples + energy.beta2() * cliques[k].pairs));
+      }
     }
-  }
+  });
 }
 
 }  // namespace

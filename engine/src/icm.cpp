@@ -1,18 +1,25 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <mrf/icm.hpp>
 
+#include <type_traits>
+
 #include <mrf/error.hpp>
+
+#include "clique_relations.hpp"
 
 namespace mrf {
 
-OptimizeResult icm(const Energy& energy, Labelling x, const IcmOptions& o) {
-  energy.check(x);
-  if (o.max_sweeps < 0) throw Error("ICM sweeps must be >= 0");
+namespace {
+
+// ICM on the relations' multiplicities (clique_relations.hpp).
+template <class Relation>
+OptimizeResult icm_on(const Energy& energy, const Relation* relations, Labelling x, const IcmOptions& o) {
+  using Sum = std::conditional_t<std::is_same_v<Relation, NeighbourWeights>, double, long>;
   const SiteGraph& g = energy.graph();
   const SiteIndex n = static_cast<SiteIndex>(energy.graph().size());
   const int C = energy.labels();
   const double two_beta = 2.0 * energy.beta(), two_beta2 = 2.0 * energy.beta2();
-  std::vector<long> agree3(static_cast<std::size_t>(C)), agree2(static_cast<std::size_t>(C));
+  std::vector<Sum> agree3(static_cast<std::size_t>(C)), agree2(static_cast<std::size_t>(C));
   OptimizeResult result;
   long double running = energy.total(x);
   for (int sweep = 1; sweep <= o.max_sweeps; ++sweep) {
@@ -21,7 +28,7 @@ OptimizeResult icm(const Energy& energy, Labelling x, const IcmOptions& o) {
       std::fill(agree3.begin(), agree3.end(), 0);
       std::fill(agree2.begin(), agree2.end(), 0);
       const auto neighbours = g.neighbours(s);
-      const auto cliques = g.cliques_with(s);
+      const Relation* cliques = relations + g.neighbour_offsets()[s];
       for (std::size_t k = 0; k < neighbours.size(); ++k) {
         const Label t = x[neighbours[k]];
         agree3[t] += cliques[k].triples;
@@ -55,6 +62,16 @@ OptimizeResult icm(const Energy& energy, Labelling x, const IcmOptions& o) {
   result.energy = energy.total(x);
   result.labels = std::move(x);
   return result;
+}
+
+}  // namespace
+
+OptimizeResult icm(const Energy& energy, Labelling x, const IcmOptions& o) {
+  energy.check(x);
+  if (o.max_sweeps < 0) throw Error("ICM sweeps must be >= 0");
+  return detail::with_relations(energy.graph(), [&](const auto* relations) {
+    return icm_on(energy, relations, std::move(x), o);
+  });
 }
 
 }  // namespace mrf

@@ -2,6 +2,7 @@
 #include <mrf/site_graph.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 #include <limits>
 #include <memory>
@@ -11,6 +12,7 @@
 #include <boost/graph/sequential_vertex_coloring.hpp>
 
 #include <mrf/error.hpp>
+#include <mrf/format.hpp>
 
 #include "boost_site_graph.hpp"
 
@@ -129,7 +131,100 @@ void sort_small(std::uint64_t* a, std::size_t n) {
   }
 }
 
+// Throws unless `weights` is empty or holds `count` finite weights >= 0.
+void check_weights(const std::vector<double>& weights, std::size_t count, const char* kind) {
+  if (weights.empty()) return;
+  if (weights.size() != count)
+    throw Error(std::to_string(weights.size()) + " weights for " + std::to_string(count) + " " + kind + " cliques");
+  for (std::size_t i = 0; i < count; ++i)
+    if (!(weights[i] >= 0.0) || !std::isfinite(weights[i]))
+      throw Error(std::string(kind) + " clique " + std::to_string(i) + ": weight " + format_number(weights[i]) +
+                  " is not a finite number >= 0");
+}
+
+// Adds the weight of every K-site clique to its relations' field (NeighbourWeights::*field),
+// in clique order. Parts are site ranges, as in build_other_sites: each part
+// scans every clique and writes only its own rows, so the sums are the same
+// for any number of parts.
+template <std::size_t K>
+void add_weights(const SiteGraph& g, const std::vector<std::array<SiteIndex, K>>& cliques,
+                 const std::vector<double>& weights, double NeighbourWeights::*field, NeighbourWeights* sums,
+                 std::size_t workers) {
+  if (cliques.empty()) return;
+  const std::size_t n = g.size();
+  const std::size_t parts = cliques.size() < (std::size_t{1} << 16) ? 1 : workers;
+  const std::uint32_t* offsets = g.neighbour_offsets().data();
+  const SiteIndex* targets = g.neighbour_sites().data();
+  detail::run_tasks(parts, parts, [&](std::size_t w, std::size_t) {
+    const std::size_t begin = n * w / parts, end = n * (w + 1) / parts;
+    for (std::size_t i = 0; i < cliques.size(); ++i) {
+      const auto& c = cliques[i];
+      for (std::size_t a = 0; a < K; ++a) {
+        if (c[a] < begin || c[a] >= end) continue;
+        const SiteIndex* row = targets + offsets[c[a]];
+        const SiteIndex* row_end = targets + offsets[c[a] + 1];
+        for (std::size_t b = 0; b < K; ++b)
+          if (b != a) sums[std::lower_bound(row, row_end, c[b]) - targets].*field += weights[i];
+      }
+    }
+  });
+}
+
 }  // namespace
+
+SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<double> pair_weights,
+                     std::vector<Triple> triples, std::vector<double> triple_weights, int threads)
+    : SiteGraph(sites, std::move(pairs), std::move(triples), threads) {
+  set_weights(std::move(pair_weights), std::move(triple_weights), threads);
+}
+
+SiteGraph SiteGraph::with_weights(std::vector<double> pair_weights, std::vector<double> triple_weights,
+                                  int threads) const {
+  SiteGraph out;
+  out.sites_ = sites_;
+  out.pairs_ = pairs_;
+  out.triples_ = triples_;
+  out.incidence_ = incidence_;
+  out.colouring_ = colouring_;
+  out.offsets_ = offsets_;
+  out.neighbour_sites_ = neighbour_sites_;
+  out.neighbour_cliques_ = neighbour_cliques_;
+  out.max_clique_sums_ = max_clique_sums_;
+  out.set_weights(std::move(pair_weights), std::move(triple_weights), threads);
+  return out;
+}
+
+void SiteGraph::set_weights(std::vector<double> pair_weights, std::vector<double> triple_weights, int threads) {
+  if (threads < 0) throw Error("threads must be >= 0");
+  check_weights(pair_weights, pairs_.size(), "2-site");
+  check_weights(triple_weights, triples_.size(), "3-site");
+  auto all_ones = [](const std::vector<double>& w) {
+    return std::all_of(w.begin(), w.end(), [](double x) { return x == 1.0; });
+  };
+  pair_weights_.clear();
+  triple_weights_.clear();
+  neighbour_weights_.clear();
+  // Weights of 1 everywhere are the unweighted graph, with its arithmetic.
+  if (all_ones(pair_weights) && all_ones(triple_weights)) return;
+  pair_weights_ = pair_weights.empty() ? std::vector<double>(pairs_.size(), 1.0) : std::move(pair_weights);
+  triple_weights_ = triple_weights.empty() ? std::vector<double>(triples_.size(), 1.0) : std::move(triple_weights);
+  neighbour_weights_.resize(neighbour_sites_.size());
+  const std::size_t workers = detail::worker_count(threads, std::max(pairs_.size(), triples_.size()) >> 16);
+  add_weights(*this, triples_, triple_weights_, &NeighbourWeights::triples, neighbour_weights_.data(), workers);
+  add_weights(*this, pairs_, pair_weights_, &NeighbourWeights::pairs, neighbour_weights_.data(), workers);
+}
+
+std::span<const double> SiteGraph::weights(const std::vector<double>& stored, std::size_t count) const {
+  if (!stored.empty()) return stored;
+  static const Ones none;  // moved-from graphs
+  const Ones& ones = ones_ ? *ones_ : none;
+  if (ones_)
+    std::call_once(ones_->built, [&] { ones_->ones.assign(std::max(pairs_.size(), triples_.size()), 1.0); });
+  return std::span<const double>(ones.ones).first(std::min(count, ones.ones.size()));
+}
+
+std::span<const double> SiteGraph::pair_weights() const { return weights(pair_weights_, pairs_.size()); }
+std::span<const double> SiteGraph::triple_weights() const { return weights(triple_weights_, triples_.size()); }
 
 SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Triple> triples, int threads)
     : sites_(sites), pairs_(std::move(pairs)), triples_(std::move(triples)) {

@@ -83,6 +83,32 @@ TEST(Anneal, SlowScheduleReachesTheBruteForceMinimum) {
   }
 }
 
+TEST(Anneal, SlowScheduleReachesTheBruteForceMinimumOfAWeightedModel) {
+  Tiny t;
+  // Weights that move the minimum: the brute-force labelling of the weighted
+  // model is not that of the unweighted one.
+  const SiteGraph g = t.graph.with_weights({3.0, 0.0}, {0.2, 2.5, 0.0, 4.0, 1.0, 0.5});
+  const Energy e(g, t.model, t.y), plain(t.graph, t.model, t.y);
+  AnnealOptions o;
+  o.t1 = 8.0;
+  o.iterations = 2000;
+  o.cooling = 0.995;
+  for (SiteUpdate update : {SiteUpdate::metropolis, SiteUpdate::heat_bath}) {
+    o.update = update;
+    OptimizeResult best;
+    best.energy = INFINITY;
+    for (std::uint64_t seed = 0; seed < 5; ++seed) {
+      o.seed = seed;
+      OptimizeResult r = anneal(e, Labelling(8, 0), o);
+      ASSERT_DOUBLE_EQ(r.energy, e.total(r.labels));
+      ASSERT_NEAR(r.trace.back(), r.energy, 1e-9);
+      if (r.energy < best.energy) best = std::move(r);
+    }
+    EXPECT_NEAR(best.energy, brute_force_minimum(e), 1e-9);
+    EXPECT_GT(plain.total(best.labels), brute_force_minimum(plain) + 1e-6);
+  }
+}
+
 TEST(Anneal, ReportedEnergiesAreTheRecomputedOnes) {
   const SiteGraph g = test::torus_grid(30, 30);
   Labelling truth(g.size());

@@ -17,8 +17,10 @@ using namespace mrf;
 namespace {
 
 // The energy written straight from the formula, independently of Energy:
-// γ summed over ordered pairs of every clique, Gaussian NLL written out.
-double reference_energy(const SiteGraph& g, const Model& m, const Eigen::MatrixXd& y, const Labelling& x) {
+// γ summed over ordered pairs of every clique, times its weight (w3, w2: empty
+// for weights 1), Gaussian NLL written out.
+double reference_energy(const SiteGraph& g, const Model& m, const Eigen::MatrixXd& y, const Labelling& x,
+                        const std::vector<double>& w3 = {}, const std::vector<double>& w2 = {}) {
   double u = 0.0;
   for (std::size_t s = 0; s < x.size(); ++s) {
     u += m.alpha[x[s]];
@@ -28,11 +30,16 @@ double reference_energy(const SiteGraph& g, const Model& m, const Eigen::MatrixX
     u += m.observation == ObservationEnergy::nll ? 0.5 * r * r / var + 0.5 * std::log(2 * std::numbers::pi * var)
                                                  : r * r / var;
   }
-  for (const Triple& t : g.triples())
+  for (std::size_t i = 0; i < g.triples().size(); ++i) {
+    const Triple& t = g.triples()[i];
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b)
-        if (a != b) u -= m.beta * (x[t[a]] == x[t[b]]);
-  for (const Pair& p : g.pairs()) u -= m.beta2 * 2.0 * (x[p[0]] == x[p[1]]);
+        if (a != b) u -= m.beta * (w3.empty() ? 1.0 : w3[i]) * (x[t[a]] == x[t[b]]);
+  }
+  for (std::size_t i = 0; i < g.pairs().size(); ++i) {
+    const Pair& p = g.pairs()[i];
+    u -= m.beta2 * (w2.empty() ? 1.0 : w2[i]) * 2.0 * (x[p[0]] == x[p[1]]);
+  }
   return u;
 }
 
@@ -53,11 +60,15 @@ SiteGraph tiny_graph() { return SiteGraph(7, {{0, 1}, {4, 5}, {1, 5}}, {{0, 1, 2
 
 }  // namespace
 
-class EnergyBruteForce : public ::testing::TestWithParam<std::tuple<int, ObservationEnergy>> {};
+class EnergyBruteForce : public ::testing::TestWithParam<std::tuple<int, ObservationEnergy, bool>> {};
 
 TEST_P(EnergyBruteForce, AllLabellingsMatchReferenceAndDelta) {
-  const auto [C, conv] = GetParam();
-  const SiteGraph g = tiny_graph();
+  const auto [C, conv, weighted] = GetParam();
+  // Weighted: one clique of each kind of weight 0, the others not 1.
+  const std::vector<double> w3 = weighted ? std::vector<double>{1.5, 0.0, 3.0, 0.25} : std::vector<double>{};
+  const std::vector<double> w2 = weighted ? std::vector<double>{0.5, 0.0, 2.25} : std::vector<double>{};
+  const SiteGraph g = tiny_graph().with_weights(w2, w3);
+  ASSERT_EQ(g.weighted(), weighted);
   const Model m = scalar_model(C, 0.7, 0.4, conv);
   Eigen::MatrixXd y(7, 1);
   y << -0.3, 0.2, 1.9, 2.5, 0.9, 3.1, -1.0;
@@ -70,7 +81,7 @@ TEST_P(EnergyBruteForce, AllLabellingsMatchReferenceAndDelta) {
     std::size_t c = code;
     for (int i = 0; i < 7; ++i) x[i] = static_cast<Label>(c % C), c /= C;
     const double u = energy.total(x);
-    ASSERT_NEAR(u, reference_energy(g, m, y, x), 1e-9);
+    ASSERT_NEAR(u, reference_energy(g, m, y, x, w3, w2), 1e-9);
     best = std::min(best, u);
     for (SiteIndex s = 0; s < 7; ++s)
       for (int l = 0; l < C; ++l) {
@@ -84,7 +95,8 @@ TEST_P(EnergyBruteForce, AllLabellingsMatchReferenceAndDelta) {
 
 INSTANTIATE_TEST_SUITE_P(Conventions, EnergyBruteForce,
                          ::testing::Combine(::testing::Values(2, 3),
-                                            ::testing::Values(ObservationEnergy::nll, ObservationEnergy::paper)));
+                                            ::testing::Values(ObservationEnergy::nll, ObservationEnergy::paper),
+                                            ::testing::Bool()));
 
 TEST(Energy, ThreeEqualLabelsOnATriangleGiveMinusSix) {
   const SiteGraph g(3, {}, {{0, 1, 2}});

@@ -21,8 +21,9 @@ struct RandomModel {
   Eigen::MatrixXd y;
 };
 
-// n ≤ 10 sites, random triangles and pairs, random Gaussians, β, β₂ ≥ 0.
-RandomModel random_model(std::uint64_t seed, int n, int C) {
+// n ≤ 10 sites, random triangles and pairs, random Gaussians, β, β₂ ≥ 0;
+// weighted: clique weights in [0, 3), a fifth of them 0.
+RandomModel random_model(std::uint64_t seed, int n, int C, bool weighted = false) {
   SplitMix64 rng(seed);
   auto pick = [&](int m) { return static_cast<SiteIndex>(rng.next() % static_cast<std::uint64_t>(m)); };
   std::vector<Triple> triples;
@@ -41,6 +42,13 @@ RandomModel random_model(std::uint64_t seed, int n, int C) {
         {Eigen::VectorXd::Constant(1, l + 0.3 * rng.uniform()), Eigen::MatrixXd::Constant(1, 1, 0.2 + rng.uniform())});
   }
   for (int s = 0; s < n; ++s) r.y(s, 0) = C * rng.uniform();
+  if (weighted) {
+    auto weight = [&] { return rng.uniform() < 0.2 ? 0.0 : 3.0 * rng.uniform(); };
+    std::vector<double> w2(pairs.size()), w3(triples.size());
+    for (double& w : w2) w = weight();
+    for (double& w : w3) w = weight();
+    r.graph = r.graph.with_weights(w2, w3);
+  }
   return r;
 }
 
@@ -67,19 +75,19 @@ double shifted(const Energy& e, double value) {
     for (int l = 0; l < e.labels(); ++l) m = std::min(m, e.unary(s, static_cast<Label>(l)));
     constant += m;
   }
-  for (const Triple& t : e.graph().triples()) { (void)t; constant -= 6.0 * e.beta(); }
-  constant -= 2.0 * e.beta2() * static_cast<double>(e.graph().pairs().size());
+  for (double w : e.graph().triple_weights()) constant -= 6.0 * e.beta() * w;
+  for (double w : e.graph().pair_weights()) constant -= 2.0 * e.beta2() * w;
   return value - constant;
 }
 
 }  // namespace
 
-class Conformance : public ::testing::TestWithParam<std::tuple<int, int>> {};
+class Conformance : public ::testing::TestWithParam<std::tuple<int, int, bool>> {};
 
 TEST_P(Conformance, OptimizersAgainstBruteForce) {
-  const auto [C, n] = GetParam();
+  const auto [C, n, weighted] = GetParam();
   for (std::uint64_t seed = 1; seed <= 25; ++seed) {
-    const RandomModel m = random_model(seed * 7919 + n, n, C);
+    const RandomModel m = random_model(seed * 7919 + n, n, C, weighted);
     const Energy e(m.graph, m.model, m.y);
     const double optimum = brute_force_minimum(e);
     const Labelling start(static_cast<std::size_t>(n), 0);
@@ -114,8 +122,11 @@ TEST_P(Conformance, OptimizersAgainstBruteForce) {
 }
 
 INSTANTIATE_TEST_SUITE_P(TinyModels, Conformance,
-                         ::testing::Values(std::make_tuple(2, 6), std::make_tuple(2, 10), std::make_tuple(3, 6),
-                                           std::make_tuple(3, 8)));
+                         ::testing::Values(std::make_tuple(2, 6, false), std::make_tuple(2, 10, false),
+                                           std::make_tuple(3, 6, false), std::make_tuple(3, 8, false)));
+INSTANTIATE_TEST_SUITE_P(TinyWeightedModels, Conformance,
+                         ::testing::Values(std::make_tuple(2, 6, true), std::make_tuple(2, 10, true),
+                                           std::make_tuple(3, 6, true), std::make_tuple(3, 8, true)));
 
 TEST(GraphCut, ModelsTheCutsCannotRepresentAreRefused) {
   RandomModel m = random_model(3, 6, 2);

@@ -29,6 +29,14 @@ struct NeighbourCliques {
   std::uint16_t pairs = 0;
 };
 
+/// The weighted multiplicities of one neighbour relation s -> t: the sums of
+/// the weights w_c of the 3-site and of the 2-site cliques c that contain both
+/// s and t. On an unweighted graph they equal NeighbourCliques' counts.
+struct NeighbourWeights {
+  double triples = 0.0;
+  double pairs = 0.0;
+};
+
 /// Sums of NeighbourCliques counts (wider than one edge's 16 bits).
 struct NeighbourCliqueSums {
   std::uint64_t triples = 0;
@@ -60,6 +68,16 @@ struct ColourClasses {
 /// Cliques are unordered: (a, b, c) and (b, c, a) are the same clique; a
 /// clique listed twice counts twice. A clique may not repeat a site.
 ///
+/// Every clique c carries a weight w_c ≥ 0 (1 unless given) that scales its
+/// term of the prior: U(x) = Σ_s [α_{x_s} + E_obs] + β Σ_{3-cliques} w_c γ(c)
+/// + β₂ Σ_{2-cliques} w_c γ(c) (model.hpp). A weight of 2 is the clique listed
+/// twice; a weight of 0 removes its cost but keeps the neighbour relation. A
+/// weighted graph (some weight ≠ 1) also stores, per relation, the weighted
+/// sums of its cliques (NeighbourWeights, 16 bytes): the Potts prior reads
+/// those instead of the integer counts, which stay the clique multiplicities.
+/// An unweighted graph stores neither weights nor sums, so it costs and
+/// computes exactly what it would without weights.
+///
 /// The incidence index (pairs_of, triples_of) is built on first use, once,
 /// thread-safely: no optimizer needs it, and it would cost 28 bytes per site
 /// of a triangle mesh. Copies share it.
@@ -76,12 +94,34 @@ class SiteGraph {
   /// \throws mrf::Error naming the clique on an index >= n or a repeated site
   SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Triple> triples, int threads = 1);
 
+  /// Builds the graph with clique weights.
+  /// \param pair_weights    empty (every weight 1) or #P weights, pair_weights[i] of pairs[i]
+  /// \param triple_weights  empty (every weight 1) or #T weights, triple_weights[i] of triples[i]
+  /// \throws mrf::Error as the unweighted constructor, and naming the clique
+  ///         whose weight is negative or not finite, or on a weight list of
+  ///         another length than its clique list
+  SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<double> pair_weights,
+            std::vector<Triple> triples, std::vector<double> triple_weights, int threads = 1);
+
+  /// The same sites and cliques with new weights (same rules as the weighted
+  /// constructor), without rebuilding the neighbour graph; the result shares
+  /// the incidence index and colouring of *this, which depend on the cliques only.
+  SiteGraph with_weights(std::vector<double> pair_weights, std::vector<double> triple_weights,
+                         int threads = 1) const;
+
   /// Number of sites n.
   std::size_t size() const { return sites_; }
   /// All 2-site cliques (#P).
   const std::vector<Pair>& pairs() const { return pairs_; }
   /// All 3-site cliques (#T).
   const std::vector<Triple>& triples() const { return triples_; }
+
+  /// True when some clique's weight differs from 1.
+  bool weighted() const { return !pair_weights_.empty() || !triple_weights_.empty(); }
+  /// The weights of the 2-site cliques, #P entries (all 1 on an unweighted graph).
+  std::span<const double> pair_weights() const;
+  /// The weights of the 3-site cliques, #T entries (all 1 on an unweighted graph).
+  std::span<const double> triple_weights() const;
 
   /// Indices into pairs() of the 2-site cliques that contain site s, in increasing order.
   std::span<const std::uint32_t> pairs_of(SiteIndex s) const { return incidence().pairs.of(s); }
@@ -97,6 +137,10 @@ class SiteGraph {
   /// The multiplicities of every neighbour relation, row by row: #E entries,
   /// entry k for the relation of its row's site to neighbour_sites()[k].
   std::span<const NeighbourCliques> neighbour_cliques() const { return neighbour_cliques_; }
+  /// The weighted multiplicities of every neighbour relation, row by row, in
+  /// the layout of neighbour_cliques(): #E entries on a weighted graph, none
+  /// on an unweighted one (whose weighted sums are the counts).
+  std::span<const NeighbourWeights> neighbour_weights() const { return neighbour_weights_; }
   /// The neighbours of site s in increasing order, degree(s) entries.
   std::span<const SiteIndex> neighbours(SiteIndex s) const {
     return {neighbour_sites_.data() + offsets_[s], neighbour_sites_.data() + offsets_[s + 1]};
@@ -134,6 +178,12 @@ class SiteGraph {
     Index pairs, triples;
   };
   const Incidence& incidence() const;
+  struct Ones {
+    std::once_flag built;
+    std::vector<double> ones;  // max(#P, #T) entries
+  };
+  std::span<const double> weights(const std::vector<double>& stored, std::size_t count) const;
+  void set_weights(std::vector<double> pair_weights, std::vector<double> triple_weights, int threads);
   struct Colouring {
     std::once_flag built;
     ColourClasses classes;
@@ -144,6 +194,9 @@ class SiteGraph {
   std::vector<Triple> triples_;
   std::shared_ptr<Incidence> incidence_ = std::make_shared<Incidence>();
   std::shared_ptr<Colouring> colouring_ = std::make_shared<Colouring>();
+  std::shared_ptr<Ones> ones_ = std::make_shared<Ones>();
+  std::vector<double> pair_weights_, triple_weights_;  // both empty, or #P and #T, when weighted
+  std::vector<NeighbourWeights> neighbour_weights_;    // #E when weighted, else empty
   std::vector<std::uint32_t> offsets_ = {0};  // n + 1
   std::vector<SiteIndex> neighbour_sites_;    // #E
   std::vector<NeighbourCliques> neighbour_cliques_;  // #E
