@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -29,28 +30,62 @@ namespace {
 // sites of each label: everything the equations (17) need, gathered in one
 // pass over the sites, so each attempt and label pair costs a pass over the
 // configurations (a few hundred) instead of one over the sites.
+//
+// On a weighted graph the sums A_t, B_t are real: a configuration is then
+// their quantisation, round(A_t / q₃), round(B_t / q₂) (WeightQuanta), and
+// `means` holds the mean of the real sums over its sites, which the
+// equations use.
 struct ConfigurationCounts {
   std::vector<std::vector<std::int32_t>> configs;
   std::vector<std::size_t> counts;  // configs.size() by C
+  std::vector<double> means;        // weighted graphs: configs.size() by 2C, else empty
 };
 
-ConfigurationCounts configuration_counts(const SiteGraph& graph, const Labelling& labels, int C) {
+// The quanta of a weighted graph's sums: options.weight_quantum times the mean
+// positive weight of the 3-site (2-site) cliques (1 where there is none).
+struct WeightQuanta {
+  double triples = 1.0, pairs = 1.0;
+};
+
+double mean_positive(std::span<const double> weights) {
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (double w : weights)
+    if (w > 0.0) sum += w, ++count;
+  return count == 0 ? 1.0 : sum / static_cast<double>(count);
+}
+
+ConfigurationCounts configuration_counts(const SiteGraph& graph, const Labelling& labels, int C,
+                                         const WeightQuanta& quanta) {
   const std::size_t K = static_cast<std::size_t>(C);
+  const bool weighted = graph.weighted();
   std::unordered_map<std::vector<std::int32_t>, std::uint32_t, detail::ConfigurationHash> ids;
   std::vector<std::vector<std::int32_t>> configs;
   std::vector<std::size_t> counts;
+  std::vector<double> sums, real(2 * K);  // weighted: per configuration Σ of its sites' real sums
   std::vector<std::int32_t> key(2 * K), last_key;
   std::uint32_t last = 0;
   bool have_last = false;  // neighbouring sites mostly share a configuration: skip the hash
   for (SiteIndex s = 0; s < graph.size(); ++s) {
     if (graph.degree(s) == 0) continue;
-    detail::neighbourhood_counts(graph, labels, C, s, key.data());
+    if (weighted) {
+      detail::neighbourhood_sums(graph, labels, C, s, real.data());
+      for (std::size_t i = 0; i < 2 * K; ++i)
+        key[i] = static_cast<std::int32_t>(std::lround(real[i] / (i < K ? quanta.triples : quanta.pairs)));
+    } else {
+      detail::neighbourhood_counts(graph, labels, C, s, key.data());
+    }
     if (!have_last || key != last_key) {
       const auto [it, inserted] = ids.try_emplace(key, static_cast<std::uint32_t>(configs.size()));
-      if (inserted) configs.push_back(key), counts.resize(counts.size() + K, 0);
+      if (inserted) {
+        configs.push_back(key), counts.resize(counts.size() + K, 0);
+        if (weighted) sums.resize(sums.size() + 2 * K, 0.0);
+      }
       last = it->second, last_key = key, have_last = true;
     }
     ++counts[last * K + labels[s]];
+    if (weighted)
+      for (std::size_t i = 0; i < 2 * K; ++i) sums[last * 2 * K + i] += real[i];
   }
   // Lexicographic order, so that the equations do not depend on the hash.
   std::vector<std::uint32_t> order(configs.size());
@@ -62,6 +97,10 @@ ConfigurationCounts configuration_counts(const SiteGraph& graph, const Labelling
   for (const std::uint32_t k : order) {
     out.configs.push_back(std::move(configs[k]));
     out.counts.insert(out.counts.end(), counts.begin() + k * K, counts.begin() + (k + 1) * K);
+    if (!weighted) continue;
+    std::size_t sites = 0;
+    for (std::size_t l = 0; l < K; ++l) sites += out.counts[out.counts.size() - K + l];
+    for (std::size_t i = 0; i < 2 * K; ++i) out.means.push_back(sums[k * 2 * K + i] / static_cast<double>(sites));
   }
   return out;
 }
@@ -80,7 +119,7 @@ struct Attempt {
 
 // Builds and solves the system (18) for one grouping and threshold.
 Attempt solve_attempt(const ConfigurationCounts& cc, int C, bool has3, bool has2, const AttemptOptions& attempt,
-                      double alpha1) {
+                      double alpha1, const WeightQuanta& quanta) {
   const std::size_t K = static_cast<std::size_t>(C);
   // Unknowns: α_2..α_C, then β (if 3-cliques), then β₂ (if 2-cliques).
   const int n_alpha = C - 1;
@@ -90,9 +129,11 @@ Attempt solve_attempt(const ConfigurationCounts& cc, int C, bool has3, bool has2
   std::vector<std::vector<double>> rows;
   std::vector<double> rhs;
   std::size_t group_count = 0;
+  const bool weighted = !cc.means.empty();
   struct Group {
     std::array<std::size_t, 2> count{0, 0};
     std::int32_t d3 = 0, d2 = 0;  // A_l − A_m, B_l − B_m
+    double x3 = 0.0, x2 = 0.0;    // weighted: Σ (n_l + n_m) times the real differences
   };
   std::vector<Group> groups;
   std::map<std::pair<std::int32_t, std::int32_t>, Group> by_difference;
@@ -107,11 +148,21 @@ Attempt solve_attempt(const ConfigurationCounts& cc, int C, bool has3, bool has2
         const std::size_t nl = cc.counts[k * K + l], nm = cc.counts[k * K + m];
         if (nl + nm == 0) continue;
         const std::vector<std::int32_t>& a = cc.configs[k];
-        const std::int32_t d3 = a[l] - a[m], d2 = a[K + l] - a[K + m];
+        std::int32_t d3 = a[l] - a[m], d2 = a[K + l] - a[K + m];
+        double x3 = 0.0, x2 = 0.0;
+        if (weighted) {
+          // The real differences, and the difference key as their quantisation.
+          const double* mean = cc.means.data() + k * 2 * K;
+          x3 = mean[l] - mean[m], x2 = mean[K + l] - mean[K + m];
+          d3 = static_cast<std::int32_t>(std::lround(x3 / quanta.triples));
+          d2 = static_cast<std::int32_t>(std::lround(x2 / quanta.pairs));
+        }
         Group& g = attempt.grouping == DerinElliottGrouping::configuration ? groups.emplace_back()
                                                                            : by_difference[{d3, d2}];
         g.d3 = d3, g.d2 = d2;
         g.count[0] += nl, g.count[1] += nm;
+        const double sites = static_cast<double>(nl + nm);
+        g.x3 += sites * x3, g.x2 += sites * x2;
       }
       for (const auto& [unused, g] : by_difference) groups.push_back(g);
       group_count += groups.size();
@@ -123,8 +174,12 @@ Attempt solve_attempt(const ConfigurationCounts& cc, int C, bool has3, bool has2
         double b = std::log(static_cast<double>(count[0]) / static_cast<double>(count[1]));
         row[m - 1] += 1.0;
         if (l > 0) row[l - 1] -= 1.0; else b += alpha1;  // α₁ fixed: move it right
-        if (has3) row[col_beta] = 2.0 * static_cast<double>(group.d3);
-        if (has2) row[col_beta2] = 2.0 * static_cast<double>(group.d2);
+        // Weighted: the group's mean real difference.
+        const double sites = static_cast<double>(count[0] + count[1]);
+        const double x3 = weighted ? group.x3 / sites : static_cast<double>(group.d3);
+        const double x2 = weighted ? group.x2 / sites : static_cast<double>(group.d2);
+        if (has3) row[col_beta] = 2.0 * x3;
+        if (has2) row[col_beta2] = 2.0 * x2;
         rows.push_back(std::move(row));
         rhs.push_back(b);
       }
@@ -157,7 +212,13 @@ PriorEstimate estimate_prior(const SiteGraph& graph, const Labelling& labels, in
                 " sites");
   label_counts(labels, C);
   const bool has3 = !graph.triples().empty(), has2 = !graph.pairs().empty();
-  const ConfigurationCounts counts = configuration_counts(graph, labels, C);
+  if (!(options.weight_quantum > 0.0) || !std::isfinite(options.weight_quantum))
+    throw Error("Derin-Elliott: weight quantum must be > 0");
+  WeightQuanta quanta;
+  if (graph.weighted())
+    quanta = {options.weight_quantum * mean_positive(graph.triple_weights()),
+              options.weight_quantum * mean_positive(graph.pair_weights())};
+  const ConfigurationCounts counts = configuration_counts(graph, labels, C, quanta);
   const int unknowns = C - 1 + (has3 ? 1 : 0) + (has2 ? 1 : 0);
 
   PriorEstimate est;
@@ -175,7 +236,7 @@ PriorEstimate estimate_prior(const SiteGraph& graph, const Labelling& labels, in
   for (std::size_t i = 0; i < ladder.size(); ++i) {
     if (i > 0 && ladder[i].grouping == ladder[i - 1].grouping && ladder[i].min_count == ladder[i - 1].min_count)
       continue;
-    const Attempt at = solve_attempt(counts, C, has3, has2, ladder[i], options.alpha1);
+    const Attempt at = solve_attempt(counts, C, has3, has2, ladder[i], options.alpha1, quanta);
     est.groups = at.groups;
     est.equations = at.equations;
     est.grouping = ladder[i].grouping;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <type_traits>
 #include <unordered_map>
 #include <utility>
 
@@ -14,6 +15,41 @@
 #include "neighbourhood_counts.hpp"
 
 namespace mrf {
+namespace {
+
+// Sites of the same label and neighbourhood sums, pooled.
+struct Config {
+  int label;
+  double weight;
+  std::vector<double> a, b;  // 2 A_l, 2 B_l
+};
+
+// The pooled configurations, keys (label, A_1..A_C, B_1..B_C) of type T:
+// exact integers on an unweighted graph, exact double sums on a weighted one.
+template <class T>
+std::vector<Config> pool_configurations(const SiteGraph& graph, const Labelling& labels, int C) {
+  std::unordered_map<std::vector<T>, std::size_t, detail::ConfigurationHash> pooled;
+  std::vector<T> key(static_cast<std::size_t>(2 * C + 1));
+  for (SiteIndex s = 0; s < graph.size(); ++s) {
+    key[0] = static_cast<T>(labels[s]);
+    if constexpr (std::is_same_v<T, double>)
+      detail::neighbourhood_sums(graph, labels, C, s, key.data() + 1);
+    else
+      detail::neighbourhood_counts(graph, labels, C, s, key.data() + 1);
+    ++pooled[key];
+  }
+  std::vector<Config> configs;
+  configs.reserve(pooled.size());
+  for (const auto& [k, count] : pooled) {
+    Config c{static_cast<int>(k[0]), static_cast<double>(count), std::vector<double>(static_cast<std::size_t>(C)),
+             std::vector<double>(static_cast<std::size_t>(C))};
+    for (int l = 0; l < C; ++l) c.a[l] = 2.0 * k[1 + l], c.b[l] = 2.0 * k[1 + C + l];
+    configs.push_back(std::move(c));
+  }
+  return configs;
+}
+
+}  // namespace
 
 PriorEstimate estimate_prior_mpl(const SiteGraph& graph, const Labelling& labels, int C,
                                  const PseudoLikelihoodOptions& options) {
@@ -41,27 +77,10 @@ PriorEstimate estimate_prior_mpl(const SiteGraph& graph, const Labelling& labels
     for (int l = 0; l < C; ++l) offset[l] = -(*options.alpha)[l];
   if (graph.size() == 0 || C < 2 || p == 0) return est;
 
-  // Pool sites by (label, A_1..A_C, B_1..B_C).
-  std::unordered_map<std::vector<std::int32_t>, std::size_t, detail::ConfigurationHash> pooled;
-  std::vector<std::int32_t> key(static_cast<std::size_t>(2 * C + 1));
-  for (SiteIndex s = 0; s < graph.size(); ++s) {
-    key[0] = labels[s];
-    detail::neighbourhood_counts(graph, labels, C, s, key.data() + 1);
-    ++pooled[key];
-  }
-  struct Config {
-    int label;
-    double weight;
-    std::vector<double> a, b;  // 2 A_l, 2 B_l
-  };
-  std::vector<Config> configs;
-  configs.reserve(pooled.size());
-  for (const auto& [k, count] : pooled) {
-    Config c{k[0], static_cast<double>(count), std::vector<double>(static_cast<std::size_t>(C)),
-             std::vector<double>(static_cast<std::size_t>(C))};
-    for (int l = 0; l < C; ++l) c.a[l] = 2.0 * k[1 + l], c.b[l] = 2.0 * k[1 + C + l];
-    configs.push_back(std::move(c));
-  }
+  // Pool sites by (label, A_1..A_C, B_1..B_C): integer counts, or the exact
+  // weighted sums on a weighted graph.
+  std::vector<Config> configs = graph.weighted() ? pool_configurations<double>(graph, labels, C)
+                                                 : pool_configurations<std::int32_t>(graph, labels, C);
   // Deterministic summation order whatever the hash map's.
   std::sort(configs.begin(), configs.end(), [](const Config& x, const Config& y) {
     if (x.label != y.label) return x.label < y.label;

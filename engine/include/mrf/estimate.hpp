@@ -54,6 +54,13 @@ struct DerinElliottOptions {
   double alpha1 = 1.0;
   /// β used when no usable equation constrains it.
   double fallback_beta = 1.0;
+  /// On a weighted graph: the quantum of the weighted sums A_l, B_l, as a
+  /// fraction of the mean positive clique weight of their kind (> 0); see
+  /// estimate_prior. Unused on an unweighted graph. Finer quanta leave fewer
+  /// sites per histogram and fewer equations: on a planted field of weights
+  /// spread over [0.2, 2.5], 0.05 to 0.25 put α₂ 0.15 to 0.45 off, 0.5 and 1
+  /// within 0.05.
+  double weight_quantum = 0.5;
 };
 
 /// Which estimator produced a PriorEstimate.
@@ -107,7 +114,21 @@ struct PriorEstimate {
 /// no attempt determines every parameter, alpha = alpha1 for every label and
 /// beta = fallback_beta are returned, with fallback = true and a warning. β (β₂) is estimated only when the graph has
 /// 3-site (2-site) cliques, else it is 0.
+///
+/// On a weighted graph A_l (B_l) sums the clique weights instead of counting
+/// cliques, and real sums seldom repeat, so histograms would hold one site
+/// each and give no equation. Sites are therefore grouped by the sums
+/// quantised to q₃ = weight_quantum · w̄₃ (q₂ likewise), w̄ the mean positive
+/// weight of the kind: configuration (round(A_l / q₃), round(B_l / q₂)), or
+/// difference (round((A_l − A_m) / q₃), …) of the configurations' mean real
+/// sums; a row's coefficients are its group's mean real differences, not the
+/// quanta, so only the pooling is approximate. The grouping is
+/// that of the integer counts and the estimate exact when the weights are
+/// multiples of a step no finer than the quantum (all equal, or 1 and 2 with
+/// the default quantum): every weight 2 then gives half the β of weight 1 on
+/// the same labels.
 /// \param labels n labels, each < C
+/// \throws mrf::Error on mismatched sizes, labels out of range or a weight_quantum that is not > 0
 PriorEstimate estimate_prior(const SiteGraph& graph, const Labelling& labels, int C,
                              const DerinElliottOptions& options = {});
 
@@ -130,7 +151,8 @@ struct PseudoLikelihoodOptions {
 /// Maximum pseudo-likelihood estimate of α and β (Besag 1975).
 ///
 /// For a site s with label l the local prior energy is
-/// U_s(l) = α_l − 2 β A_l − 2 β₂ B_l (A_l, B_l as in estimate_prior), and the
+/// U_s(l) = α_l − 2 β A_l − 2 β₂ B_l (A_l, B_l as in estimate_prior: the
+/// weighted sums on a weighted graph, used exactly), and the
 /// pseudo-likelihood is PL = Π_s P(x_s | x_Ns) with
 /// P(l | x_Ns) = exp(−U_s(l)) / Σ_m exp(−U_s(m)). ln PL is concave in
 /// θ = (α_2..α_C, β, β₂) (α₁ = alpha1 fixed; or θ = (β, β₂) with options.alpha),
