@@ -89,3 +89,44 @@ TEST(GraphCli, RingOfCliquesEndToEndAndErrors) {
   EXPECT_NE(bad.err.find("bad.txt:2"), std::string::npos) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "x.txt"));
 }
+
+// The weight column of a clique file: a ring whose cliques across two points
+// weigh 0 splits there even where the observations do not say so, and a bad
+// weight is one line naming the file and line.
+TEST(GraphCli, WeightedCliquesMoveTheBoundaries) {
+  test::TempDir dir;
+  const int n = 200;
+  std::string plain, weighted, obs;
+  test::Normal normal(9);
+  for (int s = 0; s < n; ++s) {
+    const std::string c = std::to_string(s) + " " + std::to_string((s + 1) % n);
+    const bool cut = s == 49 || s == 149;  // cliques (49, 50) and (149, 150)
+    plain += c + "\n";
+    weighted += c + (cut ? " : 0\n" : " : 4\n");
+    // Means 1 on [50, 150), 0 elsewhere, noise 1: an arc's evidence (about
+    // 50) is too weak against two boundaries of the unweighted prior of
+    // β₂ = 40 (160), enough where the ring is cut for free.
+    obs += std::to_string((s >= 50 && s < 150 ? 1.0 : 0.0) + normal()) + "\n";
+  }
+  test::write_text(dir / "p.txt", plain);
+  test::write_text(dir / "w.txt", weighted);
+  test::write_text(dir / "o.txt", obs);
+  auto run = [&](const std::string& cliques, const std::string& labels) {
+    return test::run_cli(dir, "graph --sites 200 --cliques '" + (dir / cliques) + "' --observations '" +
+                                  (dir / "o.txt") + "' -k 2 --beta2 40 --optimizer exact -q --labels '" +
+                                  (dir / labels) + "'");
+  };
+  ASSERT_EQ(run("p.txt", "lp.txt").exit_code, 0);
+  const test::Run w = run("w.txt", "lw.txt");
+  ASSERT_EQ(w.exit_code, 0) << w.err;
+  const Eigen::MatrixXd lp = read_matrix_file(dir / "lp.txt"), lw = read_matrix_file(dir / "lw.txt");
+  EXPECT_EQ(lp.minCoeff(), lp.maxCoeff());  // one label around the unweighted ring
+  for (int s = 0; s < n; ++s) EXPECT_EQ(lw(s, 0) != lw(0, 0), s >= 50 && s < 150) << s;
+
+  test::write_text(dir / "bad.txt", "0 1\n1 2 : -0.5\n");
+  const test::Run bad = run("bad.txt", "x.txt");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_CONTAINS(bad.err, "bad.txt:2: weight '-0.5' is not a finite number >= 0");
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.txt"));
+}

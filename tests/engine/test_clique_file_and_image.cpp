@@ -42,6 +42,35 @@ TEST(CliqueFile, BadLinesNameTheLine) {
   expect_error([&] { read_clique_file(dir / "none.txt", 5); }, "none.txt");
 }
 
+TEST(CliqueFile, OptionalWeightColumn) {
+  test::TempDir dir;
+  test::write_text(dir / "c.txt", "0 1 : 2.5\n1,2,3:0  # free\n3 4\n2 4 :1e-1\n");
+  const SiteGraph g = read_clique_file(dir / "c.txt", 5);
+  ASSERT_TRUE(g.weighted());
+  EXPECT_EQ(std::vector<double>(g.pair_weights().begin(), g.pair_weights().end()),
+            (std::vector<double>{2.5, 1.0, 0.1}));
+  EXPECT_EQ(std::vector<double>(g.triple_weights().begin(), g.triple_weights().end()), std::vector<double>{0.0});
+  test::write_text(dir / "ones.txt", "0 1 : 1\n1 2\n");
+  EXPECT_FALSE(read_clique_file(dir / "ones.txt", 5).weighted());
+}
+
+TEST(CliqueFile, BadWeightsNameTheLine) {
+  test::TempDir dir;
+  const std::string p = dir / "c.txt";
+  for (const auto& [text, needle] : std::vector<std::pair<std::string, std::string>>{
+           {"0 1\n1 2 : -1\n", "c.txt:2: weight '-1' is not a finite number >= 0"},
+           {"0 1 : nan\n", "c.txt:1: weight 'nan' is not a finite number >= 0"},
+           {"0 1 : inf\n", "c.txt:1: weight 'inf' is not a finite number >= 0"},
+           {"0 1 : heavy\n", "c.txt:1: weight 'heavy' is not a number"},
+           {"0 1 : 2x\n", "c.txt:1: weight '2x' is not a number"},
+           {"0 1 :\n", "c.txt:1: no weight after ':'"},
+           {"0 1 : 2 3\n", "c.txt:1: '3' after the weight"},
+       }) {
+    test::write_text(p, text);
+    expect_error([&] { read_clique_file(p, 5); }, needle);
+  }
+}
+
 TEST(Pgm, RoundTripAndAsciiVariant) {
   test::TempDir dir;
   GreyImage img{3, 2, 255, {0, 10, 20, 30, 40, 255}};

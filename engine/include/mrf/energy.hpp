@@ -16,12 +16,14 @@ namespace mrf {
 
 /// A model bound to a graph and its observations, ready for optimisation.
 ///
-/// The unary part α_l + E_obs(y_s | l) is tabulated once (n by C). The clique
-/// part of a site's local energy is read from the neighbour graph: the terms of
-/// γ that involve site s are −2 δ(x_s, x_t) for each other site t of each clique,
-/// so for s they sum to −2 Σ_t (β·T_st + β₂·P_st) δ(x_s, x_t), with T_st, P_st the
-/// numbers of 3- and 2-site cliques containing s and t (NeighbourCliques).
-/// The graph must outlive the Energy.
+/// U(x) = Σ_s [α_{x_s} + E_obs(y_s | x_s)] + β Σ_{3-cliques c} w_c γ(c) + β₂ Σ_{2-cliques c} w_c γ(c)
+/// (model.hpp), w_c the graph's clique weights. The unary part α_l + E_obs(y_s | l)
+/// is tabulated once (n by C). The clique part of a site's local energy is read
+/// from the neighbour graph: the terms of w_c γ(c) that involve site s are
+/// −2 w_c δ(x_s, x_t) for each other site t of each clique, so for s they sum to
+/// −2 Σ_t (β·T_st + β₂·P_st) δ(x_s, x_t), with T_st, P_st the numbers of 3- and
+/// 2-site cliques containing s and t (NeighbourCliques), or on a weighted graph
+/// the sums of their weights (NeighbourWeights). The graph must outlive the Energy.
 class Energy {
  public:
   /// \param graph        n sites
@@ -43,8 +45,9 @@ class Energy {
 
   /// U(x) from scratch, summing explicitly over sites, 2-site and 3-site cliques.
   /// \param labels  n labels
-  /// \param threads threads for the clique sums (0 = all cores); integers, so
-  ///                the same value for any number
+  /// \param threads threads for the clique sums (0 = all cores); integers, or
+  ///                weighted sums per fixed chunk of cliques, so the same value
+  ///                for any number
   double total(const Labelling& labels, int threads = 1) const;
   /// The part of U that depends on x_s, were x_s = l (others as in labels).
   double local(const Labelling& labels, SiteIndex s, Label l) const;

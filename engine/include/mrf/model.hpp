@@ -45,10 +45,12 @@ struct Gaussian {
 
 /// The full model. With C = alpha.size() labels, the posterior energy is
 ///
-///   U(x) = Σ_s [α_{x_s} + E_obs(y_s | x_s)] + β Σ_{3-cliques c} γ(c) + β₂ Σ_{2-cliques c} γ(c),
+///   U(x) = Σ_s [α_{x_s} + E_obs(y_s | x_s)] + β Σ_{3-cliques c} w_c γ(c) + β₂ Σ_{2-cliques c} w_c γ(c),
 ///   γ(c) = −Σ_{(s,s') ∈ c×c, s≠s'} δ(x_s, x_s'),
 ///
 /// so a triangle with three equal labels has γ = −6 and an equal pair γ = −2.
+/// The clique weights w_c ≥ 0 belong to the SiteGraph (1 unless it was built
+/// with weights): β and β₂ scale every clique of their size, w_c each one.
 struct Model {
   /// α_l, C entries: the label's prior cost (lower = more frequent).
   std::vector<double> alpha;

@@ -23,7 +23,8 @@ using Triple = std::array<SiteIndex, 3>;
 
 /// The multiplicities of one neighbour relation s -> t: how many 3-site and
 /// how many 2-site cliques contain both s and t. The Potts prior of eqs.
-/// (6)-(8) reads only these two numbers.
+/// (6)-(8) reads only these two numbers (their weighted sums, NeighbourWeights,
+/// on a weighted graph).
 struct NeighbourCliques {
   std::uint16_t triples = 0;
   std::uint16_t pairs = 0;
