@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "mrf/mesh/generate.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -135,6 +136,83 @@ SurfaceMesh cylinder(double R, double height, int nu, int nv) {
   for (int i = 0; i < nu; ++i)
     for (int j = 0; j < nv; ++j) quad(tris, id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
   return build(points, tris, "cylinder");
+}
+
+SurfaceMesh dumbbell(double R, double r, double neck, int nu, int nv) {
+  if (!(r > 0.0) || !(R > r) || !std::isfinite(R) || !(neck > 0.0) || !std::isfinite(neck))
+    throw Error("dumbbell: need R > r > 0 and neck > 0");
+  if (nu < 3 || nv < 2) throw Error("dumbbell: need nu >= 3 and nv >= 2");
+  // The profile (ρ, z) from the pole at −z to the one at +z, without the poles.
+  const double h = std::sqrt(R * R - r * r), c = neck / 2 + h;
+  const double crease = std::numbers::pi - std::asin(r / R);  // polar angle of the ring ρ = r
+  const int m = std::max(1, static_cast<int>(std::lround(neck / (R * crease / nv))));
+  std::vector<std::array<double, 2>> profile;
+  for (int j = 1; j <= nv; ++j) {
+    const double phi = crease * j / nv;
+    profile.push_back({R * std::sin(phi), -c - R * std::cos(phi)});
+  }
+  for (int k = 1; k < m; ++k) profile.push_back({r, -neck / 2 + neck * k / m});
+  for (int j = nv; j >= 1; --j) profile.push_back({profile[j - 1][0], -profile[j - 1][1]});
+  profile[static_cast<std::size_t>(nv) - 1] = {r, -neck / 2};  // the creases exactly on the neck
+  profile[profile.size() - static_cast<std::size_t>(nv)] = {r, neck / 2};
+
+  const double two_pi = 2.0 * std::numbers::pi;
+  const std::size_t rings = profile.size();
+  std::vector<Point> points;
+  points.reserve(rings * nu + 2);
+  points.emplace_back(0.0, 0.0, -c - R);
+  for (const auto& [rho, z] : profile)
+    for (int i = 0; i < nu; ++i) points.emplace_back(rho * std::cos(two_pi * i / nu), rho * std::sin(two_pi * i / nu), z);
+  points.emplace_back(0.0, 0.0, c + R);
+  const std::size_t top = points.size() - 1;
+  auto id = [&](std::size_t ring, int i) { return 1 + ring * nu + static_cast<std::size_t>(i % nu); };
+  std::vector<Tri> tris;
+  for (int i = 0; i < nu; ++i) tris.push_back({0, id(0, i + 1), id(0, i)});
+  for (std::size_t a = 0; a + 1 < rings; ++a)
+    for (int i = 0; i < nu; ++i) quad(tris, id(a, i), id(a, i + 1), id(a + 1, i + 1), id(a + 1, i));
+  for (int i = 0; i < nu; ++i) tris.push_back({id(rings - 1, i), id(rings - 1, i + 1), top});
+  return build(points, tris, "dumbbell");
+}
+
+SurfaceMesh l_prism(int n) {
+  if (n < 1 || n > 256) throw Error("l_prism: need 1 <= n <= 256, got " + std::to_string(n));
+  // The boundary squares of a set of n³-grid cubes, each facing out of the set.
+  const auto inside = [n](int i, int j, int k) {
+    return k >= 0 && k < n && i >= 0 && j >= 0 && ((i < 2 * n && j < n) || (i < n && j < 2 * n));
+  };
+  std::map<std::array<int, 3>, std::size_t> index;
+  std::vector<Point> points;
+  const auto vertex = [&](std::array<int, 3> p) {
+    const auto [it, added] = index.emplace(p, points.size());
+    if (added) points.emplace_back(double(p[0]) / n, double(p[1]) / n, double(p[2]) / n);
+    return it->second;
+  };
+  std::vector<Tri> tris;
+  for (int i = 0; i < 2 * n; ++i)
+    for (int j = 0; j < 2 * n; ++j)
+      for (int k = 0; k < n; ++k) {
+        if (!inside(i, j, k)) continue;
+        const std::array<int, 3> cell = {i, j, k};
+        for (int d = 0; d < 3; ++d)
+          for (int side = 0; side < 2; ++side) {
+            std::array<int, 3> next = cell;
+            next[d] += side ? 1 : -1;
+            if (inside(next[0], next[1], next[2])) continue;
+            // Corners base, base + e1, base + e1 + e2, base + e2 have normal
+            // e1 × e2 = e_d (axes d, d+1, d+2 cyclic): outward on the + side.
+            const int d1 = (d + 1) % 3, d2 = (d + 2) % 3;
+            std::array<int, 3> p0 = cell;
+            p0[d] += side;
+            std::array<int, 3> p1 = p0, p2 = p0, p3 = p0;
+            ++p1[d1];
+            ++p2[d1], ++p2[d2];
+            ++p3[d2];
+            const std::size_t a = vertex(p0), b = vertex(p1), c = vertex(p2), e = vertex(p3);
+            if (side) quad(tris, a, b, c, e);
+            else quad(tris, a, e, c, b);
+          }
+      }
+  return build(points, tris, "l_prism");
 }
 
 SurfaceMesh loop_subdivide(const SurfaceMesh& mesh, int levels) {

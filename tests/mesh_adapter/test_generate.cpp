@@ -59,3 +59,43 @@ TEST(Generate, BadArgumentsThrow) {
   EXPECT_THROW(torus(2.0, 1.0, 2, 10), mrf::Error);
   EXPECT_THROW(cylinder(1.0, -1.0, 10, 2), mrf::Error);
 }
+
+TEST(Generate, DumbbellIsClosedOutwardWithItsNeckOnTheCreases) {
+  const double R = 1.0, r = 0.4, neck = 1.0;
+  const SurfaceMesh m = dumbbell(R, r, neck, 24, 10);
+  EXPECT_TRUE(CGAL::is_closed(m));
+  EXPECT_TRUE(PMP::is_outward_oriented(m));
+  // Two balls and a cylinder, less what a polyhedron inscribed in them misses.
+  const double h = std::sqrt(R * R - r * r);
+  const double cap = M_PI * (R - h) * (R - h) * (2 * R + h) / 3;  // the part of a ball beyond its crease plane
+  const double exact = 2 * (4 * M_PI / 3 - cap) + M_PI * r * r * neck;
+  EXPECT_LT(PMP::volume(m), exact);
+  EXPECT_GT(PMP::volume(m), 0.95 * exact);
+  // Every vertex with |z| <= neck/2 is on the neck's radius; the rings z = ±neck/2 exist.
+  int on_creases = 0;
+  for (auto v : m.vertices()) {
+    const auto& p = m.point(v);
+    const double rho = std::hypot(p.x(), p.y());
+    if (std::abs(p.z()) <= neck / 2 + 1e-12) EXPECT_NEAR(rho, r, 1e-12);
+    if (std::abs(std::abs(p.z()) - neck / 2) < 1e-12) ++on_creases;
+    // and the balls' vertices on their spheres
+    if (std::abs(p.z()) > neck / 2 + 1e-12) EXPECT_NEAR(std::hypot(rho, std::abs(p.z()) - neck / 2 - h), R, 1e-12);
+  }
+  EXPECT_EQ(on_creases, 2 * 24);
+  EXPECT_THROW(dumbbell(0.4, 0.4, 1.0, 24, 10), mrf::Error);
+  EXPECT_THROW(dumbbell(1.0, 0.4, 0.0, 24, 10), mrf::Error);
+  EXPECT_THROW(dumbbell(1.0, 0.4, 1.0, 2, 10), mrf::Error);
+}
+
+TEST(Generate, LPrismCountsAreaVolumeAndOrientation) {
+  for (int n : {1, 3}) {
+    const SurfaceMesh m = l_prism(n);
+    EXPECT_EQ(m.number_of_faces(), 28u * n * n);
+    EXPECT_EQ(m.number_of_vertices(), 14u * n * n + 2);
+    EXPECT_TRUE(CGAL::is_closed(m));
+    EXPECT_TRUE(PMP::is_outward_oriented(m));
+    EXPECT_NEAR(PMP::volume(m), 3.0, 1e-12);
+    EXPECT_NEAR(PMP::area(m), 14.0, 1e-12);
+  }
+  EXPECT_THROW(l_prism(0), mrf::Error);
+}
