@@ -19,18 +19,21 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "report.hpp"
+#include "weights.hpp"
 
 namespace meshmrf_cli {
 namespace {
 
 struct GraphArgs {
   ModelArgs model;
+  std::string weights = "uniform";
   std::size_t sites = 0;
   std::string cliques, observations;
 };
 
 struct ImageArgs {
   ModelArgs model;
+  std::string weights = "uniform";
   std::string input, out;
 };
 
@@ -42,9 +45,22 @@ mrf::mesh::Image grey_to_rgb(const mrf::GreyImage& grey) {
   return rgb;
 }
 
+// Weighs the graph's cliques by --weights (uniform: unchanged); the report's entry.
+nlohmann::json apply_weights(const mrf::mesh::CliqueWeightOptions& options, mrf::SiteGraph& graph,
+                             const Eigen::MatrixXd& y, Progress& progress) {
+  if (options.scheme == mrf::mesh::WeightScheme::uniform) return nullptr;
+  if (graph.weighted())
+    throw mrf::Error("--weights: the clique file already gives the cliques' weights; drop one of the two");
+  const mrf::mesh::CliqueWeightResult w = graph_weights(options, graph, y);
+  progress.line(weights_line(options, w));
+  graph = graph.with_weights(w.weights.pairs, w.weights.triples);
+  return weights_json(options, w);
+}
+
 // Runs the pipeline and writes labels and report; `extra` writes the
 // command's own outputs first.
 int label_and_report(const ModelArgs& m, const mrf::SiteGraph& graph, const Eigen::MatrixXd& y,
+                     const nlohmann::json& clique_weights,
                      const std::string& input, const std::string& attribute, const std::string& site_kind,
                      std::chrono::steady_clock::time_point start, double read_s, Progress& progress,
                      const std::vector<std::string>& outputs,
@@ -73,6 +89,7 @@ int label_and_report(const ModelArgs& m, const mrf::SiteGraph& graph, const Eige
     r.result = &result;
     r.selection = run.selection ? &*run.selection : nullptr;
     r.selection_options = run.selection_options ? &*run.selection_options : nullptr;
+    r.clique_weights = clique_weights;
     r.seconds = {{"read", read_s}, {"attribute", 0.0}, {"write", write_s}, {"total", seconds_since(start)}};
     write_report(m.report, make_report(r));
     written.add(m.report);
@@ -86,14 +103,16 @@ int run_graph(const GraphArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   Progress progress(a.model.quiet);
   const std::vector<std::string> outputs = {a.model.labels_file, a.model.report};
-  check_outputs(outputs, {a.cliques, a.observations});
+  const mrf::mesh::CliqueWeightOptions weight_options = parse_weights(a.weights, false);
+  check_outputs(outputs, {a.cliques, a.observations, weight_options.file});
   progress.line("reading " + a.cliques);
-  const mrf::SiteGraph graph = mrf::read_clique_file(a.cliques, a.sites);
+  mrf::SiteGraph graph = mrf::read_clique_file(a.cliques, a.sites);
   const Eigen::MatrixXd y = mrf::read_matrix_file(a.observations, a.sites, "site");
   const double read_s = seconds_since(start);
   progress.line(std::to_string(graph.size()) + " sites, " + std::to_string(graph.pairs().size()) + " pairs, " +
                 std::to_string(graph.triples().size()) + " triples");
-  return label_and_report(a.model, graph, y, a.cliques, a.observations, "graph", start, read_s, progress, outputs,
+  const nlohmann::json weights = apply_weights(weight_options, graph, y, progress);
+  return label_and_report(a.model, graph, y, weights, a.cliques, a.observations, "graph", start, read_s, progress, outputs,
                           [](const mrf::LabelResult&, OutputSet&) {});
 }
 
@@ -101,7 +120,8 @@ int run_image(const ImageArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   Progress progress(a.model.quiet);
   const std::vector<std::string> outputs = {a.out, a.model.labels_file, a.model.report};
-  check_outputs(outputs, {a.input});
+  const mrf::mesh::CliqueWeightOptions weight_options = parse_weights(a.weights, false);
+  check_outputs(outputs, {a.input, weight_options.file});
   const std::optional<PictureFormat> format =
       a.out.empty() ? std::nullopt
                     : std::optional(picture_format("-o", a.out, {PictureFormat::pgm, PictureFormat::png}));
@@ -110,12 +130,13 @@ int run_image(const ImageArgs& a) {
   if (format == PictureFormat::png && std::max(img.width, img.height) > 16384)
     throw mrf::Error("-o " + a.out + ": a PNG is at most 16384 pixels a side, " + a.input + " is " +
                      std::to_string(img.width) + "x" + std::to_string(img.height) + " (write .pgm)");
-  const mrf::SiteGraph graph = mrf::grid_site_graph(img.width, img.height);
+  mrf::SiteGraph graph = mrf::grid_site_graph(img.width, img.height);
   Eigen::MatrixXd y(static_cast<Eigen::Index>(img.pixels.size()), 1);
   for (std::size_t i = 0; i < img.pixels.size(); ++i) y(static_cast<Eigen::Index>(i), 0) = img.pixels[i];
   const double read_s = seconds_since(start);
   progress.line(std::to_string(img.width) + " x " + std::to_string(img.height) + " pixels");
-  return label_and_report(a.model, graph, y, a.input, "grey level", "pixel", start, read_s, progress, outputs,
+  const nlohmann::json weights = apply_weights(weight_options, graph, y, progress);
+  return label_and_report(a.model, graph, y, weights, a.input, "grey level", "pixel", start, read_s, progress, outputs,
                           [&](const mrf::LabelResult& r, OutputSet& written) {
                             if (a.out.empty()) return;
                             // Label l is drawn as grey l·255/(C−1): label order is mean order.
@@ -140,6 +161,7 @@ std::function<int()> add_graph_command(CLI::App& app) {
   cmd->add_option("--cliques", args->cliques, "Clique file: one clique per line, 2 or 3 site indices in [0, N)")
       ->required();
   cmd->add_option("--observations", args->observations, "Observations: N rows of d numbers")->required();
+  add_weights_option(cmd, args->weights, false);
   add_model_options(cmd, args->model, "sites", "site order");
   return [args] { return run_graph(*args); };
 }
@@ -152,6 +174,7 @@ std::function<int()> add_image_command(CLI::App& app) {
   cmd->add_option("-o,--out", args->out,
                   "Write the labels as a picture, label l drawn as grey 255 l / (C - 1): PGM (.pgm, or - for "
                   "standard output) or PNG (.png)");
+  add_weights_option(cmd, args->weights, false);
   add_model_options(cmd, args->model, "pixels", "pixel order (row by row from the top left)");
   return [args] { return run_image(*args); };
 }

@@ -23,6 +23,7 @@
 #include <mrf/mesh/vertex_attribute.hpp>
 #include <mrf/mesh/element_attribute.hpp>
 #include <mrf/mesh/element_sites.hpp>
+#include <mrf/mesh/clique_weights.hpp>
 #include <mrf/mesh/write_labelled_elements.hpp>
 #include <mrf/regions.hpp>
 #include <mrf/text_io.hpp>
@@ -32,6 +33,7 @@
 #include "common.hpp"
 #include "render_options.hpp"
 #include "report.hpp"
+#include "weights.hpp"
 
 namespace meshmrf_cli {
 namespace {
@@ -44,6 +46,7 @@ struct LabelArgs {
   std::string mesh;  // the one mesh of a run
   std::string sites = "vertex";
   std::string attribute;  // empty: the kind's default
+  std::string weights = "uniform";  // --weights: a scheme or a clique weight file
   std::string out, regions, render;
   PictureArgs picture;       // --render-size, --render-view, --render-up
   bool render_each = false;  // batch mode: NAME.png for each mesh
@@ -120,7 +123,8 @@ int run_label(const LabelArgs& a) {
   const std::string attribute = a.attribute.empty() ? default_attribute(kind) : a.attribute;
   const std::vector<std::string> outputs = {a.out, a.model.labels_file, a.regions, a.render, a.model.report};
   const mrf::mesh::MeshFormat format = a.out.empty() ? mrf::mesh::MeshFormat::ply : out_format(a);
-  check_outputs(outputs, {a.mesh, attribute});
+  const mrf::mesh::CliqueWeightOptions weight_options = parse_weights(a.weights, true);
+  check_outputs(outputs, {a.mesh, attribute, weight_options.file});
   if (!a.render.empty()) picture_format("--render", a.render, {PictureFormat::png});
   const mrf::mesh::RenderOptions picture = render_options(a.picture, "render-");
   mrf::LabelOptions o = make_label_options(a.model, progress);
@@ -128,7 +132,7 @@ int run_label(const LabelArgs& a) {
   auto t = std::chrono::steady_clock::now();
   progress.line("reading " + a.mesh);
   const mrf::mesh::MeshInput input = mrf::mesh::read_mesh(a.mesh);
-  const mrf::SiteGraph graph = mrf::mesh::site_graph(input.mesh, kind, a.model.threads);
+  mrf::SiteGraph graph = mrf::mesh::site_graph(input.mesh, kind, a.model.threads);
   if (graph.size() == 0) throw mrf::Error(a.mesh + ": no faces, so no " + a.sites + " sites");
   check_clique_weights(a.model, graph);
   if (!a.render.empty() && input.mesh.number_of_faces() == 0)
@@ -150,6 +154,13 @@ int run_label(const LabelArgs& a) {
   // A geometric vertex attribute (directly or as vertex:SPEC) reports its settings.
   const bool geometric = !attribute_report.spec.empty();
   for (const std::string& w : attribute_report.warnings) progress.warning(w);
+
+  // Clique weights (uniform: the graph as it is, unweighted).
+  mrf::mesh::CliqueWeightResult weights = mrf::mesh::clique_weights(input.mesh, kind, graph, y, weight_options);
+  if (weight_options.scheme != mrf::mesh::WeightScheme::uniform) {
+    progress.line(weights_line(weight_options, weights));
+    graph = graph.with_weights(weights.weights.pairs, weights.weights.triples, a.model.threads);
+  }
 
   Labelling run = run_labelling(a.model, o, graph, y, progress);
   mrf::LabelResult& result = run.result;
@@ -222,6 +233,7 @@ int run_label(const LabelArgs& a) {
         if (edges[j] == mrf::mesh::no_site) r.skipped_edges.push_back(j);
     }
     r.regions = regions_json;
+    r.clique_weights = weights_json(weight_options, weights);
     if (geometric) {
       r.attribute_settings = attribute_settings_json(attribute_report);
       r.warnings.insert(r.warnings.end(), attribute_report.warnings.begin(), attribute_report.warnings.end());
@@ -274,6 +286,8 @@ int run_batch(const LabelArgs& a) {
     throw mrf::Error("with --output-dir the outputs are named after each mesh: drop -o, --labels, --regions, "
                      "--render and --report");
   if (a.jobs < 1) throw mrf::Error("--jobs must be at least 1");
+  if (parse_weights(a.weights, true).scheme == mrf::mesh::WeightScheme::file)
+    throw mrf::Error("--weights " + a.weights + ": a clique weight file is for one mesh (its cliques), not a batch");
   const std::vector<std::string> meshes = expand_inputs(a.inputs);
   std::map<std::string, std::string> stems;  // stem -> mesh: two meshes must not write the same files
   for (const std::string& m : meshes) {
@@ -371,6 +385,7 @@ std::function<int()> add_label_command(CLI::App& app) {
                   ". Face sites: sdf, area, vertex:SPEC (a vertex attribute averaged over the corners), a file or "
                   "ply:NAME (default vertex:mean-curvature); edge sites: dihedral (default), length, vertex:SPEC, "
                   "a file (default for vertices: mean-curvature)");
+  add_weights_option(cmd, args->weights, true);
   cmd->add_option("-o,--out", args->out,
                   "Write the mesh coloured by label, every input face in file order; the format from the extension: "
                   ".ply (with a 'label' property per vertex, per face, or for edge sites per vertex by majority of "

@@ -49,7 +49,7 @@ nlohmann::json make_report(const ReportInput& in) {
     warnings.insert(warnings.end(), in.selection->warnings.begin(), in.selection->warnings.end());
   }
   for (const auto& [k, v] : in.seconds) seconds[k] = v;
-  return json{
+  json report{
       {"meshmrf_version", MESHMRF_VERSION},
       {"input", {{"mesh", in.input_path}, {"sites", in.sites}, {"site_kind", in.site_kind}}},
       {"attribute",
@@ -119,6 +119,8 @@ nlohmann::json make_report(const ReportInput& in) {
       {"seconds", seconds},
       {"warnings", warnings},
   };
+  if (!in.clique_weights.is_null()) report["clique_weights"] = in.clique_weights;
+  return report;
 }
 
 void write_report(const std::string& path, const nlohmann::json& report) {

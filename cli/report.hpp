@@ -29,6 +29,7 @@ struct ReportInput {
   // -k auto: the scores of every C tried (else both null).
   const mrf::SelectLabelsResult* selection = nullptr;
   const mrf::SelectLabelsOptions* selection_options = nullptr;
+  nlohmann::json clique_weights;          // --weights other than uniform: scheme and summary (else null)
   std::vector<std::string> warnings;      // reading and attribute warnings
   std::vector<std::size_t> skipped_faces;  // input faces without a site, file order
   std::vector<std::size_t> skipped_edges;  // input edges without a site (mrf::mesh::input_sites order)
