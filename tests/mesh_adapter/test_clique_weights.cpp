@@ -7,16 +7,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <map>
 #include <set>
 
 #include <gtest/gtest.h>
 
 #include <mrf/contrast_weights.hpp>
 #include <mrf/error.hpp>
+#include <mrf/label.hpp>
 #include <mrf/mesh/element_attribute.hpp>
 #include <mrf/mesh/generate.hpp>
+#include <mrf/mesh/read_mesh.hpp>
 
 #include "temp_dir.hpp"
+#include "test_support.hpp"
 
 using namespace mrf::mesh;
 using mrf::CliqueWeights;
@@ -210,4 +215,96 @@ TEST(CliqueWeights, SchemesAndTheirChecks) {
   EXPECT_THROW(clique_weights(m, SiteKind::vertex, g, y, {.scheme = WeightScheme::dihedral}), mrf::Error);
   EXPECT_THROW(dihedral_weights(m, SiteKind::face, 0.0), mrf::Error);
   EXPECT_THROW(dihedral_weights(m, SiteKind::face, std::nan("")), mrf::Error);
+}
+
+TEST(CliqueWeights, FacePairsComeInTheOrderTheirEdgesFirstAppearInTheFile) {
+  // The order a clique weight file follows for face sites: an interior edge's
+  // pair where the edge is first a side (v_j, v_j+1) of a face, faces in file order.
+  const std::string off = "OFF\n6 5 0\n0 0 0\n1 0 0\n2 0 0\n0 1 0\n1 1 0\n2 1 0\n"
+                          "3 0 1 4\n3 4 3 0\n3 1 2 5\n3 5 4 1\n3 0 4 3\n";
+  mrf::test::TempDir dir;
+  // The last face repeats the second one: skipped on reading.
+  const MeshInput input = read_mesh(dir.write("strip.off", off));
+  ASSERT_EQ(input.mesh.number_of_faces(), 4u);
+  std::vector<std::array<std::uint32_t, 2>> first;  // vertex pairs in order of first appearance
+  const std::vector<std::vector<std::uint32_t>> faces = {{0, 1, 4}, {4, 3, 0}, {1, 2, 5}, {5, 4, 1}};
+  std::map<std::array<std::uint32_t, 2>, std::vector<mrf::SiteIndex>> faces_of;
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (std::size_t j = 0; j < 3; ++j) {
+      const std::uint32_t a = faces[f][j], b = faces[f][(j + 1) % 3];
+      const std::array<std::uint32_t, 2> key = {std::min(a, b), std::max(a, b)};
+      if (!faces_of.count(key)) first.push_back(key);
+      faces_of[key].push_back(static_cast<mrf::SiteIndex>(f));
+    }
+  std::vector<mrf::Pair> expected;
+  for (const auto& key : first)
+    if (faces_of[key].size() == 2) expected.push_back({faces_of[key][0], faces_of[key][1]});
+  const mrf::SiteGraph g = site_graph(input.mesh, SiteKind::face);
+  EXPECT_EQ(g.pairs(), expected);
+}
+
+namespace {
+
+Point centroid(const SurfaceMesh& m, SurfaceMesh::Face_index f) {
+  double x = 0, y = 0, z = 0, k = 0;
+  for (const auto v : m.vertices_around_face(m.halfedge(f))) {
+    x += m.point(v).x(), y += m.point(v).y(), z += m.point(v).z(), k += 1;
+  }
+  return {x / k, y / k, z / k};
+}
+
+// Two labels of the face sites of m with attribute value(centroid) + noise,
+// β₂ fixed (so that only the weights differ between runs; the tests' 130 is
+// strong enough to move a boundary, not so strong that one label takes all:
+// both tests pass from about 110 to 160); returns, for each
+// pair of faces with different labels, the midpoint of their centroids.
+std::vector<Point> face_boundary(const SurfaceMesh& m, const std::function<double(const Point&)>& value,
+                                 WeightScheme scheme, double beta2) {
+  mrf::SiteGraph g = site_graph(m, SiteKind::face);
+  Eigen::MatrixXd y(static_cast<Eigen::Index>(g.size()), 1);
+  mrf::test::Normal normal(11);
+  for (const auto f : m.faces()) y(f.idx(), 0) = value(centroid(m, f)) + 0.1 * normal();
+  const CliqueWeightResult w = clique_weights(m, SiteKind::face, g, y, {.scheme = scheme});
+  if (scheme != WeightScheme::uniform) g = g.with_weights(w.weights.pairs, w.weights.triples);
+  mrf::LabelOptions o;
+  o.labels = 2;
+  o.beta2 = beta2;
+  const mrf::LabelResult r = mrf::label(g, y, o);
+  std::vector<Point> cut;
+  for (const mrf::Pair& p : g.pairs())
+    if (r.labels[p[0]] != r.labels[p[1]])
+      cut.push_back(CGAL::midpoint(centroid(m, SurfaceMesh::Face_index(p[0])), centroid(m, SurfaceMesh::Face_index(p[1]))));
+  return cut;
+}
+
+}  // namespace
+
+TEST(WeightedLabelling, DihedralWeightsMoveADumbbellsBoundaryOntoACrease) {
+  // 0 on one ball, 1 on the other, a ramp along the neck: the data alone put
+  // the boundary in the middle of the neck, where every ring of the neck costs
+  // the uniform prior the same; the dihedral weights make a crease ring cheap.
+  const double neck = 1.0;
+  const SurfaceMesh m = dumbbell(1.0, 0.4, neck, 24, 8);
+  const auto value = [&](const Point& p) { return std::clamp(p.z() / neck + 0.5, 0.0, 1.0); };
+  const std::vector<Point> uniform = face_boundary(m, value, WeightScheme::uniform, 130.0);
+  const std::vector<Point> dihedral = face_boundary(m, value, WeightScheme::dihedral, 130.0);
+  ASSERT_FALSE(uniform.empty());
+  ASSERT_FALSE(dihedral.empty());
+  for (const Point& p : uniform) EXPECT_LT(std::abs(p.z()), neck / 4) << p;
+  for (const Point& p : dihedral) EXPECT_NEAR(std::abs(p.z()), neck / 2, 0.1) << p;
+}
+
+TEST(WeightedLabelling, DihedralWeightsMoveAnLPrismsBoundaryOntoItsInnerCorner) {
+  // A ramp along x across the joint of the arm x in [1, 2]: the data put the
+  // boundary near x = 1.3, where a cut across the arm costs the uniform prior
+  // what it costs at x = 1; at x = 1 a quarter of it runs along the concave
+  // inner corner, cheap with dihedral weights.
+  const SurfaceMesh m = l_prism(10);
+  const auto value = [](const Point& p) { return std::clamp((p.x() - 0.9) / 0.8, 0.0, 1.0); };
+  const std::vector<Point> uniform = face_boundary(m, value, WeightScheme::uniform, 130.0);
+  const std::vector<Point> dihedral = face_boundary(m, value, WeightScheme::dihedral, 130.0);
+  ASSERT_FALSE(uniform.empty());
+  ASSERT_FALSE(dihedral.empty());
+  for (const Point& p : uniform) EXPECT_GT(p.x(), 1.15) << p;
+  for (const Point& p : dihedral) EXPECT_NEAR(p.x(), 1.0, 0.06) << p;
 }
