@@ -3,11 +3,13 @@
 #include <mrf/contrast_weights.hpp>
 
 #include <cmath>
+#include <set>
 
 #include <gtest/gtest.h>
 
 #include <mrf/error.hpp>
 #include <mrf/grid_graph.hpp>
+#include <mrf/label.hpp>
 
 #include "temp_dir.hpp"
 
@@ -95,4 +97,34 @@ TEST(CliqueWeightFile, BadRowsNameFileAndLine) {
   EXPECT_CONTAINS(test::error_of([&] { read_clique_weights(dir / "missing.txt", g); }), "missing.txt: cannot open");
   const std::string p = dir.write("w.txt", "1\n2\n3\n");
   EXPECT_EQ(read_clique_weights(p, g).triples, (std::vector<double>{3.0}));
+}
+
+TEST(ContrastWeights, PutTheTwoLabelBoundaryWhereTheObservationsJump) {
+  // A 40 x 10 image, a ramp of 0.025 per column with a jump of 0.1 more
+  // between columns 27 and 28: the two clusters of the values split near the
+  // middle of their range (column ~22), not at the jump, so the uniform prior
+  // (every vertical cut of the same cost) leaves the boundary there; contrast
+  // weights make the jump the cheap cut. β₂ is fixed so that only the weights differ.
+  const std::size_t w = 40, h = 10, jump = 28;
+  const SiteGraph g = grid_site_graph(w, h);
+  Eigen::MatrixXd y(static_cast<Eigen::Index>(w * h), 1);
+  for (std::size_t i = 0; i < w * h; ++i) y(static_cast<Eigen::Index>(i), 0) = 0.025 * (i % w) + (i % w >= jump ? 0.1 : 0);
+  LabelOptions o;
+  o.labels = 2;
+  o.beta2 = 10.0;
+  // The columns where the labels change, row by row.
+  const auto boundary_columns = [&](const SiteGraph& graph) {
+    const LabelResult r = label(graph, y, o);
+    std::set<std::size_t> columns;
+    for (std::size_t row = 0; row < h; ++row)
+      for (std::size_t x = 1; x < w; ++x)
+        if (r.labels[row * w + x] != r.labels[row * w + x - 1]) columns.insert(x);
+    return columns;
+  };
+  const std::set<std::size_t> uniform = boundary_columns(g);
+  const ContrastWeightResult c = contrast_weights(g, y);
+  const std::set<std::size_t> contrast = boundary_columns(g.with_weights(c.weights.pairs, c.weights.triples));
+  EXPECT_EQ(contrast, std::set<std::size_t>{jump});
+  ASSERT_EQ(uniform.size(), 1u);
+  EXPECT_LE(*uniform.begin(), jump - 3);
 }
