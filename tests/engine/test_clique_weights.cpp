@@ -111,7 +111,7 @@ TEST(ContrastWeights, PutTheTwoLabelBoundaryWhereTheObservationsJump) {
   for (std::size_t i = 0; i < w * h; ++i) y(static_cast<Eigen::Index>(i), 0) = 0.025 * (i % w) + (i % w >= jump ? 0.1 : 0);
   LabelOptions o;
   o.labels = 2;
-  o.beta2 = 10.0;
+  o.estimation.beta2 = 10.0;
   // The columns where the labels change, row by row.
   const auto boundary_columns = [&](const SiteGraph& graph) {
     const LabelResult r = label(graph, y, o);

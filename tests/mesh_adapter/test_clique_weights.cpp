@@ -268,7 +268,7 @@ std::vector<Point> face_boundary(const SurfaceMesh& m, const std::function<doubl
   if (scheme != WeightScheme::uniform) g = g.with_weights(w.weights.pairs, w.weights.triples);
   mrf::LabelOptions o;
   o.labels = 2;
-  o.beta2 = beta2;
+  o.estimation.beta2 = beta2;
   const mrf::LabelResult r = mrf::label(g, y, o);
   std::vector<Point> cut;
   for (const mrf::Pair& p : g.pairs())
