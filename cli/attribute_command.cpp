@@ -99,13 +99,9 @@ std::function<int()> add_attribute_command(CLI::App& app) {
                   "Write a PNG of the field with a legend, as meshmrf render --scalar draws it (size, view and up "
                   "from --render-size, --render-view, --render-up)");
   add_picture_options(cmd, args->picture, "render-", false);
-  cmd->add_option("--threads", args->threads, "Threads, 0 = all cores (same result for any count)")
-      ->capture_default_str()
-      ->check(integer_in(0, 1024));
-  cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  add_threads_and_quiet(cmd, args->threads, args->quiet);
   return [args, cmd] {
-    if (any_picture_option_given(cmd, "render-") && args->render.empty())
-      throw mrf::Error("--render-size, --render-view and --render-up need --render FILE.png");
+    require_picture(cmd, "render-", args->render);
     return run_attribute(*args);
   };
 }

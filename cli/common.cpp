@@ -62,6 +62,13 @@ CLI::Validator number_check(bool (*ok)(double), const std::string& what) {
 
 }  // namespace
 
+void add_threads_and_quiet(CLI::App* cmd, int& threads, bool& quiet) {
+  cmd->add_option("--threads", threads, "Threads, 0 = all cores (same result for any count)")
+      ->capture_default_str()
+      ->check(integer_in(0, 1024));
+  cmd->add_flag("-q,--quiet", quiet, "No progress on stderr");
+}
+
 CLI::Validator integer_in(std::uint64_t lo, std::uint64_t hi) {
   const std::string range = "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
   return CLI::Validator(

@@ -56,6 +56,9 @@ struct ModelArgs {
 /// integer from 0 to 1024"). Unsigned options need it: CLI11 wraps -1 around.
 CLI::Validator integer_in(std::uint64_t lo, std::uint64_t hi);
 
+/// Registers --threads (0 = all cores, at most 1024) and -q,--quiet on a subcommand.
+void add_threads_and_quiet(CLI::App* cmd, int& threads, bool& quiet);
+
 /// Registers -k, --seed, the schedule, the model and optimizer options,
 /// --labels, --report and --quiet on a subcommand. `sites` names the sites in
 /// the plural ("pixels"), `order` the order of the labels file ("pixel order,

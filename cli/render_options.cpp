@@ -38,6 +38,12 @@ bool any_picture_option_given(const CLI::App* cmd, const std::string& prefix) {
   return false;
 }
 
+void require_picture(const CLI::App* cmd, const std::string& prefix, const std::string& render) {
+  if (any_picture_option_given(cmd, prefix) && render.empty())
+    throw mrf::Error("--" + prefix + "size, --" + prefix + "view and --" + prefix + "up need --" +
+                     prefix.substr(0, prefix.size() - 1) + " FILE.png");
+}
+
 mrf::mesh::RenderOptions render_options(const PictureArgs& a, const std::string& prefix) {
   using O = mrf::mesh::RenderOptions;
   O o;

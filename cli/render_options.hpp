@@ -24,6 +24,10 @@ void add_picture_options(CLI::App* cmd, PictureArgs& a, const std::string& prefi
 /// Whether any of the --PREFIX... options of add_picture_options was given.
 bool any_picture_option_given(const CLI::App* cmd, const std::string& prefix);
 
+/// Throws mrf::Error when a --PREFIX... picture option was given without a
+/// picture to draw (`render` empty).
+void require_picture(const CLI::App* cmd, const std::string& prefix, const std::string& render);
+
 /// The render options of a; throws mrf::Error for a malformed size.
 mrf::mesh::RenderOptions render_options(const PictureArgs& a, const std::string& prefix);
 

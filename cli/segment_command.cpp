@@ -204,13 +204,9 @@ std::function<int()> add_segment_command(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "Random seed (k-means); same seed, same output")
       ->capture_default_str()
       ->check(integer_in(0, UINT64_MAX));
-  cmd->add_option("--threads", args->threads, "Threads, 0 = all cores (same result for any count)")
-      ->capture_default_str()
-      ->check(integer_in(0, 1024));
-  cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  add_threads_and_quiet(cmd, args->threads, args->quiet);
   return [args, cmd] {
-    if (any_picture_option_given(cmd, "render-") && args->render.empty())
-      throw mrf::Error("--render-size, --render-view and --render-up need --render FILE.png");
+    require_picture(cmd, "render-", args->render);
     return run_segment(*args);
   };
 }
