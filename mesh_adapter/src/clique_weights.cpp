@@ -10,35 +10,21 @@
 #include <mrf/error.hpp>
 #include <mrf/format.hpp>
 
+#include "dihedral_angles.hpp"
+
 namespace mrf::mesh {
 namespace {
 
 using FI = SurfaceMesh::Face_index;
 
 // Newell's vector of a face, normalised (0 for a degenerate face).
-Vector face_normal(const SurfaceMesh& mesh, FI f) {
-  double x = 0, y = 0, z = 0;
-  for (const auto h : mesh.halfedges_around_face(mesh.halfedge(f))) {
-    const Point& p = mesh.point(mesh.source(h));
-    const Point& q = mesh.point(mesh.target(h));
-    x += (p.y() - q.y()) * (p.z() + q.z());
-    y += (p.z() - q.z()) * (p.x() + q.x());
-    z += (p.x() - q.x()) * (p.y() + q.y());
-  }
-  const Vector n(x, y, z);
-  const double length = std::sqrt(n.squared_length());
-  return length > 0 ? n / length : Vector(0, 0, 0);
-}
-
-// Per mesh edge (Edge_index order): its length and its concavity term.
 struct EdgeTerms {
   std::vector<double> length, concavity;
   double mean_length = 0.0;
 };
 
 EdgeTerms edge_terms(const SurfaceMesh& mesh, double concave_angle) {
-  std::vector<Vector> normal(mesh.number_of_faces());
-  for (const FI f : mesh.faces()) normal[f.idx()] = face_normal(mesh, f);
+  const std::vector<double> angle = detail::signed_dihedral_angles(mesh);
   EdgeTerms t;
   t.length.resize(mesh.number_of_edges());
   t.concavity.assign(mesh.number_of_edges(), 1.0);
@@ -49,14 +35,7 @@ EdgeTerms edge_terms(const SurfaceMesh& mesh, double concave_angle) {
     const double length = std::sqrt(d.squared_length());
     t.length[e.idx()] = length;
     total += length;
-    if (mesh.is_border(e) || length == 0) continue;
-    // The signed dihedral angle as the "dihedral" edge attribute has it.
-    const Vector& n1 = normal[mesh.face(h).idx()];
-    const Vector& n2 = normal[mesh.face(mesh.opposite(h)).idx()];
-    const double sine = CGAL::scalar_product(CGAL::cross_product(n1, n2), d / length);
-    const double cosine = CGAL::scalar_product(n1, n2);
-    if (sine == 0 && cosine == 0) continue;
-    t.concavity[e.idx()] = concavity(std::atan2(sine, cosine), concave_angle);
+    t.concavity[e.idx()] = concavity(angle[e.idx()], concave_angle);
   }
   t.mean_length = mesh.number_of_edges() > 0 ? total / static_cast<double>(mesh.number_of_edges()) : 0.0;
   return t;

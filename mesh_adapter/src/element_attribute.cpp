@@ -14,6 +14,8 @@
 #include <mrf/mesh/vertex_attribute.hpp>
 #include <mrf/text_io.hpp>
 
+#include "dihedral_angles.hpp"
+
 namespace mrf::mesh {
 namespace {
 
@@ -23,26 +25,6 @@ std::string joined(const std::vector<std::string>& names) {
   std::string text;
   for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
   return text.empty() ? "none" : text;
-}
-
-// Newell's vector of a face: its direction is the polygon's normal, its length
-// twice its area (both exact for a planar polygon).
-Vector newell(const SurfaceMesh& mesh, FI f) {
-  double x = 0, y = 0, z = 0;
-  const auto h0 = mesh.halfedge(f);
-  for (const auto h : mesh.halfedges_around_face(h0)) {
-    const Point& p = mesh.point(mesh.source(h));
-    const Point& q = mesh.point(mesh.target(h));
-    x += (p.y() - q.y()) * (p.z() + q.z());
-    y += (p.z() - q.z()) * (p.x() + q.x());
-    z += (p.x() - q.x()) * (p.y() + q.y());
-  }
-  return Vector(x, y, z);
-}
-
-Vector unit(const Vector& v) {
-  const double length = std::sqrt(v.squared_length());
-  return length > 0 ? v / length : Vector(0, 0, 0);
 }
 
 Eigen::MatrixXd face_sdf(const MeshInput& input, const std::string& spec, const AttributeOptions& options) {
@@ -105,7 +87,7 @@ Eigen::MatrixXd face_attribute(const MeshInput& input, const std::string& spec, 
   if (spec == "sdf") return face_sdf(input, spec, options);
   if (spec == "area") {
     Eigen::MatrixXd out(n, 1);
-    for (const FI f : mesh.faces()) out(f.idx(), 0) = std::sqrt(newell(mesh, f).squared_length()) / 2;
+    for (const FI f : mesh.faces()) out(f.idx(), 0) = std::sqrt(detail::newell(mesh, f).squared_length()) / 2;
     return out;
   }
 
@@ -140,20 +122,9 @@ Eigen::MatrixXd edge_attribute(const MeshInput& input, const std::string& spec, 
     return out;
   }
   if (spec == "dihedral") {
-    std::vector<Vector> normal(mesh.number_of_faces());
-    for (const FI f : mesh.faces()) normal[f.idx()] = unit(newell(mesh, f));
+    const std::vector<double> angle = detail::signed_dihedral_angles(mesh);
     Eigen::MatrixXd out(n, 1);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      out(i, 0) = 0;
-      if (mesh.is_border(edges[i])) continue;
-      const auto h = mesh.halfedge(edges[i], 0);
-      const Vector& n1 = normal[mesh.face(h).idx()];
-      const Vector& n2 = normal[mesh.face(mesh.opposite(h)).idx()];
-      const Vector u = unit(mesh.point(mesh.target(h)) - mesh.point(mesh.source(h)));
-      const double sine = CGAL::scalar_product(CGAL::cross_product(n1, n2), u);
-      const double cosine = CGAL::scalar_product(n1, n2);
-      out(i, 0) = (sine == 0 && cosine == 0) ? 0.0 : std::atan2(sine, cosine);
-    }
+    for (Eigen::Index i = 0; i < n; ++i) out(i, 0) = angle[edges[i].idx()];
     return out;
   }
 

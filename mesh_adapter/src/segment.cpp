@@ -9,13 +9,15 @@
 #include <unordered_map>
 #include <utility>
 
-#include <CGAL/Polygon_mesh_processing/compute_normal.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 
 #include <mrf/error.hpp>
 #include <mrf/regions.hpp>
+#include <mrf/mesh/clique_weights.hpp>
 #include <mrf/mesh/element_attribute.hpp>
 #include <mrf/mesh/element_sites.hpp>
+
+#include "dihedral_angles.hpp"
 
 namespace mrf::mesh {
 namespace {
@@ -187,19 +189,14 @@ SegmentResult segment(const MeshInput& input, const Eigen::MatrixXd& attribute, 
   result.regions = regions.count();
   const double scale = 1.0 / std::sqrt(std::max(CGAL::Polygon_mesh_processing::area(mesh), 1e-300));
   RegionMerger merger(y, regions.region, regions.count(), options.boundary_price);
+  const std::vector<double> angle = detail::signed_dihedral_angles(mesh);  // < 0 concave
   for (const auto e : mesh.edges()) {
     if (mesh.is_border(e)) continue;
     const auto h = mesh.halfedge(e, 0);
     const std::uint32_t a = regions.region[mesh.face(h).idx()], b = regions.region[mesh.face(mesh.opposite(h)).idx()];
     if (a == b) continue;
-    // The signed dihedral angle of element_attribute's "dihedral": < 0 concave.
-    const Vector n1 = CGAL::Polygon_mesh_processing::compute_face_normal(mesh.face(h), mesh);
-    const Vector n2 = CGAL::Polygon_mesh_processing::compute_face_normal(mesh.face(mesh.opposite(h)), mesh);
-    const Vector u = mesh.point(mesh.target(h)) - mesh.point(mesh.source(h));
-    const double length = std::sqrt(u.squared_length());
-    const double sine = length > 0 ? CGAL::scalar_product(CGAL::cross_product(n1, n2), u) / length : 0.0;
-    const double angle = std::atan2(sine, CGAL::scalar_product(n1, n2));
-    const double w = std::isfinite(angle) && angle < 0 ? std::exp(angle / options.concave_angle) : 1.0;
+    const double length = std::sqrt(CGAL::squared_distance(mesh.point(mesh.source(h)), mesh.point(mesh.target(h))));
+    const double w = concavity(angle[e.idx()], options.concave_angle);
     merger.add_boundary(a, b, w * length * scale);
   }
   merger.absorb_small(static_cast<std::size_t>(std::ceil(options.min_part * static_cast<double>(faces))));
