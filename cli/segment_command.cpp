@@ -22,6 +22,7 @@
 #include "common.hpp"
 #include "render_options.hpp"
 #include "report.hpp"
+#include "weights.hpp"
 
 namespace meshmrf_cli {
 namespace {
@@ -29,6 +30,7 @@ namespace {
 struct SegmentArgs {
   std::string mesh, segments, out, render, report;
   std::string parts = "auto";
+  std::string weights = "uniform";  // --weights: a scheme or a clique weight file
   mrf::mesh::SegmentOptions options;
   std::uint64_t seed = mrf::LabelOptions{}.seed;
   int threads = mrf::LabelOptions{}.optimizer.schedule.threads;
@@ -55,7 +57,8 @@ int run_segment(SegmentArgs& a) {
   if (!a.out.empty() && !known && a.out != "-" && !std::filesystem::path(a.out).extension().empty())
     throw mrf::Error("--out " + a.out + ": not a mesh format meshmrf writes (.ply, .off, .obj)");
   const mrf::mesh::MeshFormat format = known.value_or(mrf::mesh::MeshFormat::ply);
-  check_outputs(outputs, {a.mesh, a.options.attribute});
+  a.options.weights = parse_weights(a.weights, true);
+  check_outputs(outputs, {a.mesh, a.options.attribute, a.options.weights.file});
   if (!a.render.empty()) picture_format("--render", a.render, {PictureFormat::png});
   const mrf::mesh::RenderOptions picture = render_options(a.picture, "render-");
   a.options.parts = parse_parts(a.parts);
@@ -74,6 +77,8 @@ int run_segment(SegmentArgs& a) {
 
   progress.line("attribute " + a.options.attribute);
   const mrf::mesh::SegmentResult result = mrf::mesh::segment(input, a.options);
+  if (a.options.weights.scheme != mrf::mesh::WeightScheme::uniform)
+    progress.line(weights_line(a.options.weights, result.weights));
   for (const std::string& w : result.labelling.warnings) progress.warning(w);
   progress.line(std::to_string(result.regions) + " regions of " + std::to_string(result.labels) + " labels, " +
                 std::to_string(result.count()) + " parts after merging");
@@ -118,6 +123,7 @@ int run_segment(SegmentArgs& a) {
     r.options = &used;
     r.result = &result.labelling;
     r.warnings = input.warnings;
+    r.clique_weights = weights_json(a.options.weights, result.weights);
     for (const mrf::mesh::SkippedFace& f : input.skipped_faces) r.skipped_faces.push_back(f.index);
     r.seconds = {{"read", read_s},
                  {"attribute", result.seconds.attribute},
@@ -192,6 +198,7 @@ std::function<int()> add_segment_command(CLI::App& app) {
                   "Face attribute: sdf (log-normalised), area, vertex:SPEC, ply:NAME or a file, as for label "
                   "--sites face")
       ->capture_default_str();
+  add_weights_option(cmd, args->weights, true);
   cmd->add_option("--min-part", args->options.min_part,
                   "Regions of fewer faces than this fraction of the mesh are absorbed before any other merge")
       ->capture_default_str()

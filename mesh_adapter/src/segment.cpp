@@ -174,7 +174,10 @@ SegmentResult segment(const MeshInput& input, const Eigen::MatrixXd& attribute, 
 
   auto t = std::chrono::steady_clock::now();
   const int threads = options.label.optimizer.schedule.threads;
-  const SiteGraph graph = site_graph(mesh, SiteKind::face, threads);
+  SiteGraph graph = site_graph(mesh, SiteKind::face, threads);
+  result.weights = clique_weights(mesh, SiteKind::face, graph, y, options.weights);
+  if (options.weights.scheme != WeightScheme::uniform)
+    graph = graph.with_weights(result.weights.weights.pairs, result.weights.weights.triples, threads);
   result.seconds.graph = seconds_since(t);
 
   t = std::chrono::steady_clock::now();

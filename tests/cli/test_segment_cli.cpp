@@ -90,6 +90,27 @@ TEST(SegmentCli, PartsGivesThatMany) {
   }
 }
 
+// --weights reaches the labelling: dihedral weights change its energy, and
+// the report names the scheme; uniform weights leave no clique_weights entry.
+TEST(SegmentCli, WeightsReachTheLabelling) {
+  test::TempDir dir;
+  const std::string mesh = dir.write("dumbbell.off", test::dumbbell_off().off);
+  nlohmann::json report[2];
+  const char* schemes[2] = {"uniform", "dihedral"};
+  for (int i = 0; i < 2; ++i) {
+    const std::string json = dir / (std::string(schemes[i]) + ".json");
+    const test::Run r = test::run_cli(dir, "segment " + test::q(mesh) + " -q --weights " + schemes[i] + " -o " +
+                                               test::q(dir / "w.seg") + " --report " + test::q(json));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    report[i] = nlohmann::json::parse(test::read_text(json));
+  }
+  EXPECT_TRUE(report[0]["clique_weights"].is_null());
+  EXPECT_EQ(report[1]["clique_weights"]["scheme"], "dihedral");
+  // The dumbbell's concave creases make some pairs far cheaper than a flat edge.
+  EXPECT_LT(report[1]["clique_weights"]["min"].get<double>(), 0.2 * report[1]["clique_weights"]["max"].get<double>());
+  EXPECT_NE(report[0]["energy"]["final"], report[1]["energy"]["final"]);
+}
+
 TEST(SegmentCli, SkippedFaceKeepsItsLine) {
   test::TempDir dir;
   const test::Dumbbell d = test::dumbbell_off();
@@ -121,6 +142,8 @@ TEST(SegmentCli, BadInputIsOneLineAndNoOutput) {
       {"segment " + test::q(mesh) + " --render " + test::q(dir / "x.jpg") + out, "x.jpg"},
       {"segment " + test::q(mesh) + " --render-size 10x10" + out, "--render"},
       {"segment " + test::q(quad) + out, "triangle"},
+      {"segment " + test::q(mesh) + " --weights " + test::q(dir / "no-weights.txt") + out, "no-weights.txt"},
+      {"segment " + test::q(mesh) + " --weights " + test::q(dir.write("w.txt", "1\n2\n")) + out, "w.txt"},
       {"segment " + test::q(mesh) + " -q -o " + test::q(mesh), "dumbbell.off"},
   };
   const std::size_t before = dir.count();

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include <mrf/label.hpp>
+#include <mrf/mesh/clique_weights.hpp>
 #include <mrf/mesh/read_mesh.hpp>
 
 namespace mrf::mesh {
@@ -43,6 +44,11 @@ struct SegmentOptions {
   /// Dihedral angle (radians) of a concave edge at which cutting it costs
   /// 1/e of a flat or convex one: boundaries along concave creases are cheap.
   double concave_angle = 0.25;
+  /// The clique weights of the labelling's face pairs (clique_weights.hpp);
+  /// uniform by default: on the development set of docs/benchmarks.md §8,
+  /// dihedral and contrast weights in the labelling score within the seeds'
+  /// spread, the concave creases being priced by the merge instead.
+  CliqueWeightOptions weights;
   /// The labelling's settings (seed, threads, estimation, optimizer); its
   /// `labels` is replaced by SegmentOptions::labels.
   LabelOptions label;
@@ -64,6 +70,8 @@ struct SegmentResult {
   std::size_t regions = 0;
   /// The labelling (its model, labels, energies, warnings).
   LabelResult labelling;
+  /// The clique weights the labelling used (empty lists for uniform).
+  CliqueWeightResult weights;
   /// The C used.
   int labels = 0;
   SegmentSeconds seconds;
