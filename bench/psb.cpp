@@ -3,7 +3,7 @@
 // Benchmark's layout) and against CGAL's SDF segmentation on the same values:
 //
 //   bench_psb PSB_DIR [--cache DIR] [--only ID,ID,...] [--labels C] [--parts N]
-//             [--min-part F] [--price L] [--concave A] [--log A] [--seed S] [--cgal-clusters K] [--no-cgal] [--write DIR]
+//             [--min-part F] [--price L] [--concave A] [--smooth K] [--weights W] [--log A] [--seed S] [--cgal-clusters K] [--no-cgal] [--write DIR]
 //
 // PSB_DIR holds off/ID.off and seg/ID/*.seg (one segment id per face, file
 // order). For every mesh: CGAL::sdf_values once (or read from --cache DIR,
@@ -31,6 +31,7 @@
 
 #include <CGAL/mesh_segmentation.h>
 
+#include <mrf/enum_names.hpp>
 #include <mrf/error.hpp>
 #include <mrf/mesh/read_mesh.hpp>
 #include <mrf/mesh/segment.hpp>
@@ -111,7 +112,7 @@ std::vector<std::string> split(const std::string& text) {
 int main(int argc, char** argv) try {
   if (argc < 2) {
     std::fprintf(stderr, "usage: bench_psb PSB_DIR [--cache DIR] [--only ID,...] [--labels C] [--parts N] "
-                         "[--min-part F] [--price L] [--concave A] [--log A] [--seed S] [--cgal-clusters K] [--no-cgal] [--write DIR]\n");
+                         "[--min-part F] [--price L] [--concave A] [--smooth K] [--weights W] [--log A] [--seed S] [--cgal-clusters K] [--no-cgal] [--write DIR]\n");
     return 2;
   }
   const fs::path dir = argv[1];
@@ -134,6 +135,9 @@ int main(int argc, char** argv) try {
     else if (arg == "--min-part") options.min_part = std::stod(value());
     else if (arg == "--price") options.boundary_price = std::stod(value());
     else if (arg == "--concave") options.concave_angle = std::stod(value());
+    else if (arg == "--smooth") options.smooth_boundary = std::stod(value());
+    else if (arg == "--weights")
+      options.weights.scheme = mrf::parse_enum(mrf::mesh::weight_scheme_names, value(), "--weights");
     else if (arg == "--log") options.log_normalisation = std::stod(value());
     else if (arg == "--seed") options.label.seed = std::stoull(value());
     else if (arg == "--cgal-clusters") cgal_clusters = std::stoi(value());
@@ -155,9 +159,9 @@ int main(int argc, char** argv) try {
               ids.end());
   if (ids.empty()) throw mrf::Error(dir.string() + ": no off/*.off meshes");
 
-  std::printf("segment: C %d, parts %s, min part %g, price %g, concave %g, log %g; CGAL %d clusters\n",
+  std::printf("segment: C %d, parts %s, min part %g, price %g, concave %g, smooth %g, log %g; CGAL %d clusters\n",
               options.labels, options.parts ? std::to_string(options.parts).c_str() : "auto", options.min_part,
-              options.boundary_price, options.concave_angle, options.log_normalisation, cgal_clusters);
+              options.boundary_price, options.concave_angle, options.smooth_boundary, options.log_normalisation, cgal_clusters);
   std::printf("%-5s %6s %3s | %6s %6s | %7s %5s %5s | %7s %5s | %7s | %6s %6s %6s\n", "mesh", "faces", "hum", "human",
               "human#",
               "segment", "#", "reg", "CGAL", "#", "one", "s seg", "s CGAL", "s SDF");

@@ -141,6 +141,7 @@ int run_segment(SegmentArgs& a) {
                           {"min_part", a.options.min_part},
                           {"boundary_price", a.options.boundary_price},
                           {"concave_angle", a.options.concave_angle},
+                          {"smooth_boundary", a.options.smooth_boundary},
                           {"log_normalisation", a.options.log_normalisation}};
     write_report(a.report, report);
     written.add(a.report);
@@ -208,6 +209,11 @@ std::function<int()> add_segment_command(CLI::App& app) {
                   "squared deviation per face (larger: fewer parts with --parts auto)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e300));
+  cmd->add_option("--smooth-boundary", args->options.smooth_boundary,
+                  "After the energy merge, parts whose common boundary has a mean crease term above this "
+                  "(it follows no concave crease and no sharp edge) are merged; 1 = never")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-300, 1.0));
   cmd->add_option("--seed", args->seed, "Random seed (k-means); same seed, same output")
       ->capture_default_str()
       ->check(integer_in(0, UINT64_MAX));

@@ -27,13 +27,13 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 }
 
 // The region adjacency graph of a partition of the faces, and greedy merging
-// on it by the energy of segment.hpp. Regions are merged into the larger one
-// (ties: the lower id); a merged-away region is dead.
+// on it (segment.hpp). Regions are merged into the larger one (ties: the lower
+// id); a merged-away region is dead.
 class RegionMerger {
  public:
   RegionMerger(const Eigen::MatrixXd& y, const std::vector<std::uint32_t>& region, std::size_t count, double price)
-      : n_(count, 0), sum_(count, Eigen::VectorXd::Zero(y.cols())), adjacent_(count),
-        stamp_(count, 0), parent_(count), price_(price), alive_(count) {
+      : n_(count, 0), sum_(count, Eigen::VectorXd::Zero(y.cols())), adjacent_(count), stamp_(count, 0),
+        parent_(count), price_(price), alive_(count) {
     for (std::uint32_t r = 0; r < count; ++r) parent_[r] = r;
     for (Eigen::Index f = 0; f < y.rows(); ++f) {
       const std::uint32_t r = region[static_cast<std::size_t>(f)];
@@ -43,21 +43,29 @@ class RegionMerger {
     inverse_faces_ = 1.0 / static_cast<double>(y.rows());
   }
 
-  // Adds boundary of weight w (w_e ℓ_e / √A) between regions a != b.
-  void add_boundary(std::uint32_t a, std::uint32_t b, double w) {
-    adjacent_[a][b] += w;
-    adjacent_[b][a] += w;
+  // Adds a boundary edge of length l (ℓ_e / √A), concavity term w and crease
+  // term k between regions a != b.
+  void add_boundary(std::uint32_t a, std::uint32_t b, double l, double w, double k) {
+    const Boundary e{w * l, l, k * l};
+    adjacent_[a][b] += e;
+    adjacent_[b][a] += e;
   }
 
   // The change of E by merging a and b.
-  double merge_cost(std::uint32_t a, std::uint32_t b) const {
+  double energy_cost(std::uint32_t a, std::uint32_t b) const {
     const double na = static_cast<double>(n_[a]), nb = static_cast<double>(n_[b]);
     const double ward = na * nb / (na + nb) * (sum_[a] / na - sum_[b] / nb).squaredNorm();
-    return ward * inverse_faces_ - price_ * adjacent_[a].at(b);
+    return ward * inverse_faces_ - price_ * adjacent_[a].at(b).weighted;
+  }
+
+  // Minus the mean crease term along the boundary of a and b.
+  double crease_cost(std::uint32_t a, std::uint32_t b) const {
+    const Boundary& e = adjacent_[a].at(b);
+    return -e.crease / e.length;
   }
 
   // Absorbs every region of fewer than min_size faces into the neighbour of
-  // lowest merge cost, smallest region first (ties: lower id).
+  // lowest energy cost, smallest region first (ties: lower id).
   void absorb_small(std::size_t min_size) {
     using Entry = std::pair<std::size_t, std::uint32_t>;  // size, region
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
@@ -69,8 +77,8 @@ class RegionMerger {
       if (parent_[r] != r || n_[r] != size || adjacent_[r].empty()) continue;  // stale, or a whole component
       std::uint32_t best = 0;
       double best_cost = INFINITY;
-      for (const auto& [s, w] : adjacent_[r]) {
-        const double c = merge_cost(r, s);
+      for (const auto& [s, e] : adjacent_[r]) {
+        const double c = energy_cost(r, s);
         if (c < best_cost || (c == best_cost && s < best)) best = s, best_cost = c;
       }
       const std::uint32_t kept = merge(r, best);
@@ -78,26 +86,28 @@ class RegionMerger {
     }
   }
 
-  // Merges the cheapest pair again and again while more than `parts` regions
-  // are alive, or (parts == 0) while the cheapest merge lowers E.
-  void merge_greedily(std::size_t parts) {
+  // Merges the pair of lowest cost(a, b) again and again while more than
+  // `parts` regions are alive (parts = 0: no limit) and that cost is below
+  // `limit`.
+  template <class Cost>
+  void merge_while(std::size_t parts, double limit, Cost cost) {
     using Entry = std::tuple<double, std::uint32_t, std::uint32_t, std::uint32_t, std::uint32_t>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
     auto push = [&](std::uint32_t a, std::uint32_t b) {
       if (a > b) std::swap(a, b);
-      queue.push({merge_cost(a, b), a, b, stamp_[a], stamp_[b]});
+      queue.push({cost(a, b), a, b, stamp_[a], stamp_[b]});
     };
     for (std::uint32_t a = 0; a < n_.size(); ++a)
       if (parent_[a] == a)
-        for (const auto& [b, w] : adjacent_[a])
+        for (const auto& [b, e] : adjacent_[a])
           if (a < b) push(a, b);
     while (!queue.empty() && (parts == 0 || alive_ > parts)) {
-      const auto [cost, a, b, sa, sb] = queue.top();
+      const auto [c, a, b, sa, sb] = queue.top();
       queue.pop();
       if (parent_[a] != a || parent_[b] != b || stamp_[a] != sa || stamp_[b] != sb) continue;
-      if (parts == 0 && cost >= 0) break;
+      if (!(c < limit)) break;
       const std::uint32_t kept = merge(a, b);
-      for (const auto& [c, w] : adjacent_[kept]) push(kept, c);
+      for (const auto& [d, e] : adjacent_[kept]) push(kept, d);
     }
   }
 
@@ -105,19 +115,27 @@ class RegionMerger {
     while (parent_[r] != r) r = parent_[r];
     return r;
   }
-  std::size_t alive() const { return alive_; }
 
  private:
+  // Sums over the edges of a boundary: w ℓ, ℓ and k ℓ.
+  struct Boundary {
+    double weighted = 0, length = 0, crease = 0;
+    Boundary& operator+=(const Boundary& o) {
+      weighted += o.weighted, length += o.length, crease += o.crease;
+      return *this;
+    }
+  };
+
   std::uint32_t merge(std::uint32_t a, std::uint32_t b) {
     if (n_[a] < n_[b] || (n_[a] == n_[b] && b < a)) std::swap(a, b);  // keep a
     n_[a] += n_[b];
     sum_[a] += sum_[b];
-    for (const auto& [c, w] : adjacent_[b]) {
+    for (const auto& [c, e] : adjacent_[b]) {
       if (c == a) continue;
-      adjacent_[a][c] += w;
+      adjacent_[a][c] += e;
       auto& back = adjacent_[c];
       back.erase(b);
-      back[a] += w;
+      back[a] += e;
     }
     adjacent_[a].erase(b);
     adjacent_[b].clear();
@@ -129,7 +147,7 @@ class RegionMerger {
 
   std::vector<std::size_t> n_;
   std::vector<Eigen::VectorXd> sum_;
-  std::vector<std::unordered_map<std::uint32_t, double>> adjacent_;
+  std::vector<std::unordered_map<std::uint32_t, Boundary>> adjacent_;
   std::vector<std::uint32_t> stamp_, parent_;
   double price_ = 0, inverse_faces_ = 0;
   std::size_t alive_ = 0;
@@ -164,6 +182,8 @@ SegmentResult segment(const MeshInput& input, const Eigen::MatrixXd& attribute, 
     throw Error("segment: boundary_price must be a finite number >= 0");
   if (!(options.concave_angle > 0) || !std::isfinite(options.concave_angle))
     throw Error("segment: concave_angle must be a finite number > 0");
+  if (!(options.smooth_boundary > 0 && options.smooth_boundary <= 1))
+    throw Error("segment: smooth_boundary must be in (0, 1]");
 
   SegmentResult result;
   Eigen::MatrixXd y = attribute;
@@ -199,11 +219,14 @@ SegmentResult segment(const MeshInput& input, const Eigen::MatrixXd& attribute, 
     const std::uint32_t a = regions.region[mesh.face(h).idx()], b = regions.region[mesh.face(mesh.opposite(h)).idx()];
     if (a == b) continue;
     const double length = std::sqrt(CGAL::squared_distance(mesh.point(mesh.source(h)), mesh.point(mesh.target(h))));
-    const double w = concavity(angle[e.idx()], options.concave_angle);
-    merger.add_boundary(a, b, w * length * scale);
+    const double beta = angle[e.idx()];
+    merger.add_boundary(a, b, length * scale, concavity(beta, options.concave_angle),
+                        concavity(-std::abs(beta), options.concave_angle));
   }
+  const std::size_t parts = options.parts;
   merger.absorb_small(static_cast<std::size_t>(std::ceil(options.min_part * static_cast<double>(faces))));
-  merger.merge_greedily(options.parts);
+  merger.merge_while(parts, parts == 0 ? 0.0 : INFINITY, [&](auto a, auto b) { return merger.energy_cost(a, b); });
+  merger.merge_while(parts, -options.smooth_boundary, [&](auto a, auto b) { return merger.crease_cost(a, b); });
 
   // Parts numbered in order of their lowest face.
   std::vector<std::uint32_t> id(regions.count(), UINT32_MAX);

@@ -68,6 +68,7 @@ TEST(SegmentCli, DumbbellGivesItsPartsInEveryOutput) {
   const nlohmann::json j = nlohmann::json::parse(test::read_text(dir / "d.json"));
   EXPECT_EQ(j["segments"]["count"], 3);
   EXPECT_EQ(j["segments"]["parts"], "3");
+  EXPECT_EQ(j["segments"]["smooth_boundary"], 0.9);
   ASSERT_EQ(j["segments"]["sizes"].size(), 3u);
   for (const auto& [id, n] : sizes) EXPECT_EQ(j["segments"]["sizes"][static_cast<std::size_t>(id)], n);
   EXPECT_EQ(j["input"]["site_kind"], "face");
@@ -138,6 +139,8 @@ TEST(SegmentCli, BadInputIsOneLineAndNoOutput) {
       {"segment " + test::q(mesh) + " --parts many" + out, "--parts"},
       {"segment " + test::q(mesh) + " -k 0" + out, "-k"},
       {"segment " + test::q(mesh) + " --min-part 1" + out, "--min-part"},
+      {"segment " + test::q(mesh) + " --smooth-boundary 0" + out, "--smooth-boundary"},
+      {"segment " + test::q(mesh) + " --smooth-boundary 1.5" + out, "--smooth-boundary"},
       {"segment " + test::q(mesh) + " --out " + test::q(dir / "x.xyz") + out, "x.xyz"},
       {"segment " + test::q(mesh) + " --render " + test::q(dir / "x.jpg") + out, "x.jpg"},
       {"segment " + test::q(mesh) + " --render-size 10x10" + out, "--render"},

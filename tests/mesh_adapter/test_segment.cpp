@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <mrf/error.hpp>
+#include <mrf/mesh/generate.hpp>
 #include <mrf/mesh/read_mesh.hpp>
 #include <mrf/mesh/segment.hpp>
 
@@ -94,6 +95,36 @@ TEST_F(SegmentTest, GivenAttributeGivesTheSameParts) {
   EXPECT_EQ(r.seconds.attribute, 0.0);
 }
 
+// The L-shaped prism with a given two-valued field, segmented with two labels.
+std::size_t l_prism_parts(bool (*one)(const mrf::mesh::Point&), double smooth_boundary) {
+  mrf::mesh::MeshInput prism;
+  prism.mesh = mrf::mesh::l_prism(4);
+  Eigen::MatrixXd y(static_cast<Eigen::Index>(prism.mesh.number_of_faces()), 1);
+  for (const auto f : prism.mesh.faces()) {
+    const auto h = prism.mesh.halfedge(f);  // a triangle's centroid
+    y(f.idx(), 0) = one(CGAL::centroid(prism.mesh.point(prism.mesh.source(h)), prism.mesh.point(prism.mesh.target(h)),
+                                       prism.mesh.point(prism.mesh.target(prism.mesh.next(h)))));
+  }
+  mrf::mesh::SegmentOptions options;
+  options.attribute = "given";
+  options.labels = 2;
+  options.smooth_boundary = smooth_boundary;
+  return mrf::mesh::segment(prism, y, options).count();
+}
+
+TEST(SegmentSmoothBoundary, PartsMeetingAcrossFlatFacesAreOnePart) {
+  // The field changes at x = 1/2, across flat faces only: no crease to cut along.
+  const auto split = [](const mrf::mesh::Point& p) { return p.x() < 0.5; };
+  EXPECT_EQ(l_prism_parts(split, 0.9), 1u);
+  EXPECT_EQ(l_prism_parts(split, 1.0), 2u);  // 1 = never merged for smoothness
+}
+
+TEST(SegmentSmoothBoundary, PartsMeetingAlongSharpEdgesStayApart) {
+  // The field is 1 on the top face z = 1, bounded by convex right angles.
+  const auto top = [](const mrf::mesh::Point& p) { return p.z() > 1 - 1e-9; };
+  EXPECT_EQ(l_prism_parts(top, 0.9), 2u);
+}
+
 TEST_F(SegmentTest, BadOptionsThrow) {
   const Eigen::MatrixXd y = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(input.mesh.number_of_faces()), 1);
   const auto fails = [&](auto change) {
@@ -105,6 +136,8 @@ TEST_F(SegmentTest, BadOptionsThrow) {
   fails([](auto& o) { o.min_part = -0.1; });
   fails([](auto& o) { o.boundary_price = -1; });
   fails([](auto& o) { o.concave_angle = 0; });
+  fails([](auto& o) { o.smooth_boundary = 0; });
+  fails([](auto& o) { o.smooth_boundary = 1.5; });
   fails([](auto& o) { o.log_normalisation = -1; });
   fails([](auto& o) { o.labels = 0; });
   EXPECT_THROW(mrf::mesh::segment(input, Eigen::MatrixXd::Zero(3, 1)), mrf::Error);

@@ -4,7 +4,8 @@
 /// Parts of a mesh as people draw them: the faces labelled by an MRF on a
 /// face attribute (the shape diameter function by default), their connected
 /// regions, then regions merged on the region adjacency graph by the energy a
-/// merge saves, until a given number of parts remains or no merge saves any.
+/// merge saves, until a given number of parts remains or no merge saves any,
+/// and parts that meet across smooth surface (along no crease) merged.
 
 #include <cstddef>
 #include <cstdint>
@@ -41,9 +42,17 @@ struct SegmentOptions {
   /// observations (the log-normalised sdf lies in [0, 1]) per face. Larger:
   /// fewer parts.
   double boundary_price = 0.003;
-  /// Dihedral angle (radians) of a concave edge at which cutting it costs
-  /// 1/e of a flat or convex one: boundaries along concave creases are cheap.
+  /// θ₀ (radians): cutting a concave edge of dihedral angle θ costs
+  /// exp(−θ/θ₀) of a flat or convex one in the merge energy, so boundaries
+  /// along concave creases are cheap; and the crease term of an edge is
+  /// exp(−|θ|/θ₀), concave or convex.
   double concave_angle = 0.25;
+  /// After the energy merge, parts whose common boundary has a mean crease
+  /// term above this (it follows neither a concave crease nor a sharp edge,
+  /// only smooth surface) are merged, the smoothest boundary first: people
+  /// cut along creases (the minima rule) and sharp edges, not across a smooth
+  /// surface where only the attribute changes. In (0, 1]; 1 = never.
+  double smooth_boundary = 0.9;
   /// The clique weights of the labelling's face pairs (clique_weights.hpp);
   /// uniform by default: on the development set of docs/benchmarks.md §8,
   /// dihedral and contrast weights in the labelling score within the seeds'
@@ -92,6 +101,10 @@ struct SegmentResult {
 ///    neighbour whose merge raises E least (smallest first); then the merge
 ///    that lowers E most (raises it least) is made, again and again, until
 ///    `parts` remain, or (auto) until every merge would raise E.
+/// 5. merging across smooth surface: with the crease term k_e = exp(−|θ|/θ₀)
+///    of an edge of dihedral angle θ, the two parts whose common boundary has
+///    the highest mean k̄ = Σ k_e ℓ_e / Σ ℓ_e are merged, again and again,
+///    while that mean is above smooth_boundary and more than `parts` remain.
 /// \param input  a triangle mesh (sdf needs triangles) with at least one face
 /// \throws mrf::Error on a mesh without faces, a bad option, or the errors of
 ///         element_attribute and mrf::label
