@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -17,7 +18,7 @@ namespace {
 
 using FI = SurfaceMesh::Face_index;
 
-// Newell's vector of a face, normalised (0 for a degenerate face).
+// Per edge (Edge_index order): its length and its concavity term.
 struct EdgeTerms {
   std::vector<double> length, concavity;
   double mean_length = 0.0;
@@ -25,19 +26,10 @@ struct EdgeTerms {
 
 EdgeTerms edge_terms(const SurfaceMesh& mesh, double concave_angle) {
   const std::vector<double> angle = detail::signed_dihedral_angles(mesh);
-  EdgeTerms t;
-  t.length.resize(mesh.number_of_edges());
-  t.concavity.assign(mesh.number_of_edges(), 1.0);
-  double total = 0.0;
-  for (const auto e : mesh.edges()) {
-    const auto h = mesh.halfedge(e, 0);
-    const Vector d = mesh.point(mesh.target(h)) - mesh.point(mesh.source(h));
-    const double length = std::sqrt(d.squared_length());
-    t.length[e.idx()] = length;
-    total += length;
-    t.concavity[e.idx()] = concavity(angle[e.idx()], concave_angle);
-  }
-  t.mean_length = mesh.number_of_edges() > 0 ? total / static_cast<double>(mesh.number_of_edges()) : 0.0;
+  EdgeTerms t{detail::edge_lengths(mesh), std::vector<double>(angle.size())};
+  for (std::size_t e = 0; e < angle.size(); ++e) t.concavity[e] = concavity(angle[e], concave_angle);
+  if (!t.length.empty())
+    t.mean_length = std::accumulate(t.length.begin(), t.length.end(), 0.0) / static_cast<double>(t.length.size());
   return t;
 }
 

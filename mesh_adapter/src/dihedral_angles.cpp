@@ -39,4 +39,11 @@ std::vector<double> signed_dihedral_angles(const SurfaceMesh& mesh) {
   return angle;
 }
 
+std::vector<double> edge_lengths(const SurfaceMesh& mesh) {
+  std::vector<double> length(mesh.number_of_edges());
+  for (const auto e : mesh.edges())
+    length[e.idx()] = std::sqrt(CGAL::squared_distance(mesh.point(mesh.vertex(e, 0)), mesh.point(mesh.vertex(e, 1))));
+  return length;
+}
+
 }  // namespace mrf::mesh::detail

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// Face normals and signed dihedral angles of a surface mesh, shared by the
-// "dihedral" edge attribute, the dihedral clique weights and segment's
-// boundary weights, so that all three read the same angle.
+// Face normals, signed dihedral angles and edge lengths of a surface mesh,
+// shared by the "dihedral" edge attribute, the dihedral clique weights and
+// segment's boundary weights, so that all three read the same angle.
 
 #include <vector>
 
@@ -22,5 +22,8 @@ Vector unit(const Vector& v);
 // edge, > 0 convex, < 0 concave (outward-oriented faces); 0 on a border edge
 // and where both the sine and the cosine vanish (a degenerate face).
 std::vector<double> signed_dihedral_angles(const SurfaceMesh& mesh);
+
+// The length of every edge, #E entries in Edge_index order.
+std::vector<double> edge_lengths(const SurfaceMesh& mesh);
 
 }  // namespace mrf::mesh::detail

@@ -213,14 +213,14 @@ SegmentResult segment(const MeshInput& input, const Eigen::MatrixXd& attribute, 
   const double scale = 1.0 / std::sqrt(std::max(CGAL::Polygon_mesh_processing::area(mesh), 1e-300));
   RegionMerger merger(y, regions.region, regions.count(), options.boundary_price);
   const std::vector<double> angle = detail::signed_dihedral_angles(mesh);  // < 0 concave
+  const std::vector<double> length = detail::edge_lengths(mesh);
   for (const auto e : mesh.edges()) {
     if (mesh.is_border(e)) continue;
     const auto h = mesh.halfedge(e, 0);
     const std::uint32_t a = regions.region[mesh.face(h).idx()], b = regions.region[mesh.face(mesh.opposite(h)).idx()];
     if (a == b) continue;
-    const double length = std::sqrt(CGAL::squared_distance(mesh.point(mesh.source(h)), mesh.point(mesh.target(h))));
     const double beta = angle[e.idx()];
-    merger.add_boundary(a, b, length * scale, concavity(beta, options.concave_angle),
+    merger.add_boundary(a, b, length[e.idx()] * scale, concavity(beta, options.concave_angle),
                         concavity(-std::abs(beta), options.concave_angle));
   }
   const std::size_t parts = options.parts;
