@@ -60,7 +60,8 @@ endforeach()
 install(DIRECTORY engine/include/ mesh_adapter/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/meshmrfConfig.cmake CONTENT [[
 # meshmrf CMake package. Components: engine (target meshmrf::engine: Boost,
-# Eigen) and mesh_adapter (meshmrf::mesh_adapter: the engine, CGAL, libpng);
+# Eigen) and mesh_adapter (meshmrf::mesh_adapter: the engine, CGAL, libpng,
+# Embree 3);
 # without COMPONENTS, both.
 include(CMakeFindDependencyMacro)
 set(_meshmrf_components ${${CMAKE_FIND_PACKAGE_NAME}_FIND_COMPONENTS})
@@ -81,6 +82,7 @@ include("${CMAKE_CURRENT_LIST_DIR}/meshmrf_engine_targets.cmake")
 if("mesh_adapter" IN_LIST _meshmrf_components)
   find_dependency(CGAL 5.5)
   find_dependency(PNG)
+  find_dependency(embree 3.12)
   include("${CMAKE_CURRENT_LIST_DIR}/meshmrf_mesh_adapter_targets.cmake")
 endif()
 foreach(_meshmrf_c IN LISTS _meshmrf_components)

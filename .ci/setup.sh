@@ -10,7 +10,7 @@ BUILD="${MESHMRF_BUILD_DIR:-$ROOT/build}"
 JOBS="${MESHMRF_JOBS:-$(nproc)}"
 
 packages=(cmake g++ ninja-build libboost-graph-dev libeigen3-dev libcgal-dev libgtest-dev
-          libcli11-dev nlohmann-json3-dev libpng-dev python3 python3-numpy python3-meshio)
+          libcli11-dev nlohmann-json3-dev libpng-dev libembree-dev python3 python3-numpy python3-meshio)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -2,12 +2,14 @@
 // mrf::mesh::segment against human segmentations (the Princeton Segmentation
 // Benchmark's layout) and against CGAL's SDF segmentation on the same values:
 //
-//   bench_psb PSB_DIR [--cache DIR] [--only ID,ID,...] [--labels C] [--parts N]
+//   bench_psb PSB_DIR [--sdf ours|cgal] [--cache DIR] [--only ID,ID,...] [--labels C] [--parts N]
 //             [--min-part F] [--price L] [--concave A] [--smooth K] [--weights W] [--log A] [--seed S] [--cgal-clusters K] [--no-cgal] [--write DIR]
 //
 // PSB_DIR holds off/ID.off and seg/ID/*.seg (one segment id per face, file
-// order). For every mesh: CGAL::sdf_values once (or read from --cache DIR,
-// written there the first time: ID.sdf, one value per face), then
+// order). For every mesh: the shape diameter function once, by
+// mrf::mesh::shape_diameter (--sdf ours, the default, what `segment` uses) or
+// by CGAL::sdf_values (--sdf cgal; read from --cache DIR when there, written
+// there the first time: ID.sdf, one value per face), then
 // mrf::mesh::segment on those values with its defaults (or the options given),
 // CGAL::segmentation_from_sdf_values with K = 5 clusters, and one segment.
 // Each is scored by the Rand-index error against every human segmentation of
@@ -35,6 +37,7 @@
 #include <mrf/error.hpp>
 #include <mrf/mesh/read_mesh.hpp>
 #include <mrf/mesh/segment.hpp>
+#include <mrf/mesh/shape_diameter.hpp>
 #include <mrf/text_io.hpp>
 
 #include "bench_support.hpp"
@@ -111,12 +114,13 @@ std::vector<std::string> split(const std::string& text) {
 
 int main(int argc, char** argv) try {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: bench_psb PSB_DIR [--cache DIR] [--only ID,...] [--labels C] [--parts N] "
+    std::fprintf(stderr, "usage: bench_psb PSB_DIR [--sdf ours|cgal] [--cache DIR] [--only ID,...] [--labels C] [--parts N] "
                          "[--min-part F] [--price L] [--concave A] [--smooth K] [--weights W] [--log A] [--seed S] [--cgal-clusters K] [--no-cgal] [--write DIR]\n");
     return 2;
   }
   const fs::path dir = argv[1];
   std::string cache, write_dir;
+  bool cgal_sdf = false;
   std::vector<std::string> only;
   mrf::mesh::SegmentOptions options;
   options.label.optimizer.schedule.threads = 1;
@@ -129,6 +133,11 @@ int main(int argc, char** argv) try {
       return argv[++i];
     };
     if (arg == "--cache") cache = value();
+    else if (arg == "--sdf") {
+      const std::string v = value();
+      if (v != "ours" && v != "cgal") throw mrf::Error("--sdf takes ours or cgal");
+      cgal_sdf = v == "cgal";
+    }
     else if (arg == "--only") only = split(value());
     else if (arg == "--labels") options.labels = std::stoi(value());
     else if (arg == "--parts") options.parts = std::stoul(value());
@@ -189,7 +198,13 @@ int main(int argc, char** argv) try {
     // The shape diameter function, computed once per mesh.
     std::vector<double> sdf(row.faces);
     const fs::path cached = cache.empty() ? fs::path() : fs::path(cache) / (id + ".sdf");
-    if (!cache.empty() && fs::exists(cached)) {
+    if (!cgal_sdf) {
+      mrf::mesh::ShapeDiameterOptions o;
+      o.threads = 1;
+      const double t = now();
+      sdf = mrf::mesh::shape_diameter(mesh, o).values;
+      row.sdf_seconds = now() - t;
+    } else if (!cache.empty() && fs::exists(cached)) {
       const Eigen::MatrixXd m = mrf::read_matrix_file(cached.string(), row.faces, "face");
       for (std::size_t f = 0; f < row.faces; ++f) sdf[f] = m(static_cast<Eigen::Index>(f), 0);
     } else {

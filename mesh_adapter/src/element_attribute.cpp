@@ -11,6 +11,7 @@
 #include <CGAL/mesh_segmentation.h>
 
 #include <mrf/error.hpp>
+#include <mrf/mesh/shape_diameter.hpp>
 #include <mrf/mesh/vertex_attribute.hpp>
 #include <mrf/text_io.hpp>
 
@@ -27,7 +28,40 @@ std::string joined(const std::vector<std::string>& names) {
   return text.empty() ? "none" : text;
 }
 
-Eigen::MatrixXd face_sdf(const MeshInput& input, const std::string& spec, const AttributeOptions& options) {
+Eigen::MatrixXd face_sdf(const MeshInput& input, const std::string& spec, AttributeReport* report,
+                         const AttributeOptions& options) {
+  const SurfaceMesh& mesh = input.mesh;
+  if (mesh.number_of_faces() == 0) throw Error("attribute '" + spec + "': " + input.path + " has no faces");
+  ShapeDiameterOptions o;
+  o.threads = options.threads;
+  if (options.on_stage) options.on_stage("shape diameter function (25 rays per face)");
+  ShapeDiameterResult r;
+  try {
+    r = shape_diameter(mesh, o);
+  } catch (const Error& e) {
+    throw Error("attribute '" + spec + "' of " + input.path + ": " + e.what());
+  }
+  if (report) {
+    *report = AttributeReport{};
+    report->spec = spec;
+    report->kind = "sdf";
+    report->estimator = "shape diameter function: 25 rays in a 120-degree cone around the inward normal (Embree), "
+                        "outliers beyond 1.5 median absolute deviations dropped, bilateral smoothing, scaled to [0, 1]";
+    report->threads = o.threads;
+    if (r.degenerate_faces)
+      report->warnings.push_back(std::to_string(r.degenerate_faces) +
+                                 " degenerate faces cast no ray; their values are their neighbours' mean");
+    if (r.faces_without_value)
+      report->warnings.push_back(std::to_string(r.faces_without_value) +
+                                 " faces had no ray meeting the mesh from inside (open or inward-oriented there?); "
+                                 "their values are their neighbours' mean");
+  }
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(r.values.size()), 1);
+  for (std::size_t i = 0; i < r.values.size(); ++i) out(static_cast<Eigen::Index>(i), 0) = r.values[i];
+  return out;
+}
+
+Eigen::MatrixXd face_sdf_cgal(const MeshInput& input, const std::string& spec, const AttributeOptions& options) {
   const SurfaceMesh& mesh = input.mesh;
   if (mesh.number_of_faces() == 0) throw Error("attribute '" + spec + "': " + input.path + " has no faces");
   for (const FI f : mesh.faces())
@@ -84,7 +118,8 @@ Eigen::MatrixXd face_attribute(const MeshInput& input, const std::string& spec, 
     return out;
   }
 
-  if (spec == "sdf") return face_sdf(input, spec, options);
+  if (spec == "sdf") return face_sdf(input, spec, report, options);
+  if (spec == "sdf-cgal") return face_sdf_cgal(input, spec, options);
   if (spec == "area") {
     Eigen::MatrixXd out(n, 1);
     for (const FI f : mesh.faces()) out(f.idx(), 0) = std::sqrt(detail::newell(mesh, f).squared_length()) / 2;
@@ -138,7 +173,7 @@ Eigen::MatrixXd edge_attribute(const MeshInput& input, const std::string& spec, 
 }  // namespace
 
 const std::vector<std::string>& builtin_element_attributes(SiteKind kind) {
-  static const std::vector<std::string> face{"sdf", "area"}, edge{"dihedral", "length"};
+  static const std::vector<std::string> face{"sdf", "sdf-cgal", "area"}, edge{"dihedral", "length"};
   switch (kind) {
     case SiteKind::vertex: return builtin_vertex_attributes();
     case SiteKind::edge: return edge;

@@ -187,7 +187,8 @@ SegmentResult segment(const MeshInput& input, const Eigen::MatrixXd& attribute, 
 
   SegmentResult result;
   Eigen::MatrixXd y = attribute;
-  if (options.attribute == "sdf" && options.log_normalisation > 0 && y.cols() == 1) {
+  if ((options.attribute == "sdf" || options.attribute == "sdf-cgal") && options.log_normalisation > 0 &&
+      y.cols() == 1) {
     const double a = options.log_normalisation;
     for (Eigen::Index f = 0; f < y.rows(); ++f) y(f, 0) = std::log1p(a * std::max(0.0, y(f, 0))) / std::log1p(a);
   }

@@ -72,6 +72,38 @@ TEST(AttributeCli, BadSpecsFailCleanly) {
   EXPECT_FALSE(std::filesystem::exists(dir / "v.txt"));
 }
 
+TEST(AttributeCli, SdfWritesOneValuePerFaceAndIsLabelsField) {
+  test::TempDir dir;
+  const std::string mesh = test::sample_mesh("elephant.off");
+  const test::Run r = test::run_cli(dir, "attribute '" + mesh + "' --kind sdf -q --threads 2 -o '" + (dir / "s.txt") +
+                                             "' --render '" + (dir / "s.png") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Eigen::MatrixXd s = read_matrix_file(dir / "s.txt");
+  ASSERT_EQ(s.rows(), 5558);  // one per face
+  EXPECT_EQ(s.minCoeff(), 0.0);
+  EXPECT_EQ(s.maxCoeff(), 1.0);
+  EXPECT_TRUE(test::read_text(dir / "s.png").starts_with("\x89PNG"));
+  // `label --sites face -a sdf` labels this very field.
+  const test::Run a = test::run_cli(dir, "label '" + mesh + "' --sites face -k 3 -q -a sdf --labels '" + (dir / "a.txt") +
+                                             "' --report '" + (dir / "a.json") + "'");
+  const test::Run b = test::run_cli(dir, "label '" + mesh + "' --sites face -k 3 -q -a '" + (dir / "s.txt") +
+                                             "' --labels '" + (dir / "b.txt") + "'");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_EQ(test::read_text(dir / "a.txt"), test::read_text(dir / "b.txt"));
+  // Fewer rays in a narrower cone give another field; --measure is refused.
+  const test::Run c = test::run_cli(dir, "attribute '" + mesh + "' --kind sdf --rays 5 --cone 30 -q -o '" +
+                                             (dir / "c.txt") + "'");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_NE(test::read_text(dir / "c.txt"), test::read_text(dir / "s.txt"));
+  for (const std::string bad : {" --measure max", " --rays 0", " --cone 200"}) {
+    const test::Run e = test::run_cli(dir, "attribute '" + mesh + "' --kind sdf -q -o '" + (dir / "e.txt") + "'" + bad);
+    EXPECT_NE(e.exit_code, 0) << bad;
+    EXPECT_TRUE(e.err.starts_with("meshmrf: error: ")) << e.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "e.txt")) << bad;
+  }
+}
+
 // Noise on the vertices of one half of lion-head.off (x above the median),
 // then a 2-label MRF run on the roughness map: one label per half.
 TEST(AttributeCli, RoughnessLocalisesNoisedHalf) {

@@ -33,7 +33,7 @@ double triangle_area(const Point& a, const Point& b, const Point& c) {
 }
 
 TEST(ElementAttribute, BuiltinNames) {
-  EXPECT_EQ(builtin_element_attributes(SiteKind::face), (std::vector<std::string>{"sdf", "area"}));
+  EXPECT_EQ(builtin_element_attributes(SiteKind::face), (std::vector<std::string>{"sdf", "sdf-cgal", "area"}));
   EXPECT_EQ(builtin_element_attributes(SiteKind::edge), (std::vector<std::string>{"dihedral", "length"}));
   EXPECT_EQ(builtin_element_attributes(SiteKind::vertex), builtin_vertex_attributes());
 }
@@ -82,11 +82,14 @@ TEST(ElementAttribute, FaceSdfIsNormalised) {
   EXPECT_TRUE(sdf.allFinite());
   EXPECT_GE(sdf.minCoeff(), 0.0);
   EXPECT_LE(sdf.maxCoeff(), 1.0);
-  // CGAL's postprocessing maps the range onto [0, 1] linearly.
+  // The postprocessing maps the range onto [0, 1] linearly.
   EXPECT_NEAR(sdf.minCoeff(), 0.0, 1e-12);
   EXPECT_NEAR(sdf.maxCoeff(), 1.0, 1e-12);
   // Not constant: an elephant has thin (legs, trunk) and thick (body) parts.
   EXPECT_GT((sdf.array() - sdf.mean()).square().mean(), 1e-3);
+  // The same field as CGAL's sdf_values, up to the precision of the rays.
+  const Eigen::MatrixXd cgal = element_attribute(in, SiteKind::face, "sdf-cgal");
+  EXPECT_LT((sdf - cgal).cwiseAbs().maxCoeff(), 0.01);
 }
 
 TEST(ElementAttribute, FaceSdfNeedsTriangles) {
@@ -185,7 +188,7 @@ TEST(ElementAttribute, UnknownSpecsAndPlyOnEdges) {
   const MeshInput in = read_mesh(data_file("cube.off"));
   const std::string face = error_of([&] { element_attribute(in, SiteKind::face, "dihedral"); });
   EXPECT_CONTAINS(face, "'dihedral'");
-  EXPECT_CONTAINS(face, "sdf, area");
+  EXPECT_CONTAINS(face, "sdf, sdf-cgal, area");
   const std::string edge = error_of([&] { element_attribute(in, SiteKind::edge, "area"); });
   EXPECT_CONTAINS(edge, "dihedral, length");
   EXPECT_CONTAINS(error_of([&] { element_attribute(in, SiteKind::edge, "ply:label"); }), "vertex and face sites");

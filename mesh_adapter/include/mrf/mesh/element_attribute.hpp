@@ -16,7 +16,7 @@
 namespace mrf::mesh {
 
 /// Names of the attributes element_attribute computes itself for a kind:
-/// vertex: builtin_vertex_attributes(); face: "sdf", "area"; edge:
+/// vertex: builtin_vertex_attributes(); face: "sdf", "sdf-cgal", "area"; edge:
 /// "dihedral", "length". (The "vertex:SPEC" and "ply:NAME" prefixes and file
 /// names are accepted too, see element_attribute.)
 const std::vector<std::string>& builtin_element_attributes(SiteKind kind);
@@ -28,10 +28,13 @@ const std::vector<std::string>& builtin_element_attributes(SiteKind kind);
 /// vertex sites: vertex_attribute(input, spec), unchanged.
 ///
 /// face sites (#F rows):
-/// - "sdf": CGAL's shape diameter function (CGAL::sdf_values with its
-///   defaults: cone angle 2π/3, 25 rays, postprocessed, i.e. smoothed and
-///   linearly normalised to [0, 1] over the mesh); #F by 1. Needs a
-///   triangle mesh with at least one face;
+/// - "sdf": the shape diameter function (shape_diameter with its defaults:
+///   cone angle 2π/3, 25 rays, postprocessed, i.e. smoothed and linearly
+///   normalised to [0, 1] over the mesh); #F by 1. Needs a triangle mesh
+///   with at least one face. `report` (when given) gets its settings and
+///   the counts of degenerate faces and of faces no ray counted for;
+/// - "sdf-cgal": the same definition computed by CGAL::sdf_values (its AABB
+///   tree, one thread), for comparison;
 /// - "area": face area, |Newell vector| / 2 (exact for triangles and planar
 ///   polygons); #F by 1;
 /// - "vertex:SPEC": the vertex attribute SPEC (anything vertex_attribute
