@@ -62,12 +62,12 @@ std::vector<std::vector<std::uint32_t>> face_neighbours(const SurfaceMesh& mesh)
 // for a face without a value: (1) in face order, such a face takes the mean
 // of its edge neighbours that have a value by then; faces still without one
 // take the least value. (2) Bilateral smoothing: with the window
-// w = ⌊√(#F / 2000)⌋ + 1, each face f takes the mean of the values v_g of the
+// w = min(⌊√(#F / 2000)⌋ + 1, max_window), each face f takes the mean of the values v_g of the
 // faces g within w edge steps (s_g steps away, f itself included), weighted
 // by exp(−½ (s_g / (w/2))²) · exp(−½ ((v_g − v_f) / σ_f)²), σ_f = 1.5 times
 // the root mean square of v_g − v_f over them (a face with σ_f = 0 keeps
 // its value). (3) The values are mapped linearly to [0, 1].
-void postprocess(const SurfaceMesh& mesh, std::vector<double>& value, unsigned threads) {
+void postprocess(const SurfaceMesh& mesh, std::vector<double>& value, std::size_t max_window, unsigned threads) {
   const std::size_t faces = value.size();
   const auto next = face_neighbours(mesh);
   double least = INFINITY;
@@ -85,7 +85,8 @@ void postprocess(const SurfaceMesh& mesh, std::vector<double>& value, unsigned t
   }
   for (const std::size_t f : still) value[f] = least;
 
-  const std::size_t window = static_cast<std::size_t>(std::sqrt(static_cast<double>(faces) / 2000.0)) + 1;
+  const std::size_t window =
+      std::min(static_cast<std::size_t>(std::sqrt(static_cast<double>(faces) / 2000.0)) + 1, max_window);
   const double spatial = static_cast<double>(window) / 2.0;
   std::vector<double> spatial_weight(window + 1);
   for (std::size_t s = 0; s <= window; ++s) spatial_weight[s] = std::exp(-0.5 * CGAL::square(s / spatial));
@@ -132,6 +133,7 @@ void check(const SurfaceMesh& mesh, const ShapeDiameterOptions& o) {
   if (!(o.rays >= 1 && o.rays <= 1024)) throw Error("shape diameter: rays must be 1 to 1024");
   if (!(o.cone_angle > 0 && o.cone_angle <= std::numbers::pi))
     throw Error("shape diameter: the cone angle must be in (0, pi]");
+  if (!(o.max_window >= 1)) throw Error("shape diameter: max_window must be at least 1");
   if (!(o.outlier_mads > 0) || !std::isfinite(o.outlier_mads))
     throw Error("shape diameter: outlier_mads must be a finite number > 0");
   if (mesh.has_garbage()) throw Error("shape diameter: the mesh has removed elements; call collect_garbage() first");
@@ -296,7 +298,8 @@ ShapeDiameterResult shape_diameter(const SurfaceMesh& mesh, const ShapeDiameterO
   if (result.faces_without_value + result.degenerate_faces == faces)
     throw Error("shape diameter: no ray of any face met the mesh from inside (is it closed and outward-oriented?)");
 
-  if (options.postprocess) postprocess(mesh, result.values, threads);
+  if (options.postprocess)
+    postprocess(mesh, result.values, static_cast<std::size_t>(options.max_window), threads);
   return result;
 }
 

@@ -134,6 +134,7 @@ TEST(ShapeDiameter, BadInputThrows) {
   fails([](auto& o) { o.cone_angle = 0; });
   fails([](auto& o) { o.cone_angle = 4; });
   fails([](auto& o) { o.outlier_mads = 0; });
+  fails([](auto& o) { o.max_window = 0; });
   EXPECT_THROW(mrf::mesh::shape_diameter(SurfaceMesh{}), mrf::Error);
   // A lone triangle: no ray meets anything.
   SurfaceMesh lone;

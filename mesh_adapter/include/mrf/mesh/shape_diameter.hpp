@@ -21,7 +21,8 @@
 /// Postprocessing is that of CGAL's `sdf_values_postprocessing` (without its
 /// per-face std::map, which made it cost more than the rays): a face without
 /// a value takes its edge neighbours' mean, then a bilateral smoothing over
-/// the faces within w = ⌊√(#F/2000)⌋ + 1 edge steps, then the values are
+/// the faces within w = ⌊√(#F/2000)⌋ + 1 edge steps (at most max_window),
+/// then the values are
 /// mapped linearly to [0, 1] (shape_diameter.cpp states the weights).
 
 #include <cstddef>
@@ -44,6 +45,11 @@ struct ShapeDiameterOptions {
   /// false: the raw mean lengths in the mesh's units, −1 for a face without
   /// a value.
   bool postprocess = true;
+  /// The smoothing window is w = min(⌊√(#F/2000)⌋ + 1, max_window) edge
+  /// steps (≥ 1). CGAL's rule alone grows without bound: 25 steps, some 3,000
+  /// faces per face, at a million faces, where the smoothing would cost many
+  /// times the rays; the cap first bites at 98,000 faces.
+  int max_window = 7;
   /// Worker threads, 0 = all cores; the values do not depend on it.
   unsigned threads = 0;
 };
