@@ -209,7 +209,7 @@ void write_labelled(const std::string& path, const SurfaceMesh& mesh, const Mesh
   const std::size_t n = site_count(mesh, kind);
   if (labels.size() != n)
     throw Error(path + ": " + std::to_string(labels.size()) + " labels for " + std::to_string(n) + " " +
-                std::string(to_string(kind)) + (n == 1 ? "" : "s"));
+                (kind == SiteKind::vertex && n != 1 ? "vertices" : std::string(to_string(kind)) + (n == 1 ? "" : "s")));
   const std::span<const SkippedFace> skipped =
       input ? std::span<const SkippedFace>(input->skipped_faces) : std::span<const SkippedFace>();
   if (format == MeshFormat::ply) {
