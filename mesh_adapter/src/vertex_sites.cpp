@@ -2,6 +2,7 @@
 #include <mrf/mesh/vertex_sites.hpp>
 
 #include <algorithm>
+#include <iterator>
 #include <limits>
 #include <vector>
 
@@ -18,8 +19,8 @@ SiteGraph vertex_site_graph(const SurfaceMesh& mesh, int threads) {
     throw Error("vertex_site_graph: too many vertices");
   if (threads < 0) throw Error("vertex_site_graph: threads must be >= 0");
 
-  // The triples of faces [begin, end), written from `out` on.
-  auto fan = [&](std::size_t begin, std::size_t end, Triple* out) {
+  // The triples of faces [begin, end), written from `out` on (a pointer or an inserter).
+  auto fan = [&](std::size_t begin, std::size_t end, auto out) {
     std::vector<SiteIndex> ring;
     for (std::size_t i = begin; i < end; ++i) {
       const auto h0 = mesh.halfedge(SurfaceMesh::Face_index(static_cast<SurfaceMesh::size_type>(i)));
@@ -38,26 +39,13 @@ SiteGraph vertex_site_graph(const SurfaceMesh& mesh, int threads) {
   const std::size_t chunks = detail::chunk_count(F, chunk);
   const std::size_t workers = detail::worker_count(threads, chunks);
   std::vector<Triple> triples;
+  triples.reserve(F);  // a triangle mesh has exactly F triples; polygons add more
   if (workers == 1) {
-    // One pass: a triangle mesh has exactly F triples; polygons add more.
-    triples.reserve(F);
-    std::vector<SiteIndex> ring;
-    for (const auto f : mesh.faces()) {
-      const auto h0 = mesh.halfedge(f), h1 = mesh.next(h0), h2 = mesh.next(h1);
-      if (mesh.next(h2) == h0) {
-        triples.push_back({SiteIndex(mesh.target(h0).idx()), SiteIndex(mesh.target(h1).idx()),
-                           SiteIndex(mesh.target(h2).idx())});
-        continue;
-      }
-      ring.clear();
-      for (const auto v : mesh.vertices_around_face(h0)) ring.push_back(SiteIndex(v.idx()));
-      for (std::size_t k = 1; k + 1 < ring.size(); ++k) triples.push_back({ring[0], ring[k], ring[k + 1]});
-    }
+    fan(0, F, std::back_inserter(triples));
   } else {
     // First as if every face were a triangle (a triple per face, at its
     // index), the common case, in one pass over chunks of faces; a chunk that
     // meets a polygon says so.
-    triples.reserve(F);
     triples.resize(F);
     std::vector<char> polygon(chunks, 0);
     detail::for_chunks(F, chunk, workers, [&](std::size_t i, std::size_t end, std::size_t c, std::size_t) {
