@@ -51,7 +51,7 @@ SurfaceMesh icosphere(int subdivisions, double R) {
   std::vector<Tri> tris = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                            {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                            {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                           {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+                           {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};  // every face outward
   auto normalise = [](std::array<double, 3>& p) {
     const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
     for (double& x : p) x /= n;
@@ -69,7 +69,7 @@ SurfaceMesh icosphere(int subdivisions, double R) {
       mid.emplace(key, pts.size() - 1);
       return pts.size() - 1;
     };
-    std::vector<Tri> next;
+    std::vector<Tri> next;  // four children of each face, with its orientation
     next.reserve(4 * tris.size());
     for (const Tri& f : tris) {
       const std::size_t ab = midpoint(f[0], f[1]), bc = midpoint(f[1], f[2]), ca = midpoint(f[2], f[0]);
@@ -79,17 +79,6 @@ SurfaceMesh icosphere(int subdivisions, double R) {
       next.push_back({ab, bc, ca});
     }
     tris = std::move(next);
-  }
-  // Make every face outward (the table above is, this only guards it).
-  for (Tri& f : tris) {
-    const auto& a = pts[f[0]];
-    const auto& b = pts[f[1]];
-    const auto& c = pts[f[2]];
-    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    const double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
-    if (n[0] * (a[0] + b[0] + c[0]) + n[1] * (a[1] + b[1] + c[1]) + n[2] * (a[2] + b[2] + c[2]) < 0)
-      std::swap(f[1], f[2]);
   }
   std::vector<Point> points;
   points.reserve(pts.size());
