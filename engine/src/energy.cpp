@@ -135,42 +135,35 @@ double Energy::total(const Labelling& labels, int threads) const {
   check(labels);
   if (threads < 0) throw Error("threads must be >= 0");
   const std::vector<Triple>& triples = graph_->triples();
+  const std::vector<Pair>& pairs = graph_->pairs();
   constexpr std::size_t chunk = std::size_t{1} << 16;
   const std::size_t workers = detail::worker_count(threads, triples.size());
   auto agree = [&](const Triple& t) {
     return (labels[t[0]] == labels[t[1]]) + (labels[t[1]] == labels[t[2]]) + (labels[t[0]] == labels[t[2]]);
   };
-  if (graph_->weighted()) {
-    // Per chunk, then chunk by chunk in order: the same sum on any number of threads.
-    const std::span<const double> w3 = graph_->triple_weights(), w2 = graph_->pair_weights();
-    std::vector<double> part(detail::chunk_count(triples.size(), chunk), 0.0);
+  // Σ w_c times the equal pairs of each clique, per chunk, then chunk by chunk
+  // in order: the same sum on any number of threads. Unweighted, the sums are
+  // integers (Sum = long long): accumulated exactly, scaled once. γ counts
+  // ordered pairs: each unordered equal pair contributes −2.
+  const auto energy = [&](auto zero, auto w3, auto w2) {
+    using Sum = decltype(zero);
+    std::vector<Sum> part(detail::chunk_count(triples.size(), chunk), zero);
     detail::for_chunks(triples.size(), chunk, workers, [&](std::size_t begin, std::size_t end, std::size_t task,
                                                            std::size_t) {
-      double equal = 0.0;
-      for (std::size_t i = begin; i < end; ++i) equal += w3[i] * agree(triples[i]);
+      Sum equal = zero;
+      for (std::size_t i = begin; i < end; ++i) equal += w3(i) * agree(triples[i]);
       part[task] = equal;
     });
-    double equal3 = 0.0, equal2 = 0.0;
-    for (double p : part) equal3 += p;
-    const std::vector<Pair>& pairs = graph_->pairs();
-    for (std::size_t i = 0; i < pairs.size(); ++i) equal2 += w2[i] * (labels[pairs[i][0]] == labels[pairs[i][1]]);
-    return unary_total(labels) - 2.0 * beta_ * equal3 - 2.0 * beta2_ * equal2;
-  }
-  // Clique sums are integers: accumulate exactly (so in any order, on any
-  // number of threads), scale once.
-  std::vector<long long> part(detail::chunk_count(triples.size(), chunk), 0);
-  detail::for_chunks(triples.size(), chunk, workers, [&](std::size_t begin, std::size_t end, std::size_t task,
-                                                         std::size_t) {
-    long long equal = 0;
-    for (std::size_t i = begin; i < end; ++i) equal += agree(triples[i]);
-    part[task] = equal;
-  });
-  long long equal3 = 0, equal2 = 0;
-  for (long long p : part) equal3 += p;
-  for (const Pair& p : graph_->pairs()) equal2 += labels[p[0]] == labels[p[1]];
-  // γ counts ordered pairs: each unordered equal pair contributes −2.
-  return unary_total(labels) - 2.0 * beta_ * static_cast<double>(equal3) -
-         2.0 * beta2_ * static_cast<double>(equal2);
+    Sum equal3 = zero, equal2 = zero;
+    for (Sum p : part) equal3 += p;
+    for (std::size_t i = 0; i < pairs.size(); ++i) equal2 += w2(i) * (labels[pairs[i][0]] == labels[pairs[i][1]]);
+    return unary_total(labels) - 2.0 * beta_ * static_cast<double>(equal3) -
+           2.0 * beta2_ * static_cast<double>(equal2);
+  };
+  const auto one = [](std::size_t) { return 1LL; };
+  if (!graph_->weighted()) return energy(0LL, one, one);
+  const std::span<const double> w3 = graph_->triple_weights(), w2 = graph_->pair_weights();
+  return energy(0.0, [&](std::size_t i) { return w3[i]; }, [&](std::size_t i) { return w2[i]; });
 }
 
 double Energy::local(const Labelling& labels, SiteIndex s, Label l) const {
