@@ -180,16 +180,7 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<dou
 
 SiteGraph SiteGraph::with_weights(std::vector<double> pair_weights, std::vector<double> triple_weights,
                                   int threads) const {
-  SiteGraph out;
-  out.sites_ = sites_;
-  out.pairs_ = pairs_;
-  out.triples_ = triples_;
-  out.incidence_ = incidence_;
-  out.colouring_ = colouring_;
-  out.offsets_ = offsets_;
-  out.neighbour_sites_ = neighbour_sites_;
-  out.neighbour_cliques_ = neighbour_cliques_;
-  out.max_clique_sums_ = max_clique_sums_;
+  SiteGraph out = *this;  // the weights are replaced; the rest depends on the cliques only
   out.set_weights(std::move(pair_weights), std::move(triple_weights), threads);
   return out;
 }
