@@ -62,25 +62,34 @@ Stripes stripes(int C, double beta, double beta2, std::size_t n, int w, std::uin
   return out;
 }
 
+// The slow schedule of the brute-force tests on Tiny: the lowest of five
+// seeded runs (a heuristic: one of them must find the minimum), each of which
+// reports the energy of its labels.
+OptimizeResult best_slow_anneal(const Energy& e, SiteUpdate update) {
+  AnnealOptions o;
+  o.t1 = 8.0;
+  o.iterations = 2000;
+  o.cooling = 0.995;
+  o.update = update;
+  OptimizeResult best;
+  best.energy = INFINITY;
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    o.seed = seed;
+    OptimizeResult r = anneal(e, Labelling(8, 0), o);
+    EXPECT_DOUBLE_EQ(r.energy, e.total(r.labels));
+    EXPECT_NEAR(r.trace.back(), r.energy, 1e-9);
+    if (r.energy < best.energy) best = std::move(r);
+  }
+  return best;
+}
+
 }  // namespace
 
 TEST(Anneal, SlowScheduleReachesTheBruteForceMinimum) {
   Tiny t;
   const Energy e(t.graph, t.model, t.y);
-  AnnealOptions o;
-  o.t1 = 8.0;
-  o.iterations = 2000;
-  o.cooling = 0.995;
-  for (SiteUpdate update : {SiteUpdate::metropolis, SiteUpdate::heat_bath}) {
-    o.update = update;
-    // A heuristic: the best of a few seeded runs must find the minimum.
-    double best = INFINITY;
-    for (std::uint64_t seed = 0; seed < 5; ++seed) {
-      o.seed = seed;
-      best = std::min(best, anneal(e, Labelling(8, 0), o).energy);
-    }
-    EXPECT_NEAR(best, brute_force_minimum(e), 1e-9);
-  }
+  for (SiteUpdate update : {SiteUpdate::metropolis, SiteUpdate::heat_bath})
+    EXPECT_NEAR(best_slow_anneal(e, update).energy, brute_force_minimum(e), 1e-9);
 }
 
 TEST(Anneal, SlowScheduleReachesTheBruteForceMinimumOfAWeightedModel) {
@@ -89,21 +98,8 @@ TEST(Anneal, SlowScheduleReachesTheBruteForceMinimumOfAWeightedModel) {
   // model is not that of the unweighted one.
   const SiteGraph g = t.graph.with_weights({3.0, 0.0}, {0.2, 2.5, 0.0, 4.0, 1.0, 0.5});
   const Energy e(g, t.model, t.y), plain(t.graph, t.model, t.y);
-  AnnealOptions o;
-  o.t1 = 8.0;
-  o.iterations = 2000;
-  o.cooling = 0.995;
   for (SiteUpdate update : {SiteUpdate::metropolis, SiteUpdate::heat_bath}) {
-    o.update = update;
-    OptimizeResult best;
-    best.energy = INFINITY;
-    for (std::uint64_t seed = 0; seed < 5; ++seed) {
-      o.seed = seed;
-      OptimizeResult r = anneal(e, Labelling(8, 0), o);
-      ASSERT_DOUBLE_EQ(r.energy, e.total(r.labels));
-      ASSERT_NEAR(r.trace.back(), r.energy, 1e-9);
-      if (r.energy < best.energy) best = std::move(r);
-    }
+    const OptimizeResult best = best_slow_anneal(e, update);
     EXPECT_NEAR(best.energy, brute_force_minimum(e), 1e-9);
     EXPECT_GT(plain.total(best.labels), brute_force_minimum(plain) + 1e-6);
   }
