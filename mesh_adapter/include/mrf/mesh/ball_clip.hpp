@@ -12,6 +12,26 @@
 
 namespace mrf::mesh {
 
+namespace detail {
+
+/// The part [t0, t1] ⊂ [0, 1] of the segment a + t d (t ∈ [0, 1]) inside the
+/// ball (or disc) |x|² ≤ r2 around the origin: t0 ≤ t1 are clamped roots of
+/// |a + t d|² = r2. False when the part is empty or d = 0.
+template <class Vector>
+bool clip_segment(const Vector& a, const Vector& d, double r2, double& t0, double& t1) {
+  const double dd = d.squaredNorm();
+  if (dd <= 0.0) return false;
+  const double half_b = a.dot(d);
+  const double disc = half_b * half_b - dd * (a.squaredNorm() - r2);
+  if (disc <= 0.0) return false;
+  const double s = std::sqrt(disc);
+  t0 = std::max(0.0, (-half_b - s) / dd);
+  t1 = std::min(1.0, (-half_b + s) / dd);
+  return t1 > t0;
+}
+
+}  // namespace detail
+
 /// Length of the part of segment [a, b] inside the closed ball of centre c and
 /// radius r:
 ///   |[a, b] ∩ B(c, r)| = |b − a| · max(0, min(1, t₁) − max(0, t₀)),
@@ -19,18 +39,9 @@ namespace mrf::mesh {
 /// misses the ball or the segment is degenerate.
 inline double segment_ball_length(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                   const Eigen::Vector3d& c, double r) {
+  double t0 = 0.0, t1 = 0.0;
   const Eigen::Vector3d d = b - a;
-  const Eigen::Vector3d ac = a - c;
-  const double dd = d.squaredNorm();
-  if (dd <= 0.0) return 0.0;
-  const double half_b = ac.dot(d);
-  const double cc = ac.squaredNorm() - r * r;
-  const double disc = half_b * half_b - dd * cc;
-  if (disc <= 0.0) return 0.0;
-  const double s = std::sqrt(disc);
-  const double t0 = std::max(0.0, (-half_b - s) / dd);
-  const double t1 = std::min(1.0, (-half_b + s) / dd);
-  return t1 > t0 ? (t1 - t0) * std::sqrt(dd) : 0.0;
+  return detail::clip_segment(Eigen::Vector3d(a - c), d, r * r, t0, t1) ? (t1 - t0) * d.norm() : 0.0;
 }
 
 namespace detail {
@@ -47,16 +58,8 @@ inline double origin_triangle_disc_area(const Eigen::Vector2d& p, const Eigen::V
     return 0.5 * R * R * std::atan2(cross(x, y), x.dot(y));
   };
   const Eigen::Vector2d d = q - p;
-  const double dd = d.squaredNorm();
-  if (dd <= 0.0) return 0.0;
-  const double half_b = p.dot(d);
-  const double cc = p.squaredNorm() - R * R;
-  const double disc = half_b * half_b - dd * cc;
-  if (disc <= 0.0) return sector(p, q);
-  const double s = std::sqrt(disc);
-  const double t0 = std::max(0.0, (-half_b - s) / dd);
-  const double t1 = std::min(1.0, (-half_b + s) / dd);
-  if (t1 <= t0) return sector(p, q);
+  double t0 = 0.0, t1 = 0.0;
+  if (!clip_segment(p, d, R * R, t0, t1)) return sector(p, q);  // p = q: sector 0
   const Eigen::Vector2d u = p + t0 * d;
   const Eigen::Vector2d w = p + t1 * d;
   return (t0 > 0.0 ? sector(p, u) : 0.0) + 0.5 * cross(u, w) + (t1 < 1.0 ? sector(w, q) : 0.0);
@@ -80,15 +83,8 @@ inline double small_triangle_disc_area(const Eigen::Vector2d (&p)[3], double R) 
   for (int k = 0; k < 3; ++k) {
     const Eigen::Vector2d& a = p[k];
     const Eigen::Vector2d d = p[(k + 1) % 3] - a;
-    const double dd = d.squaredNorm();
-    if (dd <= 0.0) continue;
-    const double half_b = a.dot(d);
-    const double disc = half_b * half_b - dd * (a.squaredNorm() - R2);
-    if (disc <= 0.0) continue;
-    const double sq = std::sqrt(disc);
-    const double t0 = std::max(0.0, (-half_b - sq) / dd);
-    const double t1 = std::min(1.0, (-half_b + sq) / dd);
-    if (t1 <= t0) continue;
+    double t0 = 0.0, t1 = 0.0;
+    if (!clip_segment(a, d, R2, t0, t1)) continue;
     u[k] = a + t0 * d;
     w[k] = a + t1 * d;
     has[k] = true;
