@@ -15,6 +15,17 @@
 namespace mrf::mesh {
 namespace {
 
+template <typename T>
+void put_number(std::string& out, T value) {
+  char digits[32];
+  const auto [stop, ec] = std::to_chars(digits, digits + sizeof digits, value);  // shortest round trip
+  out.append(digits, stop);
+}
+
+std::array<std::uint8_t, 3> colour_of(int label) {
+  return label < 0 ? unlabelled_colour : label_colour(static_cast<unsigned>(label));
+}
+
 // One PLY body in memory, binary little-endian or ASCII, values appended in
 // header order; each record ends with end_record().
 class PlyBody {
@@ -31,16 +42,12 @@ class PlyBody {
       return;
     }
     if (!at_line_start_) text_ += ' ';
-    char digits[32];
-    // Shortest form that reads back to the same value; uchar as a number.
-    const auto [stop, ec] = std::to_chars(digits, digits + sizeof digits,
-                                          std::conditional_t<sizeof(T) == 1, unsigned, T>(value));
-    text_.append(digits, stop);
+    put_number(text_, std::conditional_t<sizeof(T) == 1, unsigned, T>(value));  // uchar as a number
     at_line_start_ = false;
   }
   // label -1: an element without a site.
   void colour_and_label(int label) {
-    for (const std::uint8_t c : label < 0 ? unlabelled_colour : label_colour(static_cast<unsigned>(label))) put(c);
+    for (const std::uint8_t c : colour_of(label)) put(c);
     put(std::int32_t(label));
   }
   void end_record() {
@@ -68,10 +75,6 @@ void check_faces(const std::string& path, const SurfaceMesh& mesh) {
 // An element's label as written: -1 for no site.
 int label_of(SiteIndex site, std::span<const std::uint8_t> labels) { return site == no_site ? -1 : labels[site]; }
 
-std::array<std::uint8_t, 3> colour_of(int label) {
-  return label < 0 ? unlabelled_colour : label_colour(static_cast<unsigned>(label));
-}
-
 // Calls fn(corners, site) for every face of the file in file order: the mesh's
 // faces (site = face index) with the skipped ones (site = no_site) between them.
 template <typename Fn>
@@ -88,13 +91,6 @@ void for_each_input_face(const SurfaceMesh& mesh, std::span<const SkippedFace> s
   }
   for (; next_skipped < skipped.size(); ++next_skipped)
     fn(std::span<const std::uint32_t>(skipped[next_skipped].vertices), no_site);
-}
-
-template <typename T>
-void put_number(std::string& out, T value) {
-  char digits[32];
-  const auto [stop, ec] = std::to_chars(digits, digits + sizeof digits, value);  // shortest round trip
-  out.append(digits, stop);
 }
 
 // What every format writes: the mesh, its skipped faces, the labels, and for
