@@ -85,9 +85,7 @@ std::function<int()> add_attribute_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "attribute", "Compute a per-vertex curvature or roughness field of MESH (one value per line, vertex order)");
   cmd->add_option("mesh", args->mesh, "Input mesh (.off, .ply, .obj, .stl)")->required();
-  cmd->add_option("--kind", args->kind, mrf::enum_help(mrf::mesh::attribute_kind_names))
-      ->capture_default_str()
-      ->check(CLI::IsMember(mrf::enum_names(mrf::mesh::attribute_kind_names)));
+  add_enum_option(cmd, "--kind", args->kind, mrf::mesh::attribute_kind_names, "");
   cmd->add_option("--measure", args->measure,
                   mrf::enum_help(mrf::mesh::curvature_measure_names) +
                       "; curvature kinds only (roughness has no measure)");

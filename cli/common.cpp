@@ -62,8 +62,8 @@ CLI::Validator number_check(bool (*ok)(double), const std::string& what) {
 
 }  // namespace
 
-void add_threads_and_quiet(CLI::App* cmd, int& threads, bool& quiet) {
-  cmd->add_option("--threads", threads, "Threads, 0 = all cores (same result for any count)")
+void add_threads_and_quiet(CLI::App* cmd, int& threads, bool& quiet, const std::string& threads_help) {
+  cmd->add_option("--threads", threads, threads_help)
       ->capture_default_str()
       ->check(integer_in(0, 1024));
   cmd->add_flag("-q,--quiet", quiet, "No progress on stderr");
@@ -118,11 +118,8 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& sites, co
                                return std::string();
                              },
                              "A:B"));
-  a.k_criterion_option =
-      cmd->add_option("--k-criterion", a.k_criterion,
-                      "With -k auto: the score C is chosen by: " + mrf::enum_help(mrf::label_criterion_names))
-          ->capture_default_str()
-          ->check(CLI::IsMember(mrf::enum_names(mrf::label_criterion_names)));
+  a.k_criterion_option = add_enum_option(cmd, "--k-criterion", a.k_criterion, mrf::label_criterion_names,
+                                         "With -k auto: the score C is chosen by: ");
   cmd->add_option("--labels", a.labels_file, "Write the labels, one integer per line, in " + order);
   cmd->add_option("--report", a.report, "Write a JSON report (parameters, energies, timings)");
   a.seed_option = cmd->add_option("--seed", a.seed, "Random seed (k-means and annealing); same seed, same output")
@@ -142,23 +139,13 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& sites, co
       ->check(finite);
   cmd->add_option("--beta2", a.beta2, "Fix beta2, the 2-site clique weight (default: estimated, see --estimation)")
       ->check(finite);
-  cmd->add_option("--preset", a.preset,
-                  "Settings to start from: " + mrf::enum_help(mrf::label_preset_names) +
-                      ". Explicit options override it")
-      ->capture_default_str()
-      ->check(CLI::IsMember(mrf::enum_names(mrf::label_preset_names)));
+  add_enum_option(cmd, "--preset", a.preset, mrf::label_preset_names, "Settings to start from: ",
+                  ". Explicit options override it");
   a.observation_option =
-      cmd->add_option("--observation", a.observation,
-                      "Observation energy: " + mrf::enum_help(mrf::observation_energy_names))
-          ->capture_default_str()
-          ->check(CLI::IsMember(mrf::enum_names(mrf::observation_energy_names)));
-  a.optimizer_option = cmd->add_option("--optimizer", a.optimizer, "MAP optimizer: " + mrf::enum_help(mrf::optimizer_names))
-                           ->capture_default_str()
-                           ->check(CLI::IsMember(mrf::enum_names(mrf::optimizer_names)));
+      add_enum_option(cmd, "--observation", a.observation, mrf::observation_energy_names, "Observation energy: ");
+  a.optimizer_option = add_enum_option(cmd, "--optimizer", a.optimizer, mrf::optimizer_names, "MAP optimizer: ");
   a.estimation_option =
-      cmd->add_option("--estimation", a.estimation, "Parameter estimation: " + mrf::enum_help(mrf::estimation_names))
-          ->capture_default_str()
-          ->check(CLI::IsMember(mrf::enum_names(mrf::estimation_names)));
+      add_enum_option(cmd, "--estimation", a.estimation, mrf::estimation_names, "Parameter estimation: ");
   a.polish_option =
       cmd->add_flag("--polish", a.polish, "After anneal or gibbs, run ICM to a local minimum (zero-temperature polish)");
   a.certify_option = cmd->add_flag("--certify", a.certify,
@@ -166,10 +153,9 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& sites, co
   a.filter_passes_option = cmd->add_option("--filter-passes", a.filter_passes, "Median filter passes on the k-means labels")
       ->capture_default_str()
       ->check(integer_in(0, 1000));
-  cmd->add_option("--threads", a.threads, "Threads for the site graph, k-means, the filter and the annealing sweeps, 0 = all cores (same result for any count)")
-      ->capture_default_str()
-      ->check(integer_in(0, 1024));
-  cmd->add_flag("-q,--quiet", a.quiet, "No progress on stderr");
+  add_threads_and_quiet(cmd, a.threads, a.quiet,
+                        "Threads for the site graph, k-means, the filter and the annealing sweeps, 0 = all cores "
+                        "(same result for any count)");
 }
 
 std::optional<mrf::SelectLabelsOptions> label_selection(const ModelArgs& a) {

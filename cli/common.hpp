@@ -56,8 +56,20 @@ struct ModelArgs {
 /// integer from 0 to 1024"). Unsigned options need it: CLI11 wraps -1 around.
 CLI::Validator integer_in(std::uint64_t lo, std::uint64_t hi);
 
-/// Registers --threads (0 = all cores, at most 1024) and -q,--quiet on a subcommand.
-void add_threads_and_quiet(CLI::App* cmd, int& threads, bool& quiet);
+/// Registers --threads (0 = all cores, at most 1024; help `threads_help`) and -q,--quiet on a subcommand.
+void add_threads_and_quiet(CLI::App* cmd, int& threads, bool& quiet,
+                           const std::string& threads_help = "Threads, 0 = all cores (same result for any count)");
+
+/// Registers option `name` taking a name of `table` (checked by CLI11, default
+/// shown), with help `what` + mrf::enum_help(table) + `after`.
+template <class E, std::size_t N>
+CLI::Option* add_enum_option(CLI::App* cmd, const std::string& name, std::string& value,
+                             const std::array<mrf::EnumName<E>, N>& table, const std::string& what,
+                             const std::string& after = "") {
+  return cmd->add_option(name, value, what + mrf::enum_help(table) + after)
+      ->capture_default_str()
+      ->check(CLI::IsMember(mrf::enum_names(table)));
+}
 
 /// Registers -k, --seed, the schedule, the model and optimizer options,
 /// --labels, --report and --quiet on a subcommand. `sites` names the sites in

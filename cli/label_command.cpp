@@ -352,10 +352,7 @@ std::function<int()> add_label_command(CLI::App& app) {
                                      "one thread unless --threads is given)")
                           ->capture_default_str()
                           ->check(integer_in(1, 1024));
-  cmd->add_option("--sites", args->sites,
-                  "Mesh element carrying the labels: " + mrf::enum_help(mrf::mesh::site_kind_names))
-      ->capture_default_str()
-      ->check(CLI::IsMember(mrf::enum_names(mrf::mesh::site_kind_names)));
+  add_enum_option(cmd, "--sites", args->sites, mrf::mesh::site_kind_names, "Mesh element carrying the labels: ");
   std::string builtins;
   for (const std::string& b : mrf::mesh::builtin_vertex_attributes()) builtins += (builtins.empty() ? "" : ", ") + b;
   cmd->add_option("-a,--attribute", args->attribute,

@@ -5,20 +5,16 @@
 
 #include <mrf/error.hpp>
 
+#include "common.hpp"
+
 namespace meshmrf_cli {
 
 void add_picture_options(CLI::App* cmd, PictureArgs& a, const std::string& prefix, bool shading) {
   cmd->add_option("--" + prefix + "size", a.size, "Picture size WIDTHxHEIGHT in pixels, each 1..16384")
       ->capture_default_str();
-  cmd->add_option("--" + prefix + "view", a.view,
-                  "Direction the mesh is seen from, relative to the up axis: " +
-                      mrf::enum_help(mrf::mesh::render_view_names))
-      ->capture_default_str()
-      ->check(CLI::IsMember(mrf::enum_names(mrf::mesh::render_view_names)));
-  cmd->add_option("--" + prefix + "up", a.up,
-                  "World axis drawn upwards: " + mrf::enum_help(mrf::mesh::render_up_names))
-      ->capture_default_str()
-      ->check(CLI::IsMember(mrf::enum_names(mrf::mesh::render_up_names)));
+  add_enum_option(cmd, "--" + prefix + "view", a.view, mrf::mesh::render_view_names,
+                  "Direction the mesh is seen from, relative to the up axis: ");
+  add_enum_option(cmd, "--" + prefix + "up", a.up, mrf::mesh::render_up_names, "World axis drawn upwards: ");
   if (!shading) return;
   CLI::Option* flat = cmd->add_flag("--flat", a.flat, "Flat shading: every face one shade (crease angle 0)");
   CLI::Option* smooth =
