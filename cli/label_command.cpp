@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <mrf/error.hpp>
+#include <mrf/format.hpp>
 #include <mrf/label.hpp>
 #include <mrf/mesh/read_mesh.hpp>
 #include <mrf/mesh/render.hpp>
@@ -73,13 +74,9 @@ mrf::mesh::MeshFormat out_format(const LabelArgs& a) {
   if (!a.out_format.empty()) return mrf::mesh::parse_mesh_format(a.out_format);
   if (const auto f = mrf::mesh::mesh_format_of(a.out)) return *f;
   if (a.out == "-" || std::filesystem::path(a.out).extension().empty()) return mrf::mesh::MeshFormat::ply;
-  std::string extensions, names;
-  for (const auto& [format, name, help] : mrf::mesh::mesh_format_names) {
-    extensions += (extensions.empty() ? "." : ", .") + std::string(name);
-    names += (names.empty() ? "" : "|") + std::string(name);
-  }
-  throw mrf::Error("-o " + a.out + ": not a mesh format meshmrf writes (" + extensions + "; or --out-format " + names +
-                   ")");
+  const std::vector<std::string> names = mrf::enum_names(mrf::mesh::mesh_format_names);
+  throw mrf::Error("-o " + a.out + ": not a mesh format meshmrf writes (." + mrf::join(names, ", .") +
+                   "; or --out-format " + mrf::join(names, "|") + ")");
 }
 
 // Region sizes binned by powers of two: [1], [2, 3], [4, 7], ...
@@ -327,10 +324,8 @@ int run_batch(const LabelArgs& a) {
     worker();
   }
   std::sort(failed.begin(), failed.end());
-  std::string list;
-  for (const std::string& f : failed) list += (list.empty() ? "" : ", ") + f;
   std::fprintf(stderr, "meshmrf: labelled %zu of %zu meshes into %s%s%s\n", meshes.size() - failed.size(),
-               meshes.size(), a.output_dir.c_str(), failed.empty() ? "" : "; failed: ", list.c_str());
+               meshes.size(), a.output_dir.c_str(), failed.empty() ? "" : "; failed: ", mrf::join(failed).c_str());
   return failed.empty() ? 0 : 1;
 }
 
@@ -353,13 +348,11 @@ std::function<int()> add_label_command(CLI::App& app) {
                           ->capture_default_str()
                           ->check(integer_in(1, 1024));
   add_enum_option(cmd, "--sites", args->sites, mrf::mesh::site_kind_names, "Mesh element carrying the labels: ");
-  std::string builtins;
-  for (const std::string& b : mrf::mesh::builtin_vertex_attributes()) builtins += (builtins.empty() ? "" : ", ") + b;
   cmd->add_option("-a,--attribute", args->attribute,
                   "Per-vertex attribute: KIND[:MEASURE[:P]] with KIND curvature (normal cycle), curvature-jet or "
                   "roughness, MEASURE max|min|mean|gauss|absmax (none for roughness: roughness::P), P the neighbourhood radius as a fraction of the "
                   "bounding box's largest side (e.g. curvature:max:0.06; no P or 0 = the ring neighbourhood); a text file (one row per "
-                  "vertex, d columns); ply:NAME (a vertex property of a PLY mesh); or a built-in: " + builtins +
+                  "vertex, d columns); ply:NAME (a vertex property of a PLY mesh); or a built-in: " + mrf::join(mrf::mesh::builtin_vertex_attributes()) +
                   ". Face sites: sdf, area, vertex:SPEC (a vertex attribute averaged over the corners), a file or "
                   "ply:NAME (default vertex:mean-curvature); edge sites: dihedral (default), length, vertex:SPEC, "
                   "a file (default for vertices: mean-curvature)");

@@ -11,6 +11,7 @@
 #include <CGAL/mesh_segmentation.h>
 
 #include <mrf/error.hpp>
+#include <mrf/format.hpp>
 #include <mrf/mesh/vertex_attribute.hpp>
 #include <mrf/text_io.hpp>
 
@@ -20,12 +21,6 @@ namespace mrf::mesh {
 namespace {
 
 using FI = SurfaceMesh::Face_index;
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string text;
-  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
-  return text.empty() ? "none" : text;
-}
 
 Eigen::MatrixXd face_sdf(const MeshInput& input, const std::string& spec, const AttributeOptions& options) {
   const SurfaceMesh& mesh = input.mesh;
@@ -78,7 +73,7 @@ Eigen::MatrixXd face_attribute(const MeshInput& input, const std::string& spec, 
     const auto [map, found] = mesh.property_map<FI, double>(std::string(ply_face_property_prefix) + name);
     if (!found)
       throw Error("attribute '" + spec + "': " + input.path + " has no per-face PLY property '" + name +
-                  "' (available: " + joined(ply_face_property_names(mesh)) + ")");
+                  "' (available: " + join(ply_face_property_names(mesh), ", ", "none") + ")");
     Eigen::MatrixXd out(n, 1);
     for (const FI f : mesh.faces()) out(f.idx(), 0) = map[f];
     return out;
@@ -94,7 +89,7 @@ Eigen::MatrixXd face_attribute(const MeshInput& input, const std::string& spec, 
   std::error_code ec;
   if (!std::filesystem::exists(spec, ec))
     throw Error("attribute '" + spec + "': no such file or face built-in (built-ins: " +
-                joined(builtin_element_attributes(SiteKind::face)) + ", vertex:SPEC, ply:NAME)");
+                join(builtin_element_attributes(SiteKind::face)) + ", vertex:SPEC, ply:NAME)");
   return read_matrix_file(spec, static_cast<std::size_t>(n), "face");
 }
 
@@ -131,7 +126,7 @@ Eigen::MatrixXd edge_attribute(const MeshInput& input, const std::string& spec, 
   std::error_code ec;
   if (!std::filesystem::exists(spec, ec))
     throw Error("attribute '" + spec + "': no such file or edge built-in (built-ins: " +
-                joined(builtin_element_attributes(SiteKind::edge)) + ", vertex:SPEC)");
+                join(builtin_element_attributes(SiteKind::edge)) + ", vertex:SPEC)");
   return read_matrix_file(spec, static_cast<std::size_t>(n), "edge");
 }
 

@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include <mrf/error.hpp>
+#include <mrf/format.hpp>
 #include <mrf/mesh/vertex_sites.hpp>
 
 namespace mrf::mesh {
@@ -90,12 +91,9 @@ SiteGraph edge_site_graph(const SurfaceMesh& mesh, int threads) {
 }  // namespace
 
 SiteKind parse_site_kind(std::string_view name) {
-  std::string known;
-  for (const auto& [kind, kind_name, help] : site_kind_names) {
+  for (const auto& [kind, kind_name, help] : site_kind_names)
     if (kind_name == name) return kind;
-    known += (known.empty() ? "" : ", ") + std::string(kind_name);
-  }
-  throw Error("sites '" + std::string(name) + "': unknown site kind (known: " + known + ")");
+  throw Error("sites '" + std::string(name) + "': unknown site kind (known: " + join(enum_names(site_kind_names)) + ")");
 }
 
 std::size_t site_count(const SurfaceMesh& mesh, SiteKind kind) {

@@ -4,21 +4,12 @@
 #include <filesystem>
 
 #include <mrf/error.hpp>
+#include <mrf/format.hpp>
 #include <mrf/mesh/dihedral_mean_curvature.hpp>
 #include <mrf/mesh/attribute_spec.hpp>
 #include <mrf/text_io.hpp>
 
 namespace mrf::mesh {
-namespace {
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string text;
-  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
-  return text.empty() ? "none" : text;
-}
-
-}  // namespace
-
 const std::vector<std::string>& builtin_vertex_attributes() {
   static const std::vector<std::string> names{"mean-curvature", "x", "y", "z", "xyz"};
   return names;
@@ -44,7 +35,7 @@ Eigen::MatrixXd vertex_attribute(const MeshInput& input, const std::string& spec
         std::string(ply_property_prefix) + name);
     if (!found)
       throw Error("attribute '" + spec + "': " + input.path + " has no per-vertex PLY property '" +
-                  name + "' (available: " + joined(ply_vertex_property_names(mesh)) + ")");
+                  name + "' (available: " + join(ply_vertex_property_names(mesh), ", ", "none") + ")");
     Eigen::MatrixXd values(n, 1);
     for (Eigen::Index i = 0; i < n; ++i) values(i, 0) = map[SurfaceMesh::Vertex_index(static_cast<SurfaceMesh::size_type>(i))];
     return values;
@@ -64,7 +55,7 @@ Eigen::MatrixXd vertex_attribute(const MeshInput& input, const std::string& spec
   std::error_code ec;
   if (!std::filesystem::exists(spec, ec))
     throw Error("attribute '" + spec + "': no such file or built-in (built-ins: curvature[:MEASURE[:P]], "
-                "curvature-jet[:MEASURE[:P]], roughness[::P], " + joined(builtin_vertex_attributes()) + ", ply:NAME)");
+                "curvature-jet[:MEASURE[:P]], roughness[::P], " + join(builtin_vertex_attributes()) + ", ply:NAME)");
   return read_matrix_file(spec, static_cast<std::size_t>(n), "vertex");
 }
 

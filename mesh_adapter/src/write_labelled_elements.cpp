@@ -9,6 +9,7 @@
 #include <ostream>
 
 #include <mrf/error.hpp>
+#include <mrf/format.hpp>
 #include <mrf/mesh/palette.hpp>
 #include <mrf/text_io.hpp>
 
@@ -258,12 +259,9 @@ std::vector<std::uint8_t> vertex_labels_from_edges(const SurfaceMesh& mesh,
 }
 
 MeshFormat parse_mesh_format(std::string_view name) {
-  std::string known;
-  for (const auto& [format, format_name, help] : mesh_format_names) {
+  for (const auto& [format, format_name, help] : mesh_format_names)
     if (format_name == name) return format;
-    known += (known.empty() ? "" : ", ") + std::string(format_name);
-  }
-  throw Error("mesh format '" + std::string(name) + "': unknown (known: " + known + ")");
+  throw Error("mesh format '" + std::string(name) + "': unknown (known: " + join(enum_names(mesh_format_names)) + ")");
 }
 
 std::optional<MeshFormat> mesh_format_of(std::string_view path) {

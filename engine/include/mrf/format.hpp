@@ -1,13 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file format.hpp
-/// Numbers in messages: the shortest text that reads back as the same double,
+/// Numbers and lists in messages. Numbers: the shortest text that reads back as the same double,
 /// so that a value the user typed is shown as typed ("-0.1", not
 /// "-0.10000000000000001").
 
 #include <charconv>
 #include <cstdio>
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace mrf {
 
@@ -25,6 +27,14 @@ inline std::string format_number(double x, int digits) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.*g", digits, x);
   return buf;
+}
+
+/// The parts separated by `sep` ("a, b, c"), or `none` if there is no part.
+inline std::string join(const std::vector<std::string>& parts, std::string_view sep = ", ",
+                        std::string_view none = "") {
+  std::string text;
+  for (std::size_t i = 0; i < parts.size(); ++i) text += (i == 0 ? "" : std::string(sep)) + parts[i];
+  return parts.empty() ? std::string(none) : text;
 }
 
 }  // namespace mrf
