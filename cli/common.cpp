@@ -24,12 +24,11 @@ namespace {
 std::pair<int, int> parse_k_range(const std::string& text) {
   const std::size_t colon = text.find(':');
   auto number = [&](const std::string& part) {
-    if (part.empty() || part.size() > 3 || part.find_first_not_of("0123456789") != std::string::npos)
+    if (colon == std::string::npos || part.empty() || part.size() > 3 ||
+        part.find_first_not_of("0123456789") != std::string::npos)
       throw mrf::Error("--k-range: expected A:B with integers 1 <= A <= B <= 255, got '" + text + "'");
     return std::stoi(part);
   };
-  if (colon == std::string::npos)
-    throw mrf::Error("--k-range: expected A:B with integers 1 <= A <= B <= 255, got '" + text + "'");
   const int lo = number(text.substr(0, colon)), hi = number(text.substr(colon + 1));
   if (lo < 1) throw mrf::Error("--k-range: A must be at least 1, got " + std::to_string(lo));
   if (hi > 255) throw mrf::Error("--k-range: B must be at most 255, got " + std::to_string(hi));
@@ -58,6 +57,22 @@ CLI::Validator number_check(bool (*ok)(double), const std::string& what) {
         return std::string();
       },
       what);
+}
+
+// CLI11 check by one of the parsers above: its message without the `option`
+// prefix, which CLI11 adds itself.
+template <class Parse>
+CLI::Validator parse_check(Parse parse, const std::string& option, const std::string& name) {
+  return CLI::Validator(
+      [parse, skip = option.size()](std::string& v) {
+        try {
+          parse(v);
+        } catch (const mrf::Error& e) {
+          return std::string(e.what()).substr(skip);
+        }
+        return std::string();
+      },
+      name);
 }
 
 }  // namespace
@@ -96,28 +111,10 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& sites, co
                       "), or auto: label with every C of --k-range and keep the best by --k-criterion "
                       "(docs/algorithm.md)")
       ->required()
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            try {
-              parse_labels_spec(v);
-            } catch (const mrf::Error& e) {
-              return std::string(e.what()).substr(4);  // CLI11 prefixes the option name
-            }
-            return std::string();
-          },
-          "INT in [1 - 255] or auto"));
+      ->check(parse_check(parse_labels_spec, "-k: ", "INT in [1 - 255] or auto"));
   a.k_range_option = cmd->add_option("--k-range", a.k_range, "With -k auto: the range A:B of C tried")
                          ->capture_default_str()
-                         ->check(CLI::Validator(
-                             [](std::string& v) {
-                               try {
-                                 parse_k_range(v);
-                               } catch (const mrf::Error& e) {
-                                 return std::string(e.what()).substr(11);  // "--k-range: "
-                               }
-                               return std::string();
-                             },
-                             "A:B"));
+                         ->check(parse_check(parse_k_range, "--k-range: ", "A:B"));
   a.k_criterion_option = add_enum_option(cmd, "--k-criterion", a.k_criterion, mrf::label_criterion_names,
                                          "With -k auto: the score C is chosen by: ");
   cmd->add_option("--labels", a.labels_file, "Write the labels, one integer per line, in " + order);
