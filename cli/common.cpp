@@ -172,8 +172,6 @@ mrf::LabelOptions make_label_options(const ModelArgs& a, Progress& progress) {
   const int top = labels != 0 ? labels : parse_k_range(a.k_range).second;
   if (a.certify && top > 2)
     throw mrf::Error("--certify needs -k 1 or 2, or -k auto with --k-range up to 2 (the exact minimum is a single cut)");
-  if ((a.beta && !std::isfinite(*a.beta)) || (a.beta2 && !std::isfinite(*a.beta2)))
-    throw mrf::Error("--beta and --beta2 must be finite numbers");
   const auto given = [](const CLI::Option* option) { return option && option->count() > 0; };
   mrf::LabelOptions o = mrf::preset_options(mrf::parse_label_preset(a.preset));
   o.labels = labels;
