@@ -203,9 +203,7 @@ Attempt solve_attempt(const ConfigurationCounts& cc, int C, bool has3, bool has2
 
 PriorEstimate estimate_prior(const SiteGraph& graph, const Labelling& labels, int C,
                              const DerinElliottOptions& options) {
-  if (labels.size() != graph.size())
-    throw Error("labelling has " + std::to_string(labels.size()) + " entries for " + std::to_string(graph.size()) +
-                " sites");
+  check_labelling_size(labels, graph.size());
   label_counts(labels, C);
   const bool has3 = !graph.triples().empty(), has2 = !graph.pairs().empty();
   if (!(options.weight_quantum > 0.0) || !std::isfinite(options.weight_quantum))

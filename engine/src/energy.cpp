@@ -25,6 +25,11 @@ std::vector<std::size_t> label_counts(const Labelling& labels, int C) {
   return counts;
 }
 
+void check_labelling_size(const Labelling& labels, std::size_t sites) {
+  if (labels.size() != sites)
+    throw Error("labelling has " + std::to_string(labels.size()) + " entries for " + std::to_string(sites) + " sites");
+}
+
 namespace {
 
 struct Factored {
@@ -116,9 +121,7 @@ Energy::Energy(const SiteGraph& graph, const Model& model, const Eigen::MatrixXd
 }
 
 void Energy::check(const Labelling& labels) const {
-  if (labels.size() != graph_->size())
-    throw Error("labelling has " + std::to_string(labels.size()) + " entries for " +
-                std::to_string(graph_->size()) + " sites");
+  check_labelling_size(labels, graph_->size());
   for (std::size_t s = 0; s < labels.size(); ++s)
     if (labels[s] >= labels_)
       throw Error("site " + std::to_string(s) + ": label " + std::to_string(labels[s]) + " out of range (C = " +

@@ -12,9 +12,7 @@
 namespace mrf {
 
 Labelling filter_labels(const SiteGraph& graph, Labelling labels, int C, FilterRule rule, int passes, int threads) {
-  if (labels.size() != graph.size())
-    throw Error("labelling has " + std::to_string(labels.size()) + " entries for " + std::to_string(graph.size()) +
-                " sites");
+  check_labelling_size(labels, graph.size());
   if (passes < 0) throw Error("filter passes must be >= 0");
   if (threads < 0) throw Error("threads must be >= 0");
   label_counts(labels, C);  // validates the range

@@ -53,9 +53,7 @@ std::vector<Config> pool_configurations(const SiteGraph& graph, const Labelling&
 
 PriorEstimate estimate_prior_mpl(const SiteGraph& graph, const Labelling& labels, int C,
                                  const PseudoLikelihoodOptions& options) {
-  if (labels.size() != graph.size())
-    throw Error("labelling has " + std::to_string(labels.size()) + " entries for " + std::to_string(graph.size()) +
-                " sites");
+  check_labelling_size(labels, graph.size());
   if (options.alpha && static_cast<int>(options.alpha->size()) != C)
     throw Error("pseudo-likelihood: " + std::to_string(options.alpha->size()) + " fixed alpha values for " +
                 std::to_string(C) + " labels");

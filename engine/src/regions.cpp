@@ -25,9 +25,7 @@ struct SameLabel {
 }  // namespace
 
 Regions find_regions(const SiteGraph& graph, const Labelling& labels) {
-  if (labels.size() != graph.size())
-    throw Error("labelling has " + std::to_string(labels.size()) + " entries for " + std::to_string(graph.size()) +
-                " sites");
+  check_labelling_size(labels, graph.size());
   // The neighbour graph stores both directions of every relation, so the
   // depth-first components of the directed graph are the undirected ones.
   boost::filtered_graph<SiteGraph, SameLabel> same(graph, SameLabel{&labels});

@@ -20,4 +20,7 @@ inline constexpr int max_labels = 255;
 /// \param labels n labels, each < C
 std::vector<std::size_t> label_counts(const Labelling& labels, int C);
 
+/// \throws mrf::Error "labelling has N entries for n sites" unless labels has `sites` entries
+void check_labelling_size(const Labelling& labels, std::size_t sites);
+
 }  // namespace mrf
