@@ -52,7 +52,7 @@ int run_attribute(const AttributeArgs& a) {
                 report.bbox_max_side, values.minCoeff(), values.maxCoeff(), values.mean());
   progress.line(line);
   OutputSet written;
-  if (!a.out.empty()) {
+  written.write(a.out, [&] {
     mrf::write_file_atomically(
         a.out,
         [&](std::ostream& os) {
@@ -63,12 +63,8 @@ int run_attribute(const AttributeArgs& a) {
           }
         },
         false);
-    written.add(a.out);
-  }
-  if (!a.render.empty()) {
-    mrf::mesh::write_png(a.render, mrf::mesh::render_scalar(input.mesh, values, picture));
-    written.add(a.render);
-  }
+  });
+  written.write(a.render, [&] { mrf::mesh::write_png(a.render, mrf::mesh::render_scalar(input.mesh, values, picture)); });
   written.commit();
   char done[96];
   std::snprintf(done, sizeof done, "done in %.3f s", seconds_since(start));

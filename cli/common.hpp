@@ -135,6 +135,13 @@ PictureFormat picture_format(const std::string& option, const std::string& path,
 class OutputSet {
  public:
   void add(const std::string& path);
+  /// Unless `path` is empty (the output is not asked for): runs write(), then add(path).
+  template <class Write>
+  void write(const std::string& path, Write&& write) {
+    if (path.empty()) return;
+    write();
+    add(path);
+  }
   void commit() { written_.clear(); }
   ~OutputSet();
 

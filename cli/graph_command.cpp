@@ -71,10 +71,7 @@ int label_and_report(const ModelArgs& m, const mrf::SiteGraph& graph, const Eige
   const auto t = std::chrono::steady_clock::now();
   OutputSet written;
   extra(result, written);
-  if (!m.labels_file.empty()) {
-    mrf::write_labels_file(m.labels_file, result.labels);
-    written.add(m.labels_file);
-  }
+  written.write(m.labels_file, [&] { mrf::write_labels_file(m.labels_file, result.labels); });
   const double write_s = seconds_since(t);
   if (!m.report.empty()) {
     ReportInput r;

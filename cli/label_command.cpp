@@ -168,24 +168,13 @@ int run_label(const LabelArgs& a) {
   // outputs keep a line for them (-1), so that line j is input element j.
   const std::vector<mrf::SiteIndex> sites = mrf::mesh::input_sites(input, kind);
   OutputSet written;
-  if (!a.out.empty()) {
-    mrf::mesh::write_labelled_mesh(a.out, input, kind, result.labels, format, !a.ascii);
-    written.add(a.out);
-  }
-  if (!a.model.labels_file.empty()) {
-    write_per_input_element(a.model.labels_file, sites, result.labels);
-    written.add(a.model.labels_file);
-  }
-  if (!a.regions.empty()) {
-    write_per_input_element(a.regions, sites, regions.region);
-    written.add(a.regions);
-  }
+  written.write(a.out, [&] { mrf::mesh::write_labelled_mesh(a.out, input, kind, result.labels, format, !a.ascii); });
+  written.write(a.model.labels_file, [&] { write_per_input_element(a.model.labels_file, sites, result.labels); });
+  written.write(a.regions, [&] { write_per_input_element(a.regions, sites, regions.region); });
   const double write_s = seconds_since(t);
   t = std::chrono::steady_clock::now();
-  if (!a.render.empty()) {
-    mrf::mesh::write_png(a.render, mrf::mesh::render_labels(input.mesh, kind, result.labels, picture));
-    written.add(a.render);
-  }
+  written.write(a.render,
+                [&] { mrf::mesh::write_png(a.render, mrf::mesh::render_labels(input.mesh, kind, result.labels, picture)); });
   const double render_s = seconds_since(t);
 
   if (!a.model.report.empty()) {
