@@ -9,6 +9,7 @@
 #include <vector>
 #include <ostream>
 #include <string>
+#include <utility>
 
 #include <mrf/error.hpp>
 #include <mrf/mesh/attribute_spec.hpp>
@@ -33,19 +34,10 @@ struct AttributeArgs {
   bool quiet = false;
 };
 
-// The shape diameter function: one value per face; drawn as the mean of each
-// vertex's faces.
-int run_sdf(const AttributeArgs& a) {
-  const auto start = std::chrono::steady_clock::now();
-  Progress progress(a.quiet);
-  if (!a.measure.empty() || !a.radius.empty())
-    throw mrf::Error("--kind sdf takes --rays and --cone, not --measure or --radius");
-  check_outputs({a.out, a.render}, {a.mesh});
-  if (!a.render.empty()) picture_format("--render", a.render, {PictureFormat::png});
-  const mrf::mesh::RenderOptions picture = render_options(a.picture, "render-");
-  progress.line("reading " + a.mesh);
-  const mrf::mesh::MeshInput input = mrf::mesh::read_mesh(a.mesh);
-  for (const std::string& w : input.warnings) progress.warning(w);
+// The shape diameter function: one value per face, and per vertex the mean
+// of its faces' (what --render draws).
+std::pair<Eigen::VectorXd, Eigen::VectorXd> sdf_values(const AttributeArgs& a, const mrf::mesh::MeshInput& input,
+                                                       Progress& progress) {
   mrf::mesh::ShapeDiameterOptions o;
   o.rays = a.rays;
   o.cone_angle = a.cone * std::numbers::pi / 180;
@@ -64,50 +56,19 @@ int run_sdf(const AttributeArgs& a) {
   std::snprintf(line, sizeof line, "sdf: %zu faces, %zu of %zu rays counted", r.values.size(), r.rays_counted,
                 r.rays_cast);
   progress.line(line);
-  OutputSet written;
-  if (!a.out.empty()) {
-    mrf::write_file_atomically(
-        a.out,
-        [&](std::ostream& os) {
-          char buf[32];
-          for (const double v : r.values) os << (std::snprintf(buf, sizeof buf, "%.17g\n", v), buf);
-        },
-        false);
-    written.add(a.out);
-  }
-  if (!a.render.empty()) {
-    const auto& m = input.mesh;
-    Eigen::VectorXd sum = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m.number_of_vertices())), count = sum;
-    for (const auto f : m.faces())
-      for (const auto v : m.vertices_around_face(m.halfedge(f))) sum[v.idx()] += r.values[f.idx()], count[v.idx()] += 1;
-    mrf::mesh::write_png(a.render, mrf::mesh::render_scalar(m, sum.cwiseQuotient(count.cwiseMax(1.0)), picture));
-    written.add(a.render);
-  }
-  written.commit();
-  char done[96];
-  std::snprintf(done, sizeof done, "done in %.3f s", seconds_since(start));
-  progress.line(done);
-  if (!a.out.empty()) progress.line("wrote " + a.out);
-  if (!a.render.empty()) progress.line("wrote " + a.render);
-  return 0;
+  const auto& m = input.mesh;
+  const Eigen::VectorXd faces = Eigen::Map<const Eigen::VectorXd>(r.values.data(), static_cast<Eigen::Index>(r.values.size()));
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m.number_of_vertices())), count = sum;
+  for (const auto f : m.faces())
+    for (const auto v : m.vertices_around_face(m.halfedge(f))) sum[v.idx()] += faces[f.idx()], count[v.idx()] += 1;
+  return {faces, sum.cwiseQuotient(count.cwiseMax(1.0))};
 }
 
-int run_attribute(const AttributeArgs& a) {
-  if (a.kind == "sdf") return run_sdf(a);
-  const auto start = std::chrono::steady_clock::now();
-  Progress progress(a.quiet);
-  check_outputs({a.out, a.render}, {a.mesh});
-  if (!a.render.empty()) picture_format("--render", a.render, {PictureFormat::png});
-  const mrf::mesh::RenderOptions picture = render_options(a.picture, "render-");
-  // The options spell a spec KIND:MEASURE:RADIUS, parsed as `label -a` parses
-  // it: the same specs are accepted, with the same meaning and messages.
-  mrf::mesh::AttributeSpec parsed = mrf::mesh::parse_attribute_spec(a.kind + ":" + a.measure + ":" + a.radius);
+// A geometric vertex attribute: the values, and the same per vertex.
+std::pair<Eigen::VectorXd, Eigen::VectorXd> vertex_values(const AttributeArgs& a, mrf::mesh::AttributeSpec parsed,
+                                                          const mrf::mesh::MeshInput& input, Progress& progress) {
   parsed.threads = static_cast<unsigned>(a.threads);
   parsed.on_stage = [&progress](std::string_view s) { progress.line(std::string(s)); };
-  progress.line("reading " + a.mesh);
-  const mrf::mesh::MeshInput input = mrf::mesh::read_mesh(a.mesh);
-  for (const std::string& w : input.warnings) progress.warning(w);
-  if (!a.render.empty() && input.mesh.number_of_faces() == 0) throw mrf::Error(a.mesh + ": no faces to draw for --render");
   progress.line("computing " + mrf::mesh::to_string(parsed));
   mrf::mesh::AttributeReport report;
   const Eigen::VectorXd values = mrf::mesh::compute_attribute(input.mesh, parsed, report);
@@ -117,8 +78,29 @@ int run_attribute(const AttributeArgs& a) {
                 report.spec.c_str(), report.neighbourhood.c_str(), report.radius, report.radius_fraction,
                 report.bbox_max_side, values.minCoeff(), values.maxCoeff(), values.mean());
   progress.line(line);
+  return {values, values};
+}
+
+int run_attribute(const AttributeArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
+  Progress progress(a.quiet);
+  const bool sdf = a.kind == "sdf";
+  if (sdf && (!a.measure.empty() || !a.radius.empty()))
+    throw mrf::Error("--kind sdf takes --rays and --cone, not --measure or --radius");
+  // The options spell a spec KIND:MEASURE:RADIUS, parsed as `label -a` parses
+  // it: the same specs are accepted, with the same meaning and messages.
+  const mrf::mesh::AttributeSpec spec =
+      sdf ? mrf::mesh::AttributeSpec{} : mrf::mesh::parse_attribute_spec(a.kind + ":" + a.measure + ":" + a.radius);
+  check_outputs({a.out, a.render}, {a.mesh});
+  if (!a.render.empty()) picture_format("--render", a.render, {PictureFormat::png});
+  const mrf::mesh::RenderOptions picture = render_options(a.picture, "render-");
+  progress.line("reading " + a.mesh);
+  const mrf::mesh::MeshInput input = mrf::mesh::read_mesh(a.mesh);
+  for (const std::string& w : input.warnings) progress.warning(w);
+  if (!a.render.empty() && input.mesh.number_of_faces() == 0) throw mrf::Error(a.mesh + ": no faces to draw for --render");
+  const auto [values, per_vertex] = sdf ? sdf_values(a, input, progress) : vertex_values(a, spec, input, progress);
   OutputSet written;
-  if (!a.out.empty()) {
+  written.write(a.out, [&] {
     mrf::write_file_atomically(
         a.out,
         [&](std::ostream& os) {
@@ -129,12 +111,9 @@ int run_attribute(const AttributeArgs& a) {
           }
         },
         false);
-    written.add(a.out);
-  }
-  if (!a.render.empty()) {
-    mrf::mesh::write_png(a.render, mrf::mesh::render_scalar(input.mesh, values, picture));
-    written.add(a.render);
-  }
+  });
+  written.write(a.render,
+                [&] { mrf::mesh::write_png(a.render, mrf::mesh::render_scalar(input.mesh, per_vertex, picture)); });
   written.commit();
   char done[96];
   std::snprintf(done, sizeof done, "done in %.3f s", seconds_since(start));

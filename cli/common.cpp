@@ -24,12 +24,11 @@ namespace {
 std::pair<int, int> parse_k_range(const std::string& text) {
   const std::size_t colon = text.find(':');
   auto number = [&](const std::string& part) {
-    if (part.empty() || part.size() > 3 || part.find_first_not_of("0123456789") != std::string::npos)
+    if (colon == std::string::npos || part.empty() || part.size() > 3 ||
+        part.find_first_not_of("0123456789") != std::string::npos)
       throw mrf::Error("--k-range: expected A:B with integers 1 <= A <= B <= 255, got '" + text + "'");
     return std::stoi(part);
   };
-  if (colon == std::string::npos)
-    throw mrf::Error("--k-range: expected A:B with integers 1 <= A <= B <= 255, got '" + text + "'");
   const int lo = number(text.substr(0, colon)), hi = number(text.substr(colon + 1));
   if (lo < 1) throw mrf::Error("--k-range: A must be at least 1, got " + std::to_string(lo));
   if (hi > 255) throw mrf::Error("--k-range: B must be at most 255, got " + std::to_string(hi));
@@ -60,10 +59,26 @@ CLI::Validator number_check(bool (*ok)(double), const std::string& what) {
       what);
 }
 
+// CLI11 check by one of the parsers above: its message without the `option`
+// prefix, which CLI11 adds itself.
+template <class Parse>
+CLI::Validator parse_check(Parse parse, const std::string& option, const std::string& name) {
+  return CLI::Validator(
+      [parse, skip = option.size()](std::string& v) {
+        try {
+          parse(v);
+        } catch (const mrf::Error& e) {
+          return std::string(e.what()).substr(skip);
+        }
+        return std::string();
+      },
+      name);
+}
+
 }  // namespace
 
-void add_threads_and_quiet(CLI::App* cmd, int& threads, bool& quiet) {
-  cmd->add_option("--threads", threads, "Threads, 0 = all cores (same result for any count)")
+void add_threads_and_quiet(CLI::App* cmd, int& threads, bool& quiet, const std::string& threads_help) {
+  cmd->add_option("--threads", threads, threads_help)
       ->capture_default_str()
       ->check(integer_in(0, 1024));
   cmd->add_flag("-q,--quiet", quiet, "No progress on stderr");
@@ -96,33 +111,12 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& sites, co
                       "), or auto: label with every C of --k-range and keep the best by --k-criterion "
                       "(docs/algorithm.md)")
       ->required()
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            try {
-              parse_labels_spec(v);
-            } catch (const mrf::Error& e) {
-              return std::string(e.what()).substr(4);  // CLI11 prefixes the option name
-            }
-            return std::string();
-          },
-          "INT in [1 - 255] or auto"));
+      ->check(parse_check(parse_labels_spec, "-k: ", "INT in [1 - 255] or auto"));
   a.k_range_option = cmd->add_option("--k-range", a.k_range, "With -k auto: the range A:B of C tried")
                          ->capture_default_str()
-                         ->check(CLI::Validator(
-                             [](std::string& v) {
-                               try {
-                                 parse_k_range(v);
-                               } catch (const mrf::Error& e) {
-                                 return std::string(e.what()).substr(11);  // "--k-range: "
-                               }
-                               return std::string();
-                             },
-                             "A:B"));
-  a.k_criterion_option =
-      cmd->add_option("--k-criterion", a.k_criterion,
-                      "With -k auto: the score C is chosen by: " + mrf::enum_help(mrf::label_criterion_names))
-          ->capture_default_str()
-          ->check(CLI::IsMember(mrf::enum_names(mrf::label_criterion_names)));
+                         ->check(parse_check(parse_k_range, "--k-range: ", "A:B"));
+  a.k_criterion_option = add_enum_option(cmd, "--k-criterion", a.k_criterion, mrf::label_criterion_names,
+                                         "With -k auto: the score C is chosen by: ");
   cmd->add_option("--labels", a.labels_file, "Write the labels, one integer per line, in " + order);
   cmd->add_option("--report", a.report, "Write a JSON report (parameters, energies, timings)");
   a.seed_option = cmd->add_option("--seed", a.seed, "Random seed (k-means and annealing); same seed, same output")
@@ -142,23 +136,13 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& sites, co
       ->check(finite);
   cmd->add_option("--beta2", a.beta2, "Fix beta2, the 2-site clique weight (default: estimated, see --estimation)")
       ->check(finite);
-  cmd->add_option("--preset", a.preset,
-                  "Settings to start from: " + mrf::enum_help(mrf::label_preset_names) +
-                      ". Explicit options override it")
-      ->capture_default_str()
-      ->check(CLI::IsMember(mrf::enum_names(mrf::label_preset_names)));
+  add_enum_option(cmd, "--preset", a.preset, mrf::label_preset_names, "Settings to start from: ",
+                  ". Explicit options override it");
   a.observation_option =
-      cmd->add_option("--observation", a.observation,
-                      "Observation energy: " + mrf::enum_help(mrf::observation_energy_names))
-          ->capture_default_str()
-          ->check(CLI::IsMember(mrf::enum_names(mrf::observation_energy_names)));
-  a.optimizer_option = cmd->add_option("--optimizer", a.optimizer, "MAP optimizer: " + mrf::enum_help(mrf::optimizer_names))
-                           ->capture_default_str()
-                           ->check(CLI::IsMember(mrf::enum_names(mrf::optimizer_names)));
+      add_enum_option(cmd, "--observation", a.observation, mrf::observation_energy_names, "Observation energy: ");
+  a.optimizer_option = add_enum_option(cmd, "--optimizer", a.optimizer, mrf::optimizer_names, "MAP optimizer: ");
   a.estimation_option =
-      cmd->add_option("--estimation", a.estimation, "Parameter estimation: " + mrf::enum_help(mrf::estimation_names))
-          ->capture_default_str()
-          ->check(CLI::IsMember(mrf::enum_names(mrf::estimation_names)));
+      add_enum_option(cmd, "--estimation", a.estimation, mrf::estimation_names, "Parameter estimation: ");
   a.polish_option =
       cmd->add_flag("--polish", a.polish, "After anneal or gibbs, run ICM to a local minimum (zero-temperature polish)");
   a.certify_option = cmd->add_flag("--certify", a.certify,
@@ -166,10 +150,9 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& sites, co
   a.filter_passes_option = cmd->add_option("--filter-passes", a.filter_passes, "Median filter passes on the k-means labels")
       ->capture_default_str()
       ->check(integer_in(0, 1000));
-  cmd->add_option("--threads", a.threads, "Threads for the site graph, k-means, the filter and the annealing sweeps, 0 = all cores (same result for any count)")
-      ->capture_default_str()
-      ->check(integer_in(0, 1024));
-  cmd->add_flag("-q,--quiet", a.quiet, "No progress on stderr");
+  add_threads_and_quiet(cmd, a.threads, a.quiet,
+                        "Threads for the site graph, k-means, the filter and the annealing sweeps, 0 = all cores "
+                        "(same result for any count)");
 }
 
 std::optional<mrf::SelectLabelsOptions> label_selection(const ModelArgs& a) {
@@ -189,8 +172,6 @@ mrf::LabelOptions make_label_options(const ModelArgs& a, Progress& progress) {
   const int top = labels != 0 ? labels : parse_k_range(a.k_range).second;
   if (a.certify && top > 2)
     throw mrf::Error("--certify needs -k 1 or 2, or -k auto with --k-range up to 2 (the exact minimum is a single cut)");
-  if ((a.beta && !std::isfinite(*a.beta)) || (a.beta2 && !std::isfinite(*a.beta2)))
-    throw mrf::Error("--beta and --beta2 must be finite numbers");
   const auto given = [](const CLI::Option* option) { return option && option->count() > 0; };
   mrf::LabelOptions o = mrf::preset_options(mrf::parse_label_preset(a.preset));
   o.labels = labels;

@@ -9,11 +9,23 @@
 #include <ostream>
 
 #include <mrf/error.hpp>
+#include <mrf/format.hpp>
 #include <mrf/mesh/palette.hpp>
 #include <mrf/text_io.hpp>
 
 namespace mrf::mesh {
 namespace {
+
+template <typename T>
+void put_number(std::string& out, T value) {
+  char digits[32];
+  const auto [stop, ec] = std::to_chars(digits, digits + sizeof digits, value);  // shortest round trip
+  out.append(digits, stop);
+}
+
+std::array<std::uint8_t, 3> colour_of(int label) {
+  return label < 0 ? unlabelled_colour : label_colour(static_cast<unsigned>(label));
+}
 
 // One PLY body in memory, binary little-endian or ASCII, values appended in
 // header order; each record ends with end_record().
@@ -31,16 +43,12 @@ class PlyBody {
       return;
     }
     if (!at_line_start_) text_ += ' ';
-    char digits[32];
-    // Shortest form that reads back to the same value; uchar as a number.
-    const auto [stop, ec] = std::to_chars(digits, digits + sizeof digits,
-                                          std::conditional_t<sizeof(T) == 1, unsigned, T>(value));
-    text_.append(digits, stop);
+    put_number(text_, std::conditional_t<sizeof(T) == 1, unsigned, T>(value));  // uchar as a number
     at_line_start_ = false;
   }
   // label -1: an element without a site.
   void colour_and_label(int label) {
-    for (const std::uint8_t c : label < 0 ? unlabelled_colour : label_colour(static_cast<unsigned>(label))) put(c);
+    for (const std::uint8_t c : colour_of(label)) put(c);
     put(std::int32_t(label));
   }
   void end_record() {
@@ -68,10 +76,6 @@ void check_faces(const std::string& path, const SurfaceMesh& mesh) {
 // An element's label as written: -1 for no site.
 int label_of(SiteIndex site, std::span<const std::uint8_t> labels) { return site == no_site ? -1 : labels[site]; }
 
-std::array<std::uint8_t, 3> colour_of(int label) {
-  return label < 0 ? unlabelled_colour : label_colour(static_cast<unsigned>(label));
-}
-
 // Calls fn(corners, site) for every face of the file in file order: the mesh's
 // faces (site = face index) with the skipped ones (site = no_site) between them.
 template <typename Fn>
@@ -88,13 +92,6 @@ void for_each_input_face(const SurfaceMesh& mesh, std::span<const SkippedFace> s
   }
   for (; next_skipped < skipped.size(); ++next_skipped)
     fn(std::span<const std::uint32_t>(skipped[next_skipped].vertices), no_site);
-}
-
-template <typename T>
-void put_number(std::string& out, T value) {
-  char digits[32];
-  const auto [stop, ec] = std::to_chars(digits, digits + sizeof digits, value);  // shortest round trip
-  out.append(digits, stop);
 }
 
 // What every format writes: the mesh, its skipped faces, the labels, and for
@@ -209,7 +206,7 @@ void write_labelled(const std::string& path, const SurfaceMesh& mesh, const Mesh
   const std::size_t n = site_count(mesh, kind);
   if (labels.size() != n)
     throw Error(path + ": " + std::to_string(labels.size()) + " labels for " + std::to_string(n) + " " +
-                std::string(to_string(kind)) + (n == 1 ? "" : "s"));
+                (kind == SiteKind::vertex && n != 1 ? "vertices" : std::string(to_string(kind)) + (n == 1 ? "" : "s")));
   const std::span<const SkippedFace> skipped =
       input ? std::span<const SkippedFace>(input->skipped_faces) : std::span<const SkippedFace>();
   if (format == MeshFormat::ply) {
@@ -262,12 +259,9 @@ std::vector<std::uint8_t> vertex_labels_from_edges(const SurfaceMesh& mesh,
 }
 
 MeshFormat parse_mesh_format(std::string_view name) {
-  std::string known;
-  for (const auto& [format, format_name, help] : mesh_format_names) {
+  for (const auto& [format, format_name, help] : mesh_format_names)
     if (format_name == name) return format;
-    known += (known.empty() ? "" : ", ") + std::string(format_name);
-  }
-  throw Error("mesh format '" + std::string(name) + "': unknown (known: " + known + ")");
+  throw Error("mesh format '" + std::string(name) + "': unknown (known: " + join(enum_names(mesh_format_names)) + ")");
 }
 
 std::optional<MeshFormat> mesh_format_of(std::string_view path) {
