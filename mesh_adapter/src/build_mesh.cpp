@@ -21,7 +21,12 @@ MeshInput build_mesh(const std::string& path, Soup soup) {
   if (n >= std::numeric_limits<std::uint32_t>::max()) throw Error(path + ": too many vertices");
 
   SurfaceMesh& mesh = input.mesh;
-  mesh.reserve(static_cast<SurfaceMesh::size_type>(n), 0, 0);
+  // A closed mesh has one edge per two face corners; an open one more, for
+  // which the edge arrays grow as usual.
+  const std::size_t faces = soup.face_count();
+  mesh.reserve(static_cast<SurfaceMesh::size_type>(n),
+               static_cast<SurfaceMesh::size_type>(std::min<std::size_t>(soup.corners.size() / 2 + 1, std::numeric_limits<std::uint32_t>::max() / 2)),
+               static_cast<SurfaceMesh::size_type>(std::min<std::size_t>(faces, std::numeric_limits<std::uint32_t>::max())));
   for (std::size_t i = 0; i < n; ++i) {
     const auto& p = soup.points[i];
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
@@ -39,18 +44,19 @@ MeshInput build_mesh(const std::string& path, Soup soup) {
   }
 
   std::size_t degenerate = 0, rejected = 0, first_degenerate = 0, first_rejected = 0;
-  std::vector<SurfaceMesh::Vertex_index> corners;
+  std::vector<SurfaceMesh::Vertex_index> corners, distinct;
   std::vector<std::size_t> kept;  // file index of each face of the mesh
-  kept.reserve(soup.faces.size());
-  for (std::size_t f = 0; f < soup.faces.size(); ++f) {
+  kept.reserve(faces);
+  for (std::size_t f = 0; f < faces; ++f) {
     corners.clear();
-    for (std::int64_t v : soup.faces[f]) {
+    for (std::size_t c = soup.face_starts[f]; c < soup.face_starts[f + 1]; ++c) {
+      const std::int64_t v = soup.corners[c];
       if (v < 0 || static_cast<std::uint64_t>(v) >= n)
         throw Error(path + ": face " + std::to_string(f) + " has vertex index " + std::to_string(v) +
                     ", out of range [0, " + std::to_string(n) + ")");
       corners.emplace_back(static_cast<SurfaceMesh::size_type>(v));
     }
-    std::vector<SurfaceMesh::Vertex_index> distinct = corners;
+    distinct.assign(corners.begin(), corners.end());
     std::sort(distinct.begin(), distinct.end());
     const auto skip = [&] {
       SkippedFace& s = input.skipped_faces.emplace_back();

@@ -5,7 +5,6 @@
 // read_mesh.cpp picks the reader by extension.
 
 #include <array>
-#include <cctype>
 #include <charconv>
 #include <cstdint>
 #include <limits>
@@ -19,16 +18,28 @@
 
 namespace mrf::mesh::detail {
 
-/// What every reader produces before it becomes a halfedge mesh.
+/// What every reader produces before it becomes a halfedge mesh. The faces
+/// are stored flat, without one allocation per face: face f has the vertex
+/// indices corners[face_starts[f]] .. corners[face_starts[f + 1] - 1].
 struct Soup {
   std::vector<std::array<double, 3>> points;
-  std::vector<std::vector<std::int64_t>> faces;
+  std::vector<std::int64_t> corners;
+  std::vector<std::size_t> face_starts{0};
   /// Per-vertex scalar properties (PLY only), each with #points values.
   std::vector<std::pair<std::string, std::vector<double>>> vertex_properties;
   /// Per-face scalar properties (PLY only), each with #faces values.
   std::vector<std::pair<std::string, std::vector<double>>> face_properties;
   /// Problems that did not stop reading.
   std::vector<std::string> warnings;
+
+  std::size_t face_count() const { return face_starts.size() - 1; }
+  /// Ends the face whose corners were appended since the last one.
+  void end_face() { face_starts.push_back(corners.size()); }
+  /// Room for `faces` more faces with `corners` corners in all.
+  void reserve_faces(std::size_t faces, std::size_t corner_count) {
+    face_starts.reserve(face_starts.size() + faces);
+    corners.reserve(corners.size() + corner_count);
+  }
 };
 
 /// The readers: path names the input in messages, bytes is its whole content.
@@ -43,12 +54,14 @@ Soup read_stl(const std::string& path, std::string_view bytes);
 ///         coordinate or a face index out of range
 MeshInput build_mesh(const std::string& path, Soup soup);
 
-inline bool is_space(char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; }
+/// std::isspace in the C locale, inline: ' ', '\t', '\n', '\v', '\f', '\r'.
+inline bool is_space(char c) { return c == ' ' || (c >= '\t' && c <= '\r'); }
 
 // Least memory one vertex and one face of a file cost while reading: the
-// point (or index list) in the soup plus its halfedge-mesh record.
+// point in the soup plus its halfedge-mesh record, and a face's start and at
+// least two corners.
 inline constexpr std::uint64_t bytes_per_vertex = 2 * 3 * sizeof(double);
-inline constexpr std::uint64_t bytes_per_face = sizeof(std::vector<std::int64_t>);
+inline constexpr std::uint64_t bytes_per_face = sizeof(std::size_t) + 2 * sizeof(std::int64_t);
 
 /// Refuses header counts that cannot fit in memory before anything is allocated.
 inline void check_header_counts(const std::string& path, std::uint64_t vertices, std::uint64_t faces) {
@@ -71,13 +84,14 @@ inline bool parse_double(std::string_view token, double& value) {
   return ec == std::errc() && stop == token.data() + token.size();
 }
 
-/// The white-space separated words of line.
-inline std::vector<std::string_view> split_words(std::string_view line) {
-  std::vector<std::string_view> words;
+/// The white-space separated words of line, in words (cleared first, so that
+/// one vector serves every line without allocating).
+inline void split_words(std::string_view line, std::vector<std::string_view>& words) {
+  words.clear();
   std::size_t i = 0;
   while (true) {
     while (i < line.size() && is_space(line[i])) ++i;
-    if (i == line.size()) return words;
+    if (i == line.size()) return;
     const std::size_t start = i;
     while (i < line.size() && !is_space(line[i])) ++i;
     words.push_back(line.substr(start, i - start));

@@ -16,6 +16,7 @@ namespace mrf::mesh::detail {
 
 Soup read_obj(const std::string& path, std::string_view bytes) {
   Soup soup;
+  std::vector<std::string_view> words;  // of the current line
   std::size_t pos = 0, line_number = 0;
   while (pos < bytes.size()) {
     std::size_t eol = bytes.find('\n', pos);
@@ -26,7 +27,7 @@ Soup read_obj(const std::string& path, std::string_view bytes) {
     const auto fail = [&](const std::string& what) {
       return Error(path + ":" + std::to_string(line_number) + ": " + what);
     };
-    const auto words = split_words(line);
+    split_words(line, words);
     if (words.empty()) continue;
     if (words[0] == "v") {
       std::array<double, 3> p;
@@ -36,7 +37,6 @@ Soup read_obj(const std::string& path, std::string_view bytes) {
           throw fail("not a number: " + quote_input(words[k + 1]));
       soup.points.push_back(p);
     } else if (words[0] == "f") {
-      std::vector<std::int64_t> face;
       for (std::size_t k = 1; k < words.size(); ++k) {
         const std::string_view corner = words[k].substr(0, words[k].find('/'));  // v/vt/vn
         std::int64_t index = 0;
@@ -44,9 +44,9 @@ Soup read_obj(const std::string& path, std::string_view bytes) {
         if (ec != std::errc() || stop != corner.data() + corner.size() || index == 0)
           throw fail("bad face vertex " + quote_input(words[k]));
         // Negative indices count back from the last vertex read so far.
-        face.push_back(index > 0 ? index - 1 : static_cast<std::int64_t>(soup.points.size()) + index);
+        soup.corners.push_back(index > 0 ? index - 1 : static_cast<std::int64_t>(soup.points.size()) + index);
       }
-      soup.faces.push_back(std::move(face));
+      soup.end_face();
     }
     // Anything else (vt, vn, g, o, s, usemtl, l, p, comments...) carries no
     // vertex or face of the surface.

@@ -119,8 +119,10 @@ Soup read_off(const std::string& path, std::string_view bytes) {
   };
 
   Soup soup;
+  std::vector<std::string_view> words;  // of the current ASCII record
   // The header counts are not trusted: a vertex takes at least 6 bytes of the
-  // file ("0 0 0" and a line end) and a face 2, so no more are reserved.
+  // file ("0 0 0" and a line end), a face 2 and a corner 2, so no more are
+  // reserved.
   const std::uint64_t left = bytes.size() - pos;
   soup.points.reserve(std::min(n, left / 6 + 1));
   const std::size_t coordinates = homogeneous ? 4 : 3;
@@ -138,7 +140,7 @@ Soup read_off(const std::string& path, std::string_view bytes) {
         for (std::uint32_t c = 0; c < entries; ++c) binary_float();
       }
     } else {
-      const auto words = split_words(record());
+      split_words(record(), words);
       if (words.size() < coordinates)
         throw invalid("cannot read " + where() + ": " + std::to_string(words.size()) + " numbers, expected " +
                       std::to_string(coordinates));
@@ -149,21 +151,20 @@ Soup read_off(const std::string& path, std::string_view bytes) {
     soup.points.push_back({p[0], p[1], p[2]});
   }
 
-  soup.faces.reserve(std::min(m, left / 2 + 1));
+  soup.reserve_faces(std::min(m, left / 2 + 1), std::min(3 * m, left / 2 + 1));
   record_kind = "face", record_count = m;
   for (std::uint64_t f = 0; f < m; ++f) {
     record_index = f;
-    std::vector<std::int64_t> face;
     if (binary) {
       const std::uint32_t size = word();
       if (size > (bytes.size() - pos) / 4)
         throw invalid("cannot read " + where() + ": " + std::to_string(size) + " vertices, past the end of the file");
-      for (std::uint32_t j = 0; j < size; ++j) face.push_back(static_cast<std::int32_t>(word()));
+      for (std::uint32_t j = 0; j < size; ++j) soup.corners.push_back(static_cast<std::int32_t>(word()));
       const std::uint32_t entries = word();
       if (entries > 4) throw invalid(where() + ": " + std::to_string(entries) + " colour entries, at most 4");
       for (std::uint32_t c = 0; c < entries; ++c) word();
     } else {
-      const auto words = split_words(record());
+      split_words(record(), words);
       std::uint64_t size = 0;
       const auto [stop, ec] = std::from_chars(words[0].data(), words[0].data() + words[0].size(), size);
       if (ec != std::errc() || stop != words[0].data() + words[0].size())
@@ -178,10 +179,10 @@ Soup read_off(const std::string& path, std::string_view bytes) {
         if (end != w.data() + w.size() || (err != std::errc() && err != std::errc::result_out_of_range))
           throw invalid(where() + ": " + quote_input(w) + " is not a vertex index");
         if (err == std::errc::result_out_of_range) index = w[0] == '-' ? -1 : std::numeric_limits<std::int64_t>::max();
-        face.push_back(index);
+        soup.corners.push_back(index);
       }
     }
-    soup.faces.push_back(std::move(face));
+    soup.end_face();
   }
   // What follows the faces the header declares is not read: say so, since it
   // usually means a wrong count.

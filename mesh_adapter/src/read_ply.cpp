@@ -140,6 +140,7 @@ Soup read_ply(const std::string& path, std::string_view bytes) {
   PlyFormat format = PlyFormat::Ascii;
   bool have_format = false;
   std::vector<PlyElement> elements;
+  std::vector<std::string_view> words;  // of the current header line
   while (true) {
     if (pos >= bytes.size()) throw invalid("no end_header line");
     std::size_t eol = bytes.find('\n', pos);
@@ -147,7 +148,7 @@ Soup read_ply(const std::string& path, std::string_view bytes) {
     const std::string_view line(bytes.data() + pos, eol - pos);
     pos = std::min(eol + 1, bytes.size());
     ++line_number;
-    const auto words = split_words(line);
+    split_words(line, words);
     if (line_number == 1) {
       if (words.size() != 1 || words[0] != "ply") throw invalid("first line is not 'ply'");
       continue;
@@ -218,11 +219,14 @@ Soup read_ply(const std::string& path, std::string_view bytes) {
   PlyCursor cursor(path, std::string_view(bytes).substr(pos), format);
   Soup soup;
   bool have_vertices = false;
-  const std::uint64_t reserve_cap = 1 << 20;  // the header count is not trusted
+  // The counts were checked against the bytes after the header above, and a
+  // list entry takes at least as many bytes as in an empty list, so reserving
+  // them allocates no more than the file can fill.
+  const std::uint64_t after_header = bytes.size() - pos;
   for (const PlyElement& element : elements) {
     if (element.properties.empty()) continue;  // nothing to read, however many items
     const bool is_vertex = element.name == "vertex" && !have_vertices;
-    const bool is_face = element.name == "face" && soup.faces.empty();
+    const bool is_face = element.name == "face" && soup.face_count() == 0;
     // Where each property goes: 0..2 coordinates, 3+k vertex (or face)
     // property k, -2 face indices, -1 nowhere.
     std::vector<int> target(element.properties.size(), -1);
@@ -237,7 +241,7 @@ Soup read_ply(const std::string& path, std::string_view bytes) {
         } else {
           target[j] = 3 + static_cast<int>(soup.vertex_properties.size());
           soup.vertex_properties.emplace_back(p.name, std::vector<double>());
-          soup.vertex_properties.back().second.reserve(std::min(element.count, reserve_cap));
+          soup.vertex_properties.back().second.reserve(element.count);
         }
       } else if (is_face && p.is_list && !have_indices &&
                  (p.name == "vertex_indices" || p.name == "vertex_index")) {
@@ -246,23 +250,26 @@ Soup read_ply(const std::string& path, std::string_view bytes) {
       } else if (is_face && !p.is_list) {
         target[j] = 3 + static_cast<int>(soup.face_properties.size());
         soup.face_properties.emplace_back(p.name, std::vector<double>());
-        soup.face_properties.back().second.reserve(std::min(element.count, reserve_cap));
+        soup.face_properties.back().second.reserve(element.count);
       }
     }
     if (is_vertex) {
       if (coordinates != 3) throw invalid("the vertex element lacks one of x, y, z");
       have_vertices = true;
-      soup.points.reserve(std::min(element.count, reserve_cap));
+      soup.points.reserve(element.count);
     }
     if (is_face) {
       if (!have_indices) throw invalid("the face element has no vertex_indices list");
-      soup.faces.reserve(std::min(element.count, reserve_cap));
+      // Room for triangles, as far as the file can hold their indices.
+      std::uint64_t index_bytes = 2;
+      for (std::size_t j = 0; j < element.properties.size(); ++j)
+        if (target[j] == -2 && format != PlyFormat::Ascii) index_bytes = ply_size(element.properties[j].type);
+      soup.reserve_faces(element.count, std::min(3 * element.count, after_header / index_bytes));
     }
 
     for (std::uint64_t item = 0; item < element.count; ++item) {
       cursor.at(element.name, item);
       std::array<double, 3> point{0, 0, 0};
-      std::vector<std::int64_t> face;
       for (std::size_t j = 0; j < element.properties.size(); ++j) {
         const PlyProperty& p = element.properties[j];
         if (!p.is_list) {
@@ -281,11 +288,11 @@ Soup read_ply(const std::string& path, std::string_view bytes) {
           if (target[j] != -2) continue;
           if (!(std::abs(value) < 9e18))
             throw invalid("face " + std::to_string(item) + ": bad vertex index");
-          face.push_back(static_cast<std::int64_t>(value));
+          soup.corners.push_back(static_cast<std::int64_t>(value));
         }
       }
       if (is_vertex) soup.points.push_back(point);
-      if (is_face) soup.faces.push_back(std::move(face));
+      if (is_face) soup.end_face();
     }
   }
   if (!have_vertices) throw invalid("no vertex element");

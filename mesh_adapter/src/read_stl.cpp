@@ -30,7 +30,6 @@ Soup read_stl(const std::string& path, std::string_view bytes) {
   };
   std::unordered_map<std::array<double, 3>, std::int64_t, Hash> index_of;
   const auto add_triangle = [&](const std::array<std::array<double, 3>, 3>& corners, std::size_t t) {
-    std::vector<std::int64_t> face;
     for (auto p : corners) {
       for (double& c : p) {
         if (!std::isfinite(c))
@@ -39,9 +38,9 @@ Soup read_stl(const std::string& path, std::string_view bytes) {
       }
       const auto [it, inserted] = index_of.emplace(p, static_cast<std::int64_t>(soup.points.size()));
       if (inserted) soup.points.push_back(p);
-      face.push_back(it->second);
+      soup.corners.push_back(it->second);
     }
-    soup.faces.push_back(std::move(face));
+    soup.end_face();
   };
 
   // Binary STL is recognised by its exact size; its 80-byte header may start
@@ -51,6 +50,9 @@ Soup read_stl(const std::string& path, std::string_view bytes) {
     std::memcpy(&n, bytes.data() + 80, 4);
     if constexpr (std::endian::native == std::endian::big) n = __builtin_bswap32(n);
     if (bytes.size() == 84 + 50 * std::uint64_t(n)) {
+      soup.reserve_faces(n, 3 * std::size_t(n));
+      index_of.reserve(n / 2 + 1);  // a closed triangle mesh has about half as many vertices as triangles
+      soup.points.reserve(n / 2 + 1);
       for (std::uint32_t t = 0; t < n; ++t) {
         std::array<std::array<double, 3>, 3> corners;
         for (int v = 0; v < 3; ++v)
@@ -66,23 +68,35 @@ Soup read_stl(const std::string& path, std::string_view bytes) {
     }
   }
 
-  const auto words = split_words(bytes);
-  if (words.empty() || words[0] != "solid")
+  // ASCII: the words of the file, read one after the other.
+  std::size_t pos = 0;
+  const auto next_word = [&](std::string_view& word) {
+    while (pos < bytes.size() && is_space(bytes[pos])) ++pos;
+    if (pos == bytes.size()) return false;
+    const std::size_t start = pos;
+    while (pos < bytes.size() && !is_space(bytes[pos])) ++pos;
+    word = bytes.substr(start, pos - start);
+    return true;
+  };
+  std::string_view word;
+  if (!next_word(word) || word != "solid")
     throw Error(path + ": not a valid STL file (neither ASCII 'solid' nor binary of 84 + 50 n bytes)");
   std::size_t t = 0;
-  for (std::size_t i = 1; i < words.size(); ++i) {
-    if (words[i] != "facet") continue;
+  while (next_word(word)) {
+    if (word != "facet") continue;
     std::array<std::array<double, 3>, 3> corners;
     int count = 0;
-    for (++i; i < words.size() && words[i] != "endfacet"; ++i) {
-      if (words[i] != "vertex") continue;
-      if (count == 3 || i + 3 >= words.size())
+    while (next_word(word) && word != "endfacet") {
+      if (word != "vertex") continue;
+      std::array<std::string_view, 3> numbers;
+      const bool complete = next_word(numbers[0]) && next_word(numbers[1]) && next_word(numbers[2]);
+      if (count == 3 || !complete)
         throw Error(path + ": not a valid STL file (facet " + std::to_string(t) +
                     " is not a triangle)");
       for (int c = 0; c < 3; ++c)
-        if (!parse_double(words[++i], corners[count][c]))
+        if (!parse_double(numbers[c], corners[count][c]))
           throw Error(path + ": not a valid STL file (facet " + std::to_string(t) +
-                      ": not a number: " + quote_input(words[i]) + ")");
+                      ": not a number: " + quote_input(numbers[c]) + ")");
       ++count;
     }
     if (count != 3)
