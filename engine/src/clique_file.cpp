@@ -3,23 +3,17 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <mrf/error.hpp>
 #include <mrf/memory_limit.hpp>
+#include <mrf/text_io.hpp>
 
 namespace mrf {
 
 SiteGraph read_clique_file(const std::string& path, std::size_t sites) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw Error(path + ": read error");
-  return read_clique_data(text.view(), path, sites);
+  return read_clique_data(read_file(path), path, sites);
 }
 
 SiteGraph read_clique_data(std::string_view text, const std::string& name, std::size_t sites) {

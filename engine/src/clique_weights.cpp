@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <mrf/clique_weights.hpp>
 
-#include <fstream>
-#include <sstream>
 
 #include <mrf/error.hpp>
 #include <mrf/format.hpp>
@@ -32,12 +30,7 @@ std::size_t line_of_row(std::string_view text, std::size_t row) {
 }  // namespace
 
 CliqueWeights read_clique_weights(const std::string& path, const SiteGraph& graph) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw Error(path + ": read error");
-  return read_clique_weight_data(text.view(), path, graph);
+  return read_clique_weight_data(read_file(path), path, graph);
 }
 
 CliqueWeights read_clique_weight_data(std::string_view text, const std::string& name, const SiteGraph& graph) {

@@ -4,15 +4,11 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
-#include <filesystem>
 #include <limits>
-#include <sstream>
-#include <fstream>
 #include <ostream>
 #include <string>
 
 #include <mrf/error.hpp>
-#include <mrf/memory_limit.hpp>
 #include <mrf/text_io.hpp>
 
 namespace mrf {
@@ -82,15 +78,7 @@ class PgmParser {
 }  // namespace
 
 GreyImage read_pgm(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open file");
-  std::error_code ec;
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (!ec) check_fits_in_memory(path + ": a file of " + std::to_string(size) + " bytes", size, 1);
-  std::ostringstream data;
-  data << in.rdbuf();
-  if (in.bad()) throw Error(path + ": read error");
-  return read_pgm_data(data.view(), path);
+  return read_pgm_data(read_file(path), path);
 }
 
 GreyImage read_pgm_data(std::string_view data, const std::string& name) {

@@ -30,35 +30,6 @@ namespace fs = std::filesystem;
 
 std::string errno_text(int err) { return std::error_code(err, std::generic_category()).message(); }
 
-// The whole file in one uninitialised buffer: resizing a std::string zeroes it
-// and growing one by appends copies it, both slower than the parse itself.
-struct FileBytes {
-  std::unique_ptr<char[]> data;
-  std::size_t size = 0;
-};
-
-FileBytes read_whole_file(const std::string& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw Error(path + ": is a folder, not a file");
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!file) throw Error(path + ": cannot open (" + errno_text(errno) + ")");
-  std::size_t capacity = fs::file_size(path, ec);
-  if (ec) capacity = 0;
-  check_fits_in_memory(path + ": a file of " + std::to_string(capacity) + " bytes", capacity, 1);
-  capacity += 1 << 16;  // room to notice growth, or to read a file without a size
-  FileBytes bytes{std::make_unique_for_overwrite<char[]>(capacity), 0};
-  while (true) {
-    bytes.size += std::fread(bytes.data.get() + bytes.size, 1, capacity - bytes.size, file.get());
-    if (bytes.size < capacity) break;
-    auto bigger = std::make_unique_for_overwrite<char[]>(capacity * 2);
-    std::memcpy(bigger.get(), bytes.data.get(), bytes.size);
-    bytes.data = std::move(bigger);
-    capacity *= 2;
-  }
-  if (std::ferror(file.get())) throw Error(path + ": read error (" + errno_text(errno) + ")");
-  return bytes;
-}
-
 bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
 // from_chars leaves ERANGE values unset and cannot tell overflow from underflow;
@@ -184,10 +155,34 @@ Eigen::MatrixXd parse_matrix(const char* p, const char* const end, const std::st
 
 }  // namespace
 
+std::string read_file(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw Error(path + ": is a folder, not a file");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!file) throw Error(path + ": cannot open (" + errno_text(errno) + ")");
+  std::size_t capacity = fs::file_size(path, ec);
+  if (ec) capacity = 0;
+  check_fits_in_memory(path + ": a file of " + std::to_string(capacity) + " bytes", capacity, 1);
+  capacity += 1 << 16;  // room to notice growth, or to read a file without a size
+  // Sized once and filled in place: appending to a string, or a stream's
+  // rdbuf, copies the bytes again as it grows.
+  std::string data(capacity, '\0');
+  std::size_t size = 0;
+  while (true) {
+    size += std::fread(data.data() + size, 1, capacity - size, file.get());
+    if (size < capacity) break;
+    capacity *= 2;
+    data.resize(capacity);
+  }
+  if (std::ferror(file.get())) throw Error(path + ": read error (" + errno_text(errno) + ")");
+  data.resize(size);
+  return data;
+}
+
 Eigen::MatrixXd read_matrix_file(const std::string& path, std::optional<std::size_t> expected_rows,
                                  std::string_view row_noun) {
-  const FileBytes data = read_whole_file(path);
-  return parse_matrix(data.data.get(), data.data.get() + data.size, path, expected_rows, row_noun);
+  const std::string data = read_file(path);
+  return parse_matrix(data.data(), data.data() + data.size(), path, expected_rows, row_noun);
 }
 
 Eigen::MatrixXd read_matrix_data(std::string_view text, const std::string& name,

@@ -4,14 +4,11 @@
 #include <mrf/mesh/read_mesh.hpp>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <CGAL/exceptions.h>
 
 #include <mrf/error.hpp>
-#include <mrf/memory_limit.hpp>
 #include <mrf/text_io.hpp>
 
 #include "mesh_readers.hpp"
@@ -21,28 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using detail::Soup;
-
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open");
-  std::error_code ec;
-  const std::uintmax_t size = fs::file_size(path, ec);
-  std::string data;
-  if (!ec) {
-    check_fits_in_memory(path + ": a file of " + std::to_string(size) + " bytes", size, 1);
-    data.resize(static_cast<std::size_t>(size));
-    in.read(data.data(), static_cast<std::streamsize>(size));
-    data.resize(static_cast<std::size_t>(in.gcount()));
-  }
-  // Whatever is left (the size was unknown, or the file grew): read to the end.
-  std::ostringstream rest;
-  if (in && in.peek() != std::char_traits<char>::eof()) {
-    rest << in.rdbuf();
-    data += std::move(rest).str();
-  }
-  if (in.bad()) throw Error(path + ": read error");
-  return data;
-}
 
 using Reader = Soup (*)(const std::string&, std::string_view);
 
@@ -93,7 +68,7 @@ MeshInput read_mesh(const std::string& path) {
   if (!reader) throw Error(path + ": unknown mesh format '" + ext + "' (known: .off, .ply, .obj, .stl)");
   std::string data;
   try {
-    data = read_bytes(path);
+    data = read_file(path);
   } catch (const std::bad_alloc&) {
     throw Error(path + ": out of memory while reading");
   }

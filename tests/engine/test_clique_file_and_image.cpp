@@ -3,9 +3,15 @@
 #include <mrf/grid_graph.hpp>
 #include <mrf/pgm.hpp>
 
+#include <sys/stat.h>
+
+#include <thread>
+
 #include <gtest/gtest.h>
 
+#include <mrf/clique_weights.hpp>
 #include <mrf/error.hpp>
+#include <mrf/text_io.hpp>
 
 #include "temp_dir.hpp"
 
@@ -40,6 +46,34 @@ TEST(CliqueFile, BadLinesNameTheLine) {
   test::write_text(p, "0 1.5\n");
   expect_error([&] { read_clique_file(p, 5); }, "c.txt:1: '1.5'");
   expect_error([&] { read_clique_file(dir / "none.txt", 5); }, "none.txt");
+}
+
+// Every whole-file input reads through mrf::read_file: a folder is one clear
+// error (not an empty file), a named pipe is read to its end.
+TEST(CliqueFile, FolderIsAnErrorAndANamedPipeIsRead) {
+  test::TempDir dir;
+  const std::string folder = dir / "sub";
+  std::filesystem::create_directory(folder);
+  const SiteGraph g = read_clique_data("0 1\n", "g", 2);
+  for (const auto& read : std::vector<std::function<void()>>{
+           [&] { read_clique_file(folder, 5); },
+           [&] { read_pgm(folder); },
+           [&] { read_clique_weights(folder, g); },
+           [&] { read_file(folder); },
+       })
+    expect_error(read, folder + ": is a folder, not a file");
+  const std::string fifo = dir / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&] { test::write_text(fifo, "0 1\n1 2\n"); });
+  const SiteGraph piped = read_clique_file(fifo, 3);
+  writer.join();
+  EXPECT_EQ(piped.pairs().size(), 2u);
+}
+
+TEST(CliqueFile, MissingFileNamesTheReason) {
+  test::TempDir dir;
+  expect_error([&] { read_clique_file(dir / "none.txt", 5); }, "none.txt: cannot open (No such file or directory)");
+  expect_error([&] { read_pgm(dir / "none.pgm"); }, "none.pgm: cannot open (No such file or directory)");
 }
 
 TEST(CliqueFile, OptionalWeightColumn) {

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file text_io.hpp
-/// Plain-text matrix input, label output and the writing of every output
+/// The reading of every whole-file input, plain-text matrix input, label
+/// output and the writing of every output
 /// (atomic for regular files, in place for others, "-" standard output), file
 /// extensions as formats are matched against them, with no mesh
 /// knowledge. Every function throws mrf::Error with a one-line message that
@@ -19,6 +20,17 @@
 #include <Eigen/Core>
 
 namespace mrf {
+
+/// The whole content of a file: every input that is parsed in memory (meshes,
+/// matrices, clique and clique-weight files, PGM pictures) is read by this.
+/// One buffer of the file's size is filled by one read loop; anything else
+/// open(2) reads to its end (a named pipe, which waits for its writer, a
+/// character device such as /dev/stdin) is read until the end, growing the
+/// buffer.
+/// \throws mrf::Error "FILE: is a folder, not a file", "FILE: cannot open
+///         (REASON)", "FILE: read error (REASON)", and as check_fits_in_memory
+///         (mrf/memory_limit.hpp) for a file larger than the memory
+std::string read_file(const std::string& path);
 
 /// Reads a numeric matrix, one row per line.
 ///
