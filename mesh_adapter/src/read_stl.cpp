@@ -4,9 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <functional>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include <mrf/error.hpp>
@@ -20,15 +18,41 @@ namespace mrf::mesh::detail {
 
 Soup read_stl(const std::string& path, std::string_view bytes) {
   Soup soup;
-  // Equal points are one vertex; -0.0 and 0.0 are equal.
-  struct Hash {
-    std::size_t operator()(const std::array<double, 3>& p) const {
-      std::size_t h = 0;
-      for (double c : p) h = h * 1000003u ^ std::hash<double>()(c);
-      return h;
-    }
+  // Equal points are one vertex, numbered in the order of their first corner;
+  // -0.0 and 0.0 are equal. The coordinates are finite and without -0.0 when
+  // they are looked up, so equal points have equal bits: an open-addressing
+  // table of point numbers (no allocation per point) hashes and compares bits.
+  std::vector<std::int64_t> slots(1024, -1);
+  std::size_t used = 0;
+  const auto bits_hash = [](const std::array<double, 3>& p) {
+    std::uint64_t h = 0;
+    for (double c : p) h = (h ^ std::bit_cast<std::uint64_t>(c)) * 0x9E3779B97F4A7C15ull, h ^= h >> 29;
+    return h;
   };
-  std::unordered_map<std::array<double, 3>, std::int64_t, Hash> index_of;
+  const auto same = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return std::memcmp(a.data(), b.data(), sizeof a) == 0;
+  };
+  const auto index_of = [&](const std::array<double, 3>& p) {
+    if (2 * (used + 1) > slots.size()) {  // keep the table at most half full
+      std::vector<std::int64_t> bigger(2 * slots.size(), -1);
+      for (const std::int64_t i : slots) {
+        if (i < 0) continue;
+        std::size_t k = bits_hash(soup.points[i]) & (bigger.size() - 1);
+        while (bigger[k] >= 0) k = (k + 1) & (bigger.size() - 1);
+        bigger[k] = i;
+      }
+      slots.swap(bigger);
+    }
+    std::size_t k = bits_hash(p) & (slots.size() - 1);
+    while (slots[k] >= 0) {
+      if (same(soup.points[slots[k]], p)) return slots[k];
+      k = (k + 1) & (slots.size() - 1);
+    }
+    slots[k] = static_cast<std::int64_t>(soup.points.size());
+    ++used;
+    soup.points.push_back(p);
+    return slots[k];
+  };
   const auto add_triangle = [&](const std::array<std::array<double, 3>, 3>& corners, std::size_t t) {
     for (auto p : corners) {
       for (double& c : p) {
@@ -36,9 +60,7 @@ Soup read_stl(const std::string& path, std::string_view bytes) {
           throw Error(path + ": triangle " + std::to_string(t) + " has a non-finite coordinate");
         c += 0.0;
       }
-      const auto [it, inserted] = index_of.emplace(p, static_cast<std::int64_t>(soup.points.size()));
-      if (inserted) soup.points.push_back(p);
-      soup.corners.push_back(it->second);
+      soup.corners.push_back(index_of(p));
     }
     soup.end_face();
   };
@@ -51,8 +73,7 @@ Soup read_stl(const std::string& path, std::string_view bytes) {
     if constexpr (std::endian::native == std::endian::big) n = __builtin_bswap32(n);
     if (bytes.size() == 84 + 50 * std::uint64_t(n)) {
       soup.reserve_faces(n, 3 * std::size_t(n));
-      index_of.reserve(n / 2 + 1);  // a closed triangle mesh has about half as many vertices as triangles
-      soup.points.reserve(n / 2 + 1);
+      soup.points.reserve(n / 2 + 1);  // a closed triangle mesh has about half as many vertices as triangles
       for (std::uint32_t t = 0; t < n; ++t) {
         std::array<std::array<double, 3>, 3> corners;
         for (int v = 0; v < 3; ++v)
