@@ -5,6 +5,7 @@
 #include <atomic>
 #include <barrier>
 #include <cmath>
+#include <exception>
 #include <optional>
 #include <string>
 #include <thread>
@@ -238,6 +239,7 @@ OptimizeResult detail::anneal(const Energy& energy, Labelling x, const AnnealOpt
   for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
 
   double temperature = o.t1;
+  std::exception_ptr error;
   for (int i = 1; i <= o.iterations; ++i, temperature *= o.cooling) {
     sweep = i;
     inv_t = 1.0 / temperature;
@@ -253,7 +255,16 @@ OptimizeResult detail::anneal(const Energy& energy, Labelling x, const AnnealOpt
     }
     result.trace.push_back(static_cast<double>(running));
     result.sweeps = i;
-    if (o.on_sweep && !o.on_sweep(SweepInfo{i, o.iterations, temperature, static_cast<double>(running), changes, &x})) {
+    bool go = true;
+    // An exception of the callback (a caller's interruption) is rethrown once
+    // the workers are released: they wait at the barrier for the next sweep.
+    try {
+      go = !o.on_sweep || o.on_sweep(SweepInfo{i, o.iterations, temperature, static_cast<double>(running), changes, &x});
+    } catch (...) {
+      error = std::current_exception();
+      go = false;
+    }
+    if (!go) {
       result.stopped = true;
       break;
     }
@@ -261,6 +272,7 @@ OptimizeResult detail::anneal(const Energy& energy, Labelling x, const AnnealOpt
   stop = true;
   sync.arrive_and_wait();  // releases the workers, which see stop and return
   pool.clear();
+  if (error) std::rethrow_exception(error);
   result.energy = energy.total(x, static_cast<int>(threads));
   result.labels = std::move(x);
   return result;

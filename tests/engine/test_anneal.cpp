@@ -259,6 +259,32 @@ TEST(Anneal, SameResultForAnyThreadCount) {
   }
 }
 
+// A callback that throws (a caller's interruption) ends the run with its
+// exception on any thread count: the sweep threads are released, not left
+// waiting for the next sweep.
+TEST(Anneal, ExceptionFromTheCallbackPropagatesOnEveryThreadCount) {
+  const SiteGraph g = test::torus_grid(300, 200);
+  Model m;
+  m.alpha = {1.0, 1.0};
+  m.beta = 0.3;
+  for (int l = 0; l < 2; ++l) m.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Ones(1, 1)});
+  const Energy e(g, m, Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(g.size()), 1, 0.5));
+  struct Interrupted {};
+  for (int threads : {1, 2, 4}) {
+    AnnealOptions o;
+    o.threads = threads;
+    o.iterations = 50;
+    int calls = 0;
+    o.on_sweep = [&](const SweepInfo& info) {
+      ++calls;
+      if (info.sweep == 3) throw Interrupted{};
+      return true;
+    };
+    EXPECT_THROW(anneal(e, Labelling(g.size(), 0), o), Interrupted) << threads;
+    EXPECT_EQ(calls, 3) << threads;
+  }
+}
+
 // The fast path (3-site cliques only: a count word per site, updated as
 // labels change) must make the decisions and the sums of the generic kernel:
 // the same labels, trace and energy on the same model and seed. A
