@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -12,39 +13,37 @@
 
 namespace mrf::mesh::detail {
 
-MeshInput build_mesh(const std::string& path, Soup soup) {
-  MeshInput input;
-  input.path = path;
-  input.warnings = std::move(soup.warnings);
-  const std::size_t n = soup.points.size();
+namespace {
+
+// The vertices of point(i), i < n, checked finite.
+template <class PointAt>
+void add_vertices(MeshInput& input, const std::string& path, std::size_t n, PointAt point) {
   if (n == 0) throw Error(path + ": no vertices");
   if (n >= std::numeric_limits<std::uint32_t>::max()) throw Error(path + ": too many vertices");
-
   SurfaceMesh& mesh = input.mesh;
   mesh.reserve(static_cast<SurfaceMesh::size_type>(n), 0, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    const auto& p = soup.points[i];
+    const auto& p = point(i);
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
       throw Error(path + ": vertex " + std::to_string(i) + " has a non-finite coordinate");
     mesh.add_vertex(Point(p[0], p[1], p[2]));
   }
-  for (const auto& [name, values] : soup.vertex_properties) {
-    auto [map, created] = mesh.add_property_map<SurfaceMesh::Vertex_index, double>(
-        std::string(ply_property_prefix) + name, 0.0);
-    if (!created) {
-      input.warnings.push_back("PLY vertex property '" + name + "' is repeated; the first is kept");
-      continue;
-    }
-    for (std::size_t i = 0; i < n; ++i) map[SurfaceMesh::Vertex_index(static_cast<SurfaceMesh::size_type>(i))] = values[i];
-  }
+}
 
+// The faces face(f), f < count (each a range of vertex indices), skipped ones
+// recorded with their warnings; returns the file index of each face kept.
+template <class FaceAt>
+std::vector<std::size_t> add_faces(MeshInput& input, const std::string& path, std::size_t count, FaceAt face,
+                                   std::vector<std::string>& warnings) {
+  SurfaceMesh& mesh = input.mesh;
+  const std::size_t n = mesh.number_of_vertices();
   std::size_t degenerate = 0, rejected = 0, first_degenerate = 0, first_rejected = 0;
   std::vector<SurfaceMesh::Vertex_index> corners;
   std::vector<std::size_t> kept;  // file index of each face of the mesh
-  kept.reserve(soup.faces.size());
-  for (std::size_t f = 0; f < soup.faces.size(); ++f) {
+  kept.reserve(count);
+  for (std::size_t f = 0; f < count; ++f) {
     corners.clear();
-    for (std::int64_t v : soup.faces[f]) {
+    for (const std::int64_t v : face(f)) {
       if (v < 0 || static_cast<std::uint64_t>(v) >= n)
         throw Error(path + ": face " + std::to_string(f) + " has vertex index " + std::to_string(v) +
                     ", out of range [0, " + std::to_string(n) + ")");
@@ -69,6 +68,56 @@ MeshInput build_mesh(const std::string& path, Soup soup) {
       skip();
     }
   }
+  if (degenerate > 0)
+    warnings.push_back("skipped " + std::to_string(degenerate) +
+                             (degenerate == 1 ? " face" : " faces") +
+                             " with fewer than 3 distinct vertices (first: face " +
+                             std::to_string(first_degenerate) + ")");
+  if (rejected > 0)
+    warnings.push_back("skipped " + std::to_string(rejected) +
+                             (rejected == 1 ? " face that" : " faces that") +
+                             " would make the mesh non-manifold or inconsistently oriented (first: face " +
+                             std::to_string(first_rejected) + ")");
+  return kept;
+}
+
+template <class Index>
+MeshInput arrays_to_mesh(std::span<const double> points, std::span<const Index> faces, std::size_t corners,
+                         const std::string& name) {
+  if (points.size() % 3 != 0) throw Error(name + ": the vertex array does not have 3 columns");
+  if (corners < 3) throw Error(name + ": faces need at least 3 corners, got " + std::to_string(corners));
+  if (faces.size() % corners != 0) throw Error(name + ": the face array does not have " + std::to_string(corners) +
+                                               " columns");
+  MeshInput input;
+  input.path = name;
+  add_vertices(input, name, points.size() / 3, [&](std::size_t i) { return points.subspan(3 * i, 3); });
+  add_faces(input, name, faces.size() / corners, [&](std::size_t f) { return faces.subspan(f * corners, corners); },
+            input.warnings);
+  return input;
+}
+
+}  // namespace
+
+MeshInput build_mesh(const std::string& path, Soup soup) {
+  MeshInput input;
+  input.path = path;
+  input.warnings = std::move(soup.warnings);
+  const std::size_t n = soup.points.size();
+  add_vertices(input, path, n, [&](std::size_t i) { return soup.points[i]; });
+  SurfaceMesh& mesh = input.mesh;
+  for (const auto& [name, values] : soup.vertex_properties) {
+    auto [map, created] = mesh.add_property_map<SurfaceMesh::Vertex_index, double>(
+        std::string(ply_property_prefix) + name, 0.0);
+    if (!created) {
+      input.warnings.push_back("PLY vertex property '" + name + "' is repeated; the first is kept");
+      continue;
+    }
+    for (std::size_t i = 0; i < n; ++i) map[SurfaceMesh::Vertex_index(static_cast<SurfaceMesh::size_type>(i))] = values[i];
+  }
+  std::vector<std::string> skips;  // after the property warnings
+  const std::vector<std::size_t> kept = add_faces(
+      input, path, soup.faces.size(), [&](std::size_t f) -> const std::vector<std::int64_t>& { return soup.faces[f]; },
+      skips);
   for (const auto& [name, values] : soup.face_properties) {
     auto [map, created] = mesh.add_property_map<SurfaceMesh::Face_index, double>(
         std::string(ply_face_property_prefix) + name, 0.0);
@@ -79,17 +128,22 @@ MeshInput build_mesh(const std::string& path, Soup soup) {
     for (std::size_t i = 0; i < kept.size(); ++i)
       map[SurfaceMesh::Face_index(static_cast<SurfaceMesh::size_type>(i))] = values[kept[i]];
   }
-  if (degenerate > 0)
-    input.warnings.push_back("skipped " + std::to_string(degenerate) +
-                             (degenerate == 1 ? " face" : " faces") +
-                             " with fewer than 3 distinct vertices (first: face " +
-                             std::to_string(first_degenerate) + ")");
-  if (rejected > 0)
-    input.warnings.push_back("skipped " + std::to_string(rejected) +
-                             (rejected == 1 ? " face that" : " faces that") +
-                             " would make the mesh non-manifold or inconsistently oriented (first: face " +
-                             std::to_string(first_rejected) + ")");
+  input.warnings.insert(input.warnings.end(), skips.begin(), skips.end());
   return input;
 }
 
 }  // namespace mrf::mesh::detail
+
+namespace mrf::mesh {
+
+MeshInput mesh_from_arrays(std::span<const double> points, std::span<const std::int64_t> faces, std::size_t corners,
+                           const std::string& name) {
+  return detail::arrays_to_mesh(points, faces, corners, name);
+}
+
+MeshInput mesh_from_arrays(std::span<const double> points, std::span<const std::int32_t> faces, std::size_t corners,
+                           const std::string& name) {
+  return detail::arrays_to_mesh(points, faces, corners, name);
+}
+
+}  // namespace mrf::mesh

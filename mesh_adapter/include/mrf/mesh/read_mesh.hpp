@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -90,6 +91,22 @@ MeshInput read_mesh(const std::string& path);
 /// \param name    what messages and MeshInput::path call the input
 /// \throws mrf::Error as read_mesh, naming `name`
 MeshInput read_mesh_data(std::string_view data, std::string_view format, const std::string& name);
+
+/// The mesh of vertex and face arrays, built exactly as read_mesh builds the
+/// mesh of a file listing these vertices and faces in this order (same
+/// skipped faces, warnings and messages, naming `name`). The arrays are read
+/// in place.
+/// \param points   #V by 3 vertex positions, row by row (3·#V values)
+/// \param faces    #F by `corners` 0-based vertex indices, row by row
+/// \param corners  vertices per face, at least 3
+/// \throws mrf::Error "NAME: ..." for no vertices, a non-finite coordinate or
+///         a face index out of range (naming the vertex or face), or array
+///         lengths that are not multiples of 3 and `corners`
+MeshInput mesh_from_arrays(std::span<const double> points, std::span<const std::int64_t> faces, std::size_t corners,
+                           const std::string& name);
+/// As above, with 32-bit indices.
+MeshInput mesh_from_arrays(std::span<const double> points, std::span<const std::int32_t> faces, std::size_t corners,
+                           const std::string& name);
 
 /// Names (without prefix) of the per-vertex PLY properties kept by read_mesh,
 /// sorted; empty for meshes not read from PLY.
