@@ -28,10 +28,44 @@ if(MESHMRF_BUILD_FUZZERS)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The Python module meshmrf (python/, docs/python.md): on by default when
+# pybind11, Python's headers and NumPy are found; it links the tool's library.
+set(_meshmrf_python_found OFF)
+if(MESHMRF_BUILD_CLI)
+  find_package(Python3 3.8 COMPONENTS Interpreter Development.Module NumPy QUIET)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(_meshmrf_python_found ON)
+  endif()
+endif()
+option(MESHMRF_PYTHON "Build the Python module meshmrf (needs pybind11, Python 3 headers and NumPy)"
+       ${_meshmrf_python_found})
+if(MESHMRF_PYTHON AND NOT _meshmrf_python_found)
+  message(FATAL_ERROR "MESHMRF_PYTHON needs the command-line tool (MESHMRF_BUILD_CLI), pybind11 (pybind11-dev), "
+                      "Python 3 headers (python3-dev) and NumPy (python3-numpy)")
+elseif(NOT MESHMRF_PYTHON)
+  message(STATUS "meshmrf: the Python module is not built (MESHMRF_PYTHON is OFF; it needs pybind11-dev, "
+                 "python3-dev and python3-numpy)")
+endif()
+
 add_subdirectory(engine)
 add_subdirectory(mesh_adapter)
+if(MESHMRF_PYTHON)
+  # Linked into the module, a shared object. Without semantic interposition
+  # the code is compiled as it would be for the executable.
+  set_target_properties(meshmrf_engine meshmrf_mesh_adapter PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(meshmrf_engine PRIVATE -fno-semantic-interposition)
+    target_compile_options(meshmrf_mesh_adapter PRIVATE -fno-semantic-interposition)
+  endif()
+endif()
 if(MESHMRF_BUILD_CLI)
   add_subdirectory(cli)
+endif()
+if(MESHMRF_PYTHON)
+  add_subdirectory(python)
 endif()
 if(MESHMRF_BUILD_TESTS)
   enable_testing()

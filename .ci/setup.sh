@@ -10,7 +10,8 @@ BUILD="${MESHMRF_BUILD_DIR:-$ROOT/build}"
 JOBS="${MESHMRF_JOBS:-$(nproc)}"
 
 packages=(cmake g++ ninja-build libboost-graph-dev libeigen3-dev libcgal-dev libgtest-dev
-          libcli11-dev nlohmann-json3-dev libpng-dev python3 python3-numpy python3-meshio)
+          libcli11-dev nlohmann-json3-dev libpng-dev python3 python3-numpy python3-meshio
+          pybind11-dev python3-dev python3-pytest python3-dask python3-distributed)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -53,7 +54,11 @@ if command -v ccache >/dev/null 2>&1 && [ -z "${CMAKE_CXX_COMPILER_LAUNCHER:-}" 
   export CMAKE_CXX_COMPILER_LAUNCHER=ccache
   export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$ROOT}"
 fi
-cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+# The Python module is built for the interpreter the Debian packages serve
+# (another python3 first on PATH, pyenv's or a virtual environment's, lacks them).
+python=()
+[ -x /usr/bin/python3 ] && python=(-DPython3_EXECUTABLE=/usr/bin/python3)
+cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release "${python[@]}" >/dev/null
 # MESHMRF_BUILD_TARGETS: what the sourcing script needs (default: everything).
 # shellcheck disable=SC2086
 cmake --build "$BUILD" -j "$JOBS" ${MESHMRF_BUILD_TARGETS:+--target $MESHMRF_BUILD_TARGETS}

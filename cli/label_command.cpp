@@ -31,31 +31,13 @@
 #include "attribute_json.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "label_mesh.hpp"
 #include "render_options.hpp"
 #include "report.hpp"
 #include "weights.hpp"
 
 namespace meshmrf_cli {
 namespace {
-
-struct LabelArgs {
-  ModelArgs model;
-  std::vector<std::string> inputs;  // meshes or folders, as given
-  std::string output_dir;
-  unsigned jobs = 1;
-  std::string mesh;  // the one mesh of a run
-  std::string sites = "vertex";
-  std::string attribute;  // empty: the kind's default
-  std::string weights = "uniform";  // --weights: a scheme or a clique weight file
-  std::string out, regions, render;
-  PictureArgs picture;       // --render-size, --render-view, --render-up
-  bool render_each = false;  // batch mode: NAME.png for each mesh
-  std::string out_format;  // empty: from the extension of out
-  std::size_t min_region = 0;
-  bool ascii = false;
-  bool batch = false;  // one mesh of a batch: its warnings and errors name it
-  CLI::Option* jobs_option = nullptr;
-};
 
 // Default attribute of each site kind: cheap and always defined.
 std::string default_attribute(mrf::mesh::SiteKind kind) {
@@ -100,22 +82,20 @@ nlohmann::json size_histogram(const std::vector<std::size_t>& sizes) {
 int run_label(const LabelArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   Progress progress(a.model.quiet, a.batch ? a.mesh + ": " : std::string());
-  const mrf::mesh::SiteKind kind = mrf::mesh::parse_site_kind(a.sites);
-  const std::string attribute = a.attribute.empty() ? default_attribute(kind) : a.attribute;
+  const std::string attribute = attribute_spec(a);
   const std::vector<std::string> outputs = {a.out, a.model.labels_file, a.regions, a.render, a.model.report};
   const mrf::mesh::MeshFormat format = a.out.empty() ? mrf::mesh::MeshFormat::ply : out_format(a);
   const mrf::mesh::CliqueWeightOptions weight_options = parse_weights(a.weights, true);
   check_outputs(outputs, {a.mesh, attribute, weight_options.file});
   if (!a.render.empty()) picture_format("--render", a.render, {PictureFormat::png});
   const mrf::mesh::RenderOptions picture = render_options(a.picture, "render-");
-  mrf::LabelOptions o = make_label_options(a.model, progress);
+  const mrf::LabelOptions o = make_label_options(a.model, progress);
+  const mrf::mesh::SiteKind kind = mrf::mesh::parse_site_kind(a.sites);
 
   auto t = std::chrono::steady_clock::now();
   progress.line("reading " + a.mesh);
   const mrf::mesh::MeshInput input = mrf::mesh::read_mesh(a.mesh);
-  mrf::SiteGraph graph = mrf::mesh::site_graph(input.mesh, kind, a.model.threads);
-  if (graph.size() == 0) throw mrf::Error(a.mesh + ": no faces, so no " + a.sites + " sites");
-  check_clique_weights(a.model, graph);
+  mrf::SiteGraph graph = mesh_site_graph(a, input);
   if (!a.render.empty() && input.mesh.number_of_faces() == 0)
     throw mrf::Error(a.mesh + ": no faces to draw for --render");
   const double read_s = seconds_since(t);
@@ -125,46 +105,9 @@ int run_label(const LabelArgs& a) {
                 std::to_string(graph.pairs().size()) + " 2-site cliques");
   for (const std::string& w : input.warnings) progress.warning(w);
 
-  t = std::chrono::steady_clock::now();
-  progress.line("attribute " + attribute);
-  mrf::mesh::AttributeReport attribute_report;
-  const mrf::mesh::AttributeOptions attribute_options{
-      static_cast<unsigned>(a.model.threads), [&progress](std::string_view s) { progress.line(std::string(s)); }};
-  const Eigen::MatrixXd y = mrf::mesh::element_attribute(input, kind, attribute, &attribute_report, attribute_options);
-  const double attribute_s = seconds_since(t);
-  // A geometric vertex attribute (directly or as vertex:SPEC) reports its settings.
-  const bool geometric = !attribute_report.spec.empty();
-  for (const std::string& w : attribute_report.warnings) progress.warning(w);
-
-  // Clique weights (uniform: the graph as it is, unweighted).
-  mrf::mesh::CliqueWeightResult weights = mrf::mesh::clique_weights(input.mesh, kind, graph, y, weight_options);
-  if (weight_options.scheme != mrf::mesh::WeightScheme::uniform) {
-    progress.line(weights_line(weight_options, weights));
-    graph = graph.with_weights(weights.weights.pairs, weights.weights.triples, a.model.threads);
-  }
-
-  Labelling run = run_labelling(a.model, o, graph, y, progress);
-  mrf::LabelResult& result = run.result;
-  o = run.options;  // labels = the C used
-
-  // Region growing (§7): connected regions of equal label, small ones merged
-  // into their largest neighbour; the merged labels are the ones written.
-  nlohmann::json regions_json;
-  mrf::Regions regions;
-  if (!a.regions.empty() || a.min_region > 1 || !a.model.report.empty()) {
-    const std::size_t before = mrf::find_regions(graph, result.labels).count();
-    if (a.min_region > 1) {
-      result.labels = mrf::merge_small_regions(graph, std::move(result.labels), a.min_region);
-      result.label_counts = mrf::label_counts(result.labels, o.labels);
-    }
-    regions = mrf::find_regions(graph, result.labels);
-    regions_json = {{"count", regions.count()},
-                    {"count_before_merge", before},
-                    {"min_region", a.min_region},
-                    {"size_histogram", size_histogram(regions.sizes)}};
-    progress.line(std::to_string(regions.count()) + " regions" +
-                  (a.min_region > 1 ? " (" + std::to_string(before) + " before merging)" : std::string()));
-  }
+  LabelledMesh m = label_mesh(a, o, input, std::move(graph), progress,
+                              !a.regions.empty() || a.min_region > 1 || !a.model.report.empty());
+  const mrf::LabelResult& result = m.run.result;
 
   t = std::chrono::steady_clock::now();
   // Faces and edges that the reader skipped have no site; the per-element
@@ -180,7 +123,7 @@ int run_label(const LabelArgs& a) {
     written.add(a.model.labels_file);
   }
   if (!a.regions.empty()) {
-    write_per_input_element(a.regions, sites, regions.region);
+    write_per_input_element(a.regions, sites, m.regions.region);
     written.add(a.regions);
   }
   const double write_s = seconds_since(t);
@@ -192,41 +135,15 @@ int run_label(const LabelArgs& a) {
   const double render_s = seconds_since(t);
 
   if (!a.model.report.empty()) {
-    ReportInput r;
-    r.input_path = a.mesh;
-    r.sites = graph.size();
-    r.site_kind = a.sites;
-    r.attribute = attribute;
-    r.attribute_dimension = static_cast<long>(y.cols());
-    r.seed = a.model.seed;
-    r.preset = a.model.preset;
-    r.options = &o;
-    r.result = &result;
-    r.selection = run.selection ? &*run.selection : nullptr;
-    r.selection_options = run.selection_options ? &*run.selection_options : nullptr;
-    r.warnings = input.warnings;
-    r.skipped_faces.reserve(input.skipped_faces.size());
-    for (const mrf::mesh::SkippedFace& f : input.skipped_faces) r.skipped_faces.push_back(f.index);
-    if (!input.skipped_faces.empty()) {
-      const std::vector<mrf::SiteIndex> edges =
-          kind == mrf::mesh::SiteKind::edge ? sites : mrf::mesh::input_sites(input, mrf::mesh::SiteKind::edge);
-      for (std::size_t j = 0; j < edges.size(); ++j)
-        if (edges[j] == mrf::mesh::no_site) r.skipped_edges.push_back(j);
-    }
-    r.regions = regions_json;
-    r.clique_weights = weights_json(weight_options, weights);
-    if (geometric) {
-      r.attribute_settings = attribute_settings_json(attribute_report);
-      r.warnings.insert(r.warnings.end(), attribute_report.warnings.begin(), attribute_report.warnings.end());
-    }
+    ReportInput r = mesh_report_input(a, input, m);
     // "total" is read to render; the report's own writing is not in it.
-    r.seconds = {{"read", read_s}, {"attribute", attribute_s}, {"write", write_s}, {"total", seconds_since(start)}};
+    r.seconds = {{"read", read_s}, {"attribute", m.attribute_seconds}, {"write", write_s}, {"total", seconds_since(start)}};
     if (!a.render.empty()) r.seconds["render"] = render_s;
     write_report(a.model.report, make_report(r));
     written.add(a.model.report);
   }
   written.commit();
-  print_summary(progress, result, graph, seconds_since(start), outputs);
+  print_summary(progress, result, m.graph, seconds_since(start), outputs);
   return 0;
 }
 
@@ -336,6 +253,136 @@ int run_batch(const LabelArgs& a) {
 
 }  // namespace
 
+std::string attribute_spec(const LabelArgs& a) {
+  return a.attribute.empty() ? default_attribute(mrf::mesh::parse_site_kind(a.sites)) : a.attribute;
+}
+
+mrf::SiteGraph mesh_site_graph(const LabelArgs& a, const mrf::mesh::MeshInput& input) {
+  mrf::SiteGraph graph = mrf::mesh::site_graph(input.mesh, mrf::mesh::parse_site_kind(a.sites), a.model.threads);
+  if (graph.size() == 0) throw mrf::Error(a.mesh + ": no faces, so no " + a.sites + " sites");
+  check_clique_weights(a.model, graph);
+  return graph;
+}
+
+LabelledMesh label_mesh(const LabelArgs& a, const mrf::LabelOptions& options, const mrf::mesh::MeshInput& input,
+                        mrf::SiteGraph graph, Progress& progress, bool want_regions, const Eigen::MatrixXd* given) {
+  const mrf::mesh::SiteKind kind = mrf::mesh::parse_site_kind(a.sites);
+  LabelledMesh m;
+  m.attribute = given ? std::string() : attribute_spec(a);
+  auto t = std::chrono::steady_clock::now();
+  Eigen::MatrixXd computed;
+  if (!given) {
+    progress.line("attribute " + m.attribute);
+    const mrf::mesh::AttributeOptions attribute_options{
+        static_cast<unsigned>(a.model.threads), [&progress](std::string_view s) { progress.line(std::string(s)); }};
+    computed = mrf::mesh::element_attribute(input, kind, m.attribute, &m.attribute_report, attribute_options);
+  }
+  const Eigen::MatrixXd& y = given ? *given : computed;
+  m.attribute_seconds = seconds_since(t);
+  m.attribute_dimension = static_cast<long>(y.cols());
+  for (const std::string& w : m.attribute_report.warnings) progress.warning(w);
+
+  // Clique weights (uniform: the graph as it is, unweighted).
+  const mrf::mesh::CliqueWeightOptions weight_options = parse_weights(a.weights, true);
+  mrf::mesh::CliqueWeightResult weights = mrf::mesh::clique_weights(input.mesh, kind, graph, y, weight_options);
+  if (weight_options.scheme != mrf::mesh::WeightScheme::uniform) {
+    progress.line(weights_line(weight_options, weights));
+    graph = graph.with_weights(weights.weights.pairs, weights.weights.triples, a.model.threads);
+  }
+  m.clique_weights = weights_json(weight_options, weights);
+
+  m.run = run_labelling(a.model, options, graph, y, progress);
+  mrf::LabelResult& result = m.run.result;
+
+  // Region growing (§7): connected regions of equal label, small ones merged
+  // into their largest neighbour; the merged labels are the ones written.
+  if (want_regions) {
+    const std::size_t before = mrf::find_regions(graph, result.labels).count();
+    if (a.min_region > 1) {
+      result.labels = mrf::merge_small_regions(graph, std::move(result.labels), a.min_region);
+      result.label_counts = mrf::label_counts(result.labels, m.run.options.labels);
+    }
+    m.regions = mrf::find_regions(graph, result.labels);
+    m.regions_json = {{"count", m.regions.count()},
+                      {"count_before_merge", before},
+                      {"min_region", a.min_region},
+                      {"size_histogram", size_histogram(m.regions.sizes)}};
+    progress.line(std::to_string(m.regions.count()) + " regions" +
+                  (a.min_region > 1 ? " (" + std::to_string(before) + " before merging)" : std::string()));
+  }
+  m.graph = std::move(graph);
+  return m;
+}
+
+ReportInput mesh_report_input(const LabelArgs& a, const mrf::mesh::MeshInput& input, const LabelledMesh& m) {
+  ReportInput r;
+  r.input_path = input.path;
+  r.sites = m.graph.size();
+  r.site_kind = a.sites;
+  r.attribute = m.attribute;
+  r.attribute_dimension = m.attribute_dimension;
+  r.seed = a.model.seed;
+  r.preset = a.model.preset;
+  r.options = &m.run.options;
+  r.result = &m.run.result;
+  r.selection = m.run.selection ? &*m.run.selection : nullptr;
+  r.selection_options = m.run.selection_options ? &*m.run.selection_options : nullptr;
+  r.warnings = input.warnings;
+  r.skipped_faces.reserve(input.skipped_faces.size());
+  for (const mrf::mesh::SkippedFace& f : input.skipped_faces) r.skipped_faces.push_back(f.index);
+  if (!input.skipped_faces.empty()) {
+    const std::vector<mrf::SiteIndex> edges = mrf::mesh::input_sites(input, mrf::mesh::SiteKind::edge);
+    for (std::size_t j = 0; j < edges.size(); ++j)
+      if (edges[j] == mrf::mesh::no_site) r.skipped_edges.push_back(j);
+  }
+  r.regions = m.regions_json;
+  r.clique_weights = m.clique_weights;
+  // A geometric vertex attribute (directly or as vertex:SPEC) reports its settings.
+  if (!m.attribute_report.spec.empty()) {
+    r.attribute_settings = attribute_settings_json(m.attribute_report);
+    r.warnings.insert(r.warnings.end(), m.attribute_report.warnings.begin(), m.attribute_report.warnings.end());
+  }
+  return r;
+}
+
+void add_mesh_label_options(CLI::App* cmd, LabelArgs& a) {
+  cmd->add_option("--sites", a.sites,
+                  "Mesh element carrying the labels: " + mrf::enum_help(mrf::mesh::site_kind_names))
+      ->capture_default_str()
+      ->check(CLI::IsMember(mrf::enum_names(mrf::mesh::site_kind_names)));
+  std::string builtins;
+  for (const std::string& b : mrf::mesh::builtin_vertex_attributes()) builtins += (builtins.empty() ? "" : ", ") + b;
+  cmd->add_option("-a,--attribute", a.attribute,
+                  "Per-vertex attribute: KIND[:MEASURE[:P]] with KIND curvature (normal cycle), curvature-jet or "
+                  "roughness, MEASURE max|min|mean|gauss|absmax (none for roughness: roughness::P), P the neighbourhood radius as a fraction of the "
+                  "bounding box's largest side (e.g. curvature:max:0.06; no P or 0 = the ring neighbourhood); a text file (one row per "
+                  "vertex, d columns); ply:NAME (a vertex property of a PLY mesh); or a built-in: " + builtins +
+                  ". Face sites: sdf, area, vertex:SPEC (a vertex attribute averaged over the corners), a file or "
+                  "ply:NAME (default vertex:mean-curvature); edge sites: dihedral (default), length, vertex:SPEC, "
+                  "a file (default for vertices: mean-curvature)");
+  add_weights_option(cmd, a.weights, true);
+  cmd->add_option("-o,--out", a.out,
+                  "Write the mesh coloured by label, every input face in file order; the format from the extension: "
+                  ".ply (with a 'label' property per vertex, per face, or for edge sites per vertex by majority of "
+                  "its edges plus an edge element), .off or .obj (colours only; see docs/cli.md)");
+  cmd->add_option("--out-format", a.out_format, "Format of -o whatever its extension (default: from the extension; PLY for - and names without one)")
+      ->check(CLI::IsMember(mrf::enum_names(mrf::mesh::mesh_format_names)));
+  cmd->add_option("--render", a.render,
+                  "Write a PNG of the labelled mesh as meshmrf render draws it (size, view and up from "
+                  "--render-size, --render-view, --render-up)");
+  cmd->add_flag("--render-each", a.render_each, "Batch mode: also write each mesh's NAME.png (as --render)");
+  add_picture_options(cmd, a.picture, "render-", false);
+  cmd->add_option("--regions", a.regions,
+                  "Write the region of each site (connected sites of equal label), one integer per line");
+  cmd->add_option("--min-region", a.min_region,
+                  "Merge regions of fewer sites into their largest neighbouring region (changes the labels written)")
+      ->capture_default_str()
+      ->check(integer_in(0, SIZE_MAX));
+  add_model_options(cmd, a.model, "sites",
+                    "input order: one line per vertex, face or edge of the file, per --sites (-1 for a face skipped on reading, or an edge of skipped faces only)");
+  cmd->add_flag("--ascii", a.ascii, "Write the PLY as ASCII instead of binary");
+}
+
 std::function<int()> add_label_command(CLI::App& app) {
   auto args = std::make_shared<LabelArgs>();
   CLI::App* cmd = app.add_subcommand(
@@ -352,41 +399,7 @@ std::function<int()> add_label_command(CLI::App& app) {
                                      "one thread unless --threads is given)")
                           ->capture_default_str()
                           ->check(integer_in(1, 1024));
-  cmd->add_option("--sites", args->sites,
-                  "Mesh element carrying the labels: " + mrf::enum_help(mrf::mesh::site_kind_names))
-      ->capture_default_str()
-      ->check(CLI::IsMember(mrf::enum_names(mrf::mesh::site_kind_names)));
-  std::string builtins;
-  for (const std::string& b : mrf::mesh::builtin_vertex_attributes()) builtins += (builtins.empty() ? "" : ", ") + b;
-  cmd->add_option("-a,--attribute", args->attribute,
-                  "Per-vertex attribute: KIND[:MEASURE[:P]] with KIND curvature (normal cycle), curvature-jet or "
-                  "roughness, MEASURE max|min|mean|gauss|absmax (none for roughness: roughness::P), P the neighbourhood radius as a fraction of the "
-                  "bounding box's largest side (e.g. curvature:max:0.06; no P or 0 = the ring neighbourhood); a text file (one row per "
-                  "vertex, d columns); ply:NAME (a vertex property of a PLY mesh); or a built-in: " + builtins +
-                  ". Face sites: sdf, area, vertex:SPEC (a vertex attribute averaged over the corners), a file or "
-                  "ply:NAME (default vertex:mean-curvature); edge sites: dihedral (default), length, vertex:SPEC, "
-                  "a file (default for vertices: mean-curvature)");
-  add_weights_option(cmd, args->weights, true);
-  cmd->add_option("-o,--out", args->out,
-                  "Write the mesh coloured by label, every input face in file order; the format from the extension: "
-                  ".ply (with a 'label' property per vertex, per face, or for edge sites per vertex by majority of "
-                  "its edges plus an edge element), .off or .obj (colours only; see docs/cli.md)");
-  cmd->add_option("--out-format", args->out_format, "Format of -o whatever its extension (default: from the extension; PLY for - and names without one)")
-      ->check(CLI::IsMember(mrf::enum_names(mrf::mesh::mesh_format_names)));
-  cmd->add_option("--render", args->render,
-                  "Write a PNG of the labelled mesh as meshmrf render draws it (size, view and up from "
-                  "--render-size, --render-view, --render-up)");
-  cmd->add_flag("--render-each", args->render_each, "Batch mode: also write each mesh's NAME.png (as --render)");
-  add_picture_options(cmd, args->picture, "render-", false);
-  cmd->add_option("--regions", args->regions,
-                  "Write the region of each site (connected sites of equal label), one integer per line");
-  cmd->add_option("--min-region", args->min_region,
-                  "Merge regions of fewer sites into their largest neighbouring region (changes the labels written)")
-      ->capture_default_str()
-      ->check(integer_in(0, SIZE_MAX));
-  add_model_options(cmd, args->model, "sites",
-                    "input order: one line per vertex, face or edge of the file, per --sites (-1 for a face skipped on reading, or an edge of skipped faces only)");
-  cmd->add_flag("--ascii", args->ascii, "Write the PLY as ASCII instead of binary");
+  add_mesh_label_options(cmd, *args);
   return [args, cmd] {
     const bool batch = !(args->inputs.size() == 1 && args->output_dir.empty());
     if (args->output_dir.empty() && args->jobs_option->count() > 0)

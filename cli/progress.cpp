@@ -17,6 +17,7 @@ void Progress::end_counter() {
 }
 
 void Progress::line(const std::string& text) {
+  if (sink_) return sink_({"stage", text});
   if (quiet_) return;
   end_counter();
   std::fprintf(stderr, "meshmrf: %s\n", text.c_str());
@@ -29,11 +30,13 @@ void Progress::stage(const std::string& name) {
 
 void Progress::warning(const std::string& text) {
   if (!warned_.insert(text).second) return;
+  if (sink_) return sink_({"warning", text});
   end_counter();
   std::fprintf(stderr, "meshmrf: warning: %s%s\n", prefix_.c_str(), text.c_str());
 }
 
 void Progress::sweep(int sweep, int sweeps, double temperature, double energy) {
+  if (sink_) return sink_({"sweep", stage_, sweep, sweeps, temperature, energy});
   if (quiet_) return;
   const bool cycles = stage_ == "expansion";
   char text[160];

@@ -20,23 +20,13 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "segment_args.hpp"
 #include "render_options.hpp"
 #include "report.hpp"
 #include "weights.hpp"
 
 namespace meshmrf_cli {
 namespace {
-
-struct SegmentArgs {
-  std::string mesh, segments, out, render, report;
-  std::string parts = "auto";
-  std::string weights = "uniform";  // --weights: a scheme or a clique weight file
-  mrf::mesh::SegmentOptions options;
-  std::uint64_t seed = mrf::LabelOptions{}.seed;
-  int threads = mrf::LabelOptions{}.optimizer.schedule.threads;
-  PictureArgs picture;
-  bool quiet = false;
-};
 
 // --parts: "auto" (0) or an integer >= 1.
 std::size_t parse_parts(const std::string& text) {
@@ -57,13 +47,10 @@ int run_segment(SegmentArgs& a) {
   if (!a.out.empty() && !known && a.out != "-" && !std::filesystem::path(a.out).extension().empty())
     throw mrf::Error("--out " + a.out + ": not a mesh format meshmrf writes (.ply, .off, .obj)");
   const mrf::mesh::MeshFormat format = known.value_or(mrf::mesh::MeshFormat::ply);
-  a.options.weights = parse_weights(a.weights, true);
+  resolve_segment_options(a);
   check_outputs(outputs, {a.mesh, a.options.attribute, a.options.weights.file});
   if (!a.render.empty()) picture_format("--render", a.render, {PictureFormat::png});
   const mrf::mesh::RenderOptions picture = render_options(a.picture, "render-");
-  a.options.parts = parse_parts(a.parts);
-  a.options.label.seed = a.seed;
-  a.options.label.optimizer.schedule.threads = a.threads;
   a.options.label.on_stage = [&progress](std::string_view s) { progress.stage(std::string(s)); };
 
   auto t = std::chrono::steady_clock::now();
@@ -109,39 +96,15 @@ int run_segment(SegmentArgs& a) {
   const double render_s = seconds_since(t);
 
   if (!a.report.empty()) {
-    mrf::LabelOptions used = a.options.label;
-    used.labels = result.labels;
-    ReportInput r;
-    r.input_path = a.mesh;
-    r.sites = input.mesh.number_of_faces();
-    r.site_kind = "face";
-    r.attribute = a.options.attribute;
-    r.attribute_dimension = result.labelling.model.gaussians.empty()
-                                ? 0
-                                : static_cast<long>(result.labelling.model.gaussians.front().mean.size());
-    r.seed = a.seed;
-    r.options = &used;
-    r.result = &result.labelling;
-    r.warnings = input.warnings;
-    r.clique_weights = weights_json(a.options.weights, result.weights);
-    for (const mrf::mesh::SkippedFace& f : input.skipped_faces) r.skipped_faces.push_back(f.index);
-    r.seconds = {{"read", read_s},
-                 {"attribute", result.seconds.attribute},
-                 {"graph", result.seconds.graph},
-                 {"label", result.seconds.label},
-                 {"merge", result.seconds.merge},
-                 {"write", write_s},
-                 {"total", seconds_since(start)}};
-    if (!a.render.empty()) r.seconds["render"] = render_s;
-    nlohmann::json report = make_report(r);
-    report["segments"] = {{"count", result.count()},
-                          {"sizes", result.sizes},
-                          {"regions_before_merge", result.regions},
-                          {"parts", a.parts},
-                          {"min_part", a.options.min_part},
-                          {"boundary_price", a.options.boundary_price},
-                          {"concave_angle", a.options.concave_angle},
-                          {"log_normalisation", a.options.log_normalisation}};
+    const nlohmann::json report = segment_report(a, input, result,
+                                                 {{"read", read_s},
+                                                  {"attribute", result.seconds.attribute},
+                                                  {"graph", result.seconds.graph},
+                                                  {"label", result.seconds.label},
+                                                  {"merge", result.seconds.merge},
+                                                  {"write", write_s},
+                                                  {"total", seconds_since(start)}},
+                                                 a.render.empty() ? std::nullopt : std::optional(render_s));
     write_report(a.report, report);
     written.add(a.report);
   }
@@ -160,23 +123,58 @@ int run_segment(SegmentArgs& a) {
 
 }  // namespace
 
-std::function<int()> add_segment_command(CLI::App& app) {
-  auto args = std::make_shared<SegmentArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "segment", "Cut MESH into parts as people draw them: faces labelled by their shape diameter function, "
-                 "connected regions, merged by energy (docs/cli.md)");
-  cmd->add_option("mesh", args->mesh, "Input triangle mesh (.off, .ply, .obj, .stl)")->required();
-  cmd->add_option("-o", args->segments,
+void resolve_segment_options(SegmentArgs& a) {
+  a.options.weights = parse_weights(a.weights, true);
+  a.options.parts = parse_parts(a.parts);
+  a.options.label.seed = a.seed;
+  a.options.label.optimizer.schedule.threads = a.threads;
+}
+
+nlohmann::json segment_report(const SegmentArgs& a, const mrf::mesh::MeshInput& input,
+                              const mrf::mesh::SegmentResult& result, const std::map<std::string, double>& seconds,
+                              std::optional<double> render_s) {
+  mrf::LabelOptions used = a.options.label;
+  used.labels = result.labels;
+  ReportInput r;
+  r.input_path = input.path;
+  r.sites = input.mesh.number_of_faces();
+  r.site_kind = "face";
+  r.attribute = a.options.attribute;
+  r.attribute_dimension = result.labelling.model.gaussians.empty()
+                              ? 0
+                              : static_cast<long>(result.labelling.model.gaussians.front().mean.size());
+  r.seed = a.seed;
+  r.options = &used;
+  r.result = &result.labelling;
+  r.warnings = input.warnings;
+  r.clique_weights = weights_json(a.options.weights, result.weights);
+  for (const mrf::mesh::SkippedFace& f : input.skipped_faces) r.skipped_faces.push_back(f.index);
+  r.seconds = seconds;
+  if (render_s) r.seconds["render"] = *render_s;
+  nlohmann::json report = make_report(r);
+  report["segments"] = {{"count", result.count()},
+                        {"sizes", result.sizes},
+                        {"regions_before_merge", result.regions},
+                        {"parts", a.parts},
+                        {"min_part", a.options.min_part},
+                        {"boundary_price", a.options.boundary_price},
+                        {"concave_angle", a.options.concave_angle},
+                        {"log_normalisation", a.options.log_normalisation}};
+  return report;
+}
+
+void add_segment_options(CLI::App* cmd, SegmentArgs& a) {
+  cmd->add_option("-o", a.segments,
                   "Write the part of each face, one id 0..P-1 per line, every input face in file order (-1 for a "
                   "face skipped on reading): the .seg format of the Princeton Segmentation Benchmark");
-  cmd->add_option("--out", args->out,
+  cmd->add_option("--out", a.out,
                   "Write the mesh coloured by part (.ply with a 'label' property per face, .off or .obj colours "
                   "only)");
-  cmd->add_option("--render", args->render, "Write a PNG of the parts (size, view and up from --render-size, "
+  cmd->add_option("--render", a.render, "Write a PNG of the parts (size, view and up from --render-size, "
                                             "--render-view, --render-up)");
-  add_picture_options(cmd, args->picture, "render-", false);
-  cmd->add_option("--report", args->report, "Write a JSON report (the parts and their sizes, the model, timings)");
-  cmd->add_option("--parts", args->parts,
+  add_picture_options(cmd, a.picture, "render-", false);
+  cmd->add_option("--report", a.report, "Write a JSON report (the parts and their sizes, the model, timings)");
+  cmd->add_option("--parts", a.parts,
                   "Parts wanted: an integer N (merging stops at N; fewer only if the labelling has fewer regions, or "
                   "absorbing the small ones leaves fewer), "
                   "or auto: merging stops when no merge lowers the energy")
@@ -191,27 +189,36 @@ std::function<int()> add_segment_command(CLI::App& app) {
             return std::string();
           },
           "N|auto"));
-  cmd->add_option("-k", args->options.labels, "Clusters C of the labelling the regions come from")
+  cmd->add_option("-k", a.options.labels, "Clusters C of the labelling the regions come from")
       ->capture_default_str()
       ->check(integer_in(1, 255));
-  cmd->add_option("-a,--attribute", args->options.attribute,
+  cmd->add_option("-a,--attribute", a.options.attribute,
                   "Face attribute: sdf (log-normalised), area, vertex:SPEC, ply:NAME or a file, as for label "
                   "--sites face")
       ->capture_default_str();
-  add_weights_option(cmd, args->weights, true);
-  cmd->add_option("--min-part", args->options.min_part,
+  add_weights_option(cmd, a.weights, true);
+  cmd->add_option("--min-part", a.options.min_part,
                   "Regions of fewer faces than this fraction of the mesh are absorbed before any other merge")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.999999));
-  cmd->add_option("--boundary-price", args->options.boundary_price,
+  cmd->add_option("--boundary-price", a.options.boundary_price,
                   "Price of a boundary as long as the square root of the mesh's area, against the observations' "
                   "squared deviation per face (larger: fewer parts with --parts auto)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e300));
-  cmd->add_option("--seed", args->seed, "Random seed (k-means); same seed, same output")
+  cmd->add_option("--seed", a.seed, "Random seed (k-means); same seed, same output")
       ->capture_default_str()
       ->check(integer_in(0, UINT64_MAX));
-  add_threads_and_quiet(cmd, args->threads, args->quiet);
+  add_threads_and_quiet(cmd, a.threads, a.quiet);
+}
+
+std::function<int()> add_segment_command(CLI::App& app) {
+  auto args = std::make_shared<SegmentArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "segment", "Cut MESH into parts as people draw them: faces labelled by their shape diameter function, "
+                 "connected regions, merged by energy (docs/cli.md)");
+  cmd->add_option("mesh", args->mesh, "Input triangle mesh (.off, .ply, .obj, .stl)")->required();
+  add_segment_options(cmd, *args);
   return [args, cmd] {
     require_picture(cmd, "render-", args->render);
     return run_segment(*args);
