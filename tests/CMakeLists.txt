@@ -42,3 +42,15 @@ foreach(mode find_package engine subdirectory)
                    -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
   set_tests_properties(package.${mode} PROPERTIES TIMEOUT 1800 LABELS slow)
 endforeach()
+
+# The Python module's pytest suite (tests/python, docs/python.md), one ctest
+# test per file; they compare the module with the tool built here.
+if(MESHMRF_PYTHON)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(file IN LISTS python_tests)
+    get_filename_component(name ${file} NAME_WE)
+    add_test(NAME python.${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file})
+    set_tests_properties(python.${name} PROPERTIES LABELS fast TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MESHMRF_CLI=$<TARGET_FILE:meshmrf>;MESHMRF_DATA_DIR=${MESHMRF_DATA_DIR};MESHMRF_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()
