@@ -88,7 +88,8 @@ def test_bad_arrays_are_named_with_their_shape_or_dtype():
         "cliques: row 0 has site index 5, out of range [0, 2)"
     assert error_of(meshmrf.label_graph, [np.array([[0, 1]]), np.array([[0, 1, 1, 0]])], [0.0, 1.0], 1) == \
         "cliques[1]: expected an array of shape (m, 2) or (m, 3), got 2 dimensions of width 4"
-    assert error_of(meshmrf.label_graph, [[0, 1]], [0.0, 1.0], 2, weights=[-1.0]).startswith("clique")
+    assert error_of(meshmrf.label_graph, [[0, 1]], [0.0, 1.0], 2, weights=[-1.0]) == \
+        "2-site clique 0: weight -1 is not a finite number >= 0"
     assert error_of(meshmrf.label_graph, [[0, 1]], [0.0, 1.0], 2, weights=[1.0, 2.0]) == \
         "weights: 2 rows, expected 1 (one per clique)"
     assert error_of(meshmrf.read_mesh, "/nonexistent/m.off").startswith("/nonexistent/m.off: ")
