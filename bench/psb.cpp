@@ -2,12 +2,14 @@
 // mrf::mesh::segment against human segmentations (the Princeton Segmentation
 // Benchmark's layout) and against CGAL's SDF segmentation on the same values:
 //
-//   bench_psb PSB_DIR [--cache DIR] [--only ID,ID,...] [--labels C] [--parts N]
-//             [--min-part F] [--price L] [--concave A] [--log A] [--seed S] [--cgal-clusters K] [--no-cgal] [--write DIR]
+//   bench_psb PSB_DIR [--sdf ours|cgal] [--cache DIR] [--only ID,ID,...] [--labels C] [--parts N]
+//             [--min-part F] [--price L] [--concave A] [--smooth K] [--weights W] [--log A] [--seed S] [--cgal-clusters K] [--no-cgal] [--write DIR]
 //
 // PSB_DIR holds off/ID.off and seg/ID/*.seg (one segment id per face, file
-// order). For every mesh: CGAL::sdf_values once (or read from --cache DIR,
-// written there the first time: ID.sdf, one value per face), then
+// order). For every mesh: the shape diameter function once, by
+// mrf::mesh::shape_diameter (--sdf ours, the default, what `segment` uses) or
+// by CGAL::sdf_values (--sdf cgal; read from --cache DIR when there, written
+// there the first time: ID.sdf, one value per face), then
 // mrf::mesh::segment on those values with its defaults (or the options given),
 // CGAL::segmentation_from_sdf_values with K = 5 clusters, and one segment.
 // Each is scored by the Rand-index error against every human segmentation of
@@ -31,9 +33,11 @@
 
 #include <CGAL/mesh_segmentation.h>
 
+#include <mrf/enum_names.hpp>
 #include <mrf/error.hpp>
 #include <mrf/mesh/read_mesh.hpp>
 #include <mrf/mesh/segment.hpp>
+#include <mrf/mesh/shape_diameter.hpp>
 #include <mrf/text_io.hpp>
 
 #include "bench_support.hpp"
@@ -110,12 +114,13 @@ std::vector<std::string> split(const std::string& text) {
 
 int main(int argc, char** argv) try {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: bench_psb PSB_DIR [--cache DIR] [--only ID,...] [--labels C] [--parts N] "
-                         "[--min-part F] [--price L] [--concave A] [--log A] [--seed S] [--cgal-clusters K] [--no-cgal] [--write DIR]\n");
+    std::fprintf(stderr, "usage: bench_psb PSB_DIR [--sdf ours|cgal] [--cache DIR] [--only ID,...] [--labels C] [--parts N] "
+                         "[--min-part F] [--price L] [--concave A] [--smooth K] [--weights W] [--log A] [--seed S] [--cgal-clusters K] [--no-cgal] [--write DIR]\n");
     return 2;
   }
   const fs::path dir = argv[1];
   std::string cache, write_dir;
+  bool cgal_sdf = false;
   std::vector<std::string> only;
   mrf::mesh::SegmentOptions options;
   options.label.optimizer.schedule.threads = 1;
@@ -128,12 +133,20 @@ int main(int argc, char** argv) try {
       return argv[++i];
     };
     if (arg == "--cache") cache = value();
+    else if (arg == "--sdf") {
+      const std::string v = value();
+      if (v != "ours" && v != "cgal") throw mrf::Error("--sdf takes ours or cgal");
+      cgal_sdf = v == "cgal";
+    }
     else if (arg == "--only") only = split(value());
     else if (arg == "--labels") options.labels = std::stoi(value());
     else if (arg == "--parts") options.parts = std::stoul(value());
     else if (arg == "--min-part") options.min_part = std::stod(value());
     else if (arg == "--price") options.boundary_price = std::stod(value());
     else if (arg == "--concave") options.concave_angle = std::stod(value());
+    else if (arg == "--smooth") options.smooth_boundary = std::stod(value());
+    else if (arg == "--weights")
+      options.weights.scheme = mrf::parse_enum(mrf::mesh::weight_scheme_names, value(), "--weights");
     else if (arg == "--log") options.log_normalisation = std::stod(value());
     else if (arg == "--seed") options.label.seed = std::stoull(value());
     else if (arg == "--cgal-clusters") cgal_clusters = std::stoi(value());
@@ -155,9 +168,9 @@ int main(int argc, char** argv) try {
               ids.end());
   if (ids.empty()) throw mrf::Error(dir.string() + ": no off/*.off meshes");
 
-  std::printf("segment: C %d, parts %s, min part %g, price %g, concave %g, log %g; CGAL %d clusters\n",
+  std::printf("segment: C %d, parts %s, min part %g, price %g, concave %g, smooth %g, log %g; CGAL %d clusters\n",
               options.labels, options.parts ? std::to_string(options.parts).c_str() : "auto", options.min_part,
-              options.boundary_price, options.concave_angle, options.log_normalisation, cgal_clusters);
+              options.boundary_price, options.concave_angle, options.smooth_boundary, options.log_normalisation, cgal_clusters);
   std::printf("%-5s %6s %3s | %6s %6s | %7s %5s %5s | %7s %5s | %7s | %6s %6s %6s\n", "mesh", "faces", "hum", "human",
               "human#",
               "segment", "#", "reg", "CGAL", "#", "one", "s seg", "s CGAL", "s SDF");
@@ -185,7 +198,13 @@ int main(int argc, char** argv) try {
     // The shape diameter function, computed once per mesh.
     std::vector<double> sdf(row.faces);
     const fs::path cached = cache.empty() ? fs::path() : fs::path(cache) / (id + ".sdf");
-    if (!cache.empty() && fs::exists(cached)) {
+    if (!cgal_sdf) {
+      mrf::mesh::ShapeDiameterOptions o;
+      o.threads = 1;
+      const double t = now();
+      sdf = mrf::mesh::shape_diameter(mesh, o).values;
+      row.sdf_seconds = now() - t;
+    } else if (!cache.empty() && fs::exists(cached)) {
       const Eigen::MatrixXd m = mrf::read_matrix_file(cached.string(), row.faces, "face");
       for (std::size_t f = 0; f < row.faces; ++f) sdf[f] = m(static_cast<Eigen::Index>(f), 0);
     } else {

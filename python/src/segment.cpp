@@ -84,7 +84,7 @@ void add_segment_function(py::module_& m) {
 V: #V by 3 vertex positions; F: #F by 3 vertex indices.
 options: meshmrf segment's options in snake_case: parts (an int or "auto"),
 k (clusters of the labelling), attribute ("sdf", "area", "vertex:SPEC"),
-weights, min_part, boundary_price, seed, threads.
+weights, min_part, boundary_price, smooth_boundary, seed, threads.
 progress: as for label (called once per stage).
 Returns (segments, sizes, report): segments the #F int32 part ids 0..P-1 in
 face order (-1 for a face the mesh could not hold), sizes the P int64 face
