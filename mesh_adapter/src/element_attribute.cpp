@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <thread>
 
 #include <boost/property_map/property_map.hpp>
 
@@ -44,7 +43,7 @@ Eigen::MatrixXd face_sdf(const MeshInput& input, const std::string& spec, Attrib
     report->kind = "sdf";
     report->estimator = "shape diameter function: 25 rays in a 120-degree cone around the inward normal (Embree), "
                         "outliers beyond 1.5 median absolute deviations dropped, bilateral smoothing, scaled to [0, 1]";
-    report->threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+    report->threads = r.threads;
     if (r.degenerate_faces)
       report->warnings.push_back(std::to_string(r.degenerate_faces) +
                                  " degenerate faces cast no ray; their values are their neighbours' mean");

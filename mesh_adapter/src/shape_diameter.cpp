@@ -6,16 +6,21 @@
 #include <cstdint>
 #include <utility>
 #include <string>
-#include <thread>
 
 #include <embree3/rtcore.h>
 
 #include <mrf/error.hpp>
 
+#include "threads.hpp"
+
 namespace mrf::mesh {
 namespace {
 
 using FI = SurfaceMesh::Face_index;
+
+// Faces per task: a face casts 25 rays or gathers a window of faces, tens of
+// microseconds.
+constexpr std::size_t face_chunk = 256;
 
 // Owns an Embree handle; Release is rtcReleaseDevice or rtcReleaseScene.
 template <typename Handle, void (*Release)(Handle)>
@@ -38,15 +43,6 @@ double median(std::vector<double>& v) {
   return m;
 }
 
-// Runs body(t) for t = 0 … threads−1, t = 0 on the calling thread.
-template <typename Body>
-void in_parallel(unsigned threads, Body body) {
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(body, t);
-  body(0);
-  for (auto& thread : pool) thread.join();
-}
-
 // The faces sharing an edge with each face, #F lists.
 std::vector<std::vector<std::uint32_t>> face_neighbours(const SurfaceMesh& mesh) {
   std::vector<std::vector<std::uint32_t>> next(mesh.number_of_faces());
@@ -67,7 +63,7 @@ std::vector<std::vector<std::uint32_t>> face_neighbours(const SurfaceMesh& mesh)
 // by exp(−½ (s_g / (w/2))²) · exp(−½ ((v_g − v_f) / σ_f)²), σ_f = 1.5 times
 // the root mean square of v_g − v_f over them (a face with σ_f = 0 keeps
 // its value). (3) The values are mapped linearly to [0, 1].
-void postprocess(const SurfaceMesh& mesh, std::vector<double>& value, std::size_t max_window, unsigned threads) {
+void postprocess(const SurfaceMesh& mesh, std::vector<double>& value, std::size_t max_window, std::size_t threads) {
   const std::size_t faces = value.size();
   const auto next = face_neighbours(mesh);
   double least = INFINITY;
@@ -91,10 +87,14 @@ void postprocess(const SurfaceMesh& mesh, std::vector<double>& value, std::size_
   std::vector<double> spatial_weight(window + 1);
   for (std::size_t s = 0; s <= window; ++s) spatial_weight[s] = std::exp(-0.5 * CGAL::square(s / spatial));
   std::vector<double> smoothed(faces);
-  in_parallel(threads, [&](unsigned t) {
-    std::vector<std::uint32_t> seen(faces, UINT32_MAX);  // seen[g] = f once g is gathered for f
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> near;  // face, steps
-    for (std::size_t f = faces * t / threads; f < faces * (t + 1) / threads; ++f) {
+  // Per worker: seen[g] = f once g is gathered for f, and the gathered faces.
+  std::vector<std::vector<std::uint32_t>> seen_of(threads);
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> near_of(threads);  // face, steps
+  mrf::detail::for_chunks(faces, face_chunk, threads, [&](std::size_t begin, std::size_t end, std::size_t, std::size_t w) {
+    std::vector<std::uint32_t>& seen = seen_of[w];
+    if (seen.empty()) seen.assign(faces, UINT32_MAX);
+    auto& near = near_of[w];
+    for (std::size_t f = begin; f < end; ++f) {
       near.assign(1, {static_cast<std::uint32_t>(f), 0});
       seen[f] = static_cast<std::uint32_t>(f);
       for (std::size_t i = 0; i < near.size(); ++i) {
@@ -149,13 +149,14 @@ void check(const SurfaceMesh& mesh, const ShapeDiameterOptions& o) {
 ShapeDiameterResult shape_diameter(const SurfaceMesh& mesh, const ShapeDiameterOptions& options) {
   check(mesh, options);
   const std::size_t faces = mesh.number_of_faces();
-  const unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t threads = mrf::detail::worker_count(options.threads, mrf::detail::chunk_count(faces, face_chunk));
 
   // Per face: centroid, outward unit normal, degenerate or not.
   std::vector<Point> centre(faces);
   std::vector<Vector> normal(faces);
   std::vector<char> degenerate(faces, 0);
   ShapeDiameterResult result;
+  result.threads = static_cast<unsigned>(threads);
   for (const FI f : mesh.faces()) {
     const auto h = mesh.halfedge(f);
     const Point &a = mesh.point(mesh.source(h)), &b = mesh.point(mesh.target(h)),
@@ -222,15 +223,14 @@ ShapeDiameterResult shape_diameter(const SurfaceMesh& mesh, const ShapeDiameterO
   }
   const double along = std::cos(options.cone_angle / 2), across = std::sin(options.cone_angle / 2);
 
-  // Faces in contiguous blocks, one per thread: each face's value depends on
-  // that face alone, so the result does not depend on the thread count.
+  // Faces in fixed chunks: each face's value depends on that face alone, so
+  // the result does not depend on the thread count.
   result.values.assign(faces, -1.0);
   std::vector<std::size_t> cast(threads, 0), counted(threads, 0), missing(threads, 0);
-  auto work = [&](unsigned t) {
+  auto work = [&](std::size_t begin, std::size_t end, std::size_t, std::size_t t) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     std::vector<double> lengths, deviation;
-    const std::size_t begin = faces * t / threads, end = faces * (t + 1) / threads;
     for (std::size_t f = begin; f < end; ++f) {
       if (degenerate[f]) continue;
       const Vector n = -normal[f];  // inward
@@ -289,8 +289,8 @@ ShapeDiameterResult shape_diameter(const SurfaceMesh& mesh, const ShapeDiameterO
       result.values[f] = kept > 0 && sum > 0 ? sum / static_cast<double>(kept) : m;
     }
   };
-  in_parallel(threads, work);
-  for (unsigned t = 0; t < threads; ++t) {
+  mrf::detail::for_chunks(faces, face_chunk, threads, work);
+  for (std::size_t t = 0; t < threads; ++t) {
     result.rays_cast += cast[t];
     result.rays_counted += counted[t];
     result.faces_without_value += missing[t];

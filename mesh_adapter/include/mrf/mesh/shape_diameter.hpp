@@ -63,6 +63,8 @@ struct ShapeDiameterResult {
   std::size_t faces_without_value = 0;
   /// Rays cast, and rays that counted (before outlier rejection).
   std::size_t rays_cast = 0, rays_counted = 0;
+  /// Worker threads used.
+  unsigned threads = 0;
 };
 
 /// The shape diameter function of every face of a triangle mesh.
