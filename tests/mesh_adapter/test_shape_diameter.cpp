@@ -111,6 +111,30 @@ TEST(ShapeDiameter, SameValuesOnAnyThreadCount) {
   }
 }
 
+TEST(ShapeDiameter, FaceOrderOnlyPermutesTheValues) {
+  // The rays run in an order of their own (by position); a face's value must
+  // not depend on where the face is in the file.
+  const SurfaceMesh m = mrf::mesh::dumbbell(1.0, 0.4, 1.5, 32, 16);
+  std::vector<SurfaceMesh::Face_index> faces(m.faces().begin(), m.faces().end());
+  std::vector<std::size_t> order(faces.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = (i * 7919) % order.size();  // 7919 is prime
+  ASSERT_NE(faces.size() % 7919, 0u);
+  SurfaceMesh shuffled;
+  for (const auto v : m.vertices()) shuffled.add_vertex(m.point(v));
+  for (const std::size_t i : order) {
+    std::vector<SurfaceMesh::Vertex_index> corners;
+    for (const auto v : m.vertices_around_face(m.halfedge(faces[i]))) corners.push_back(v);
+    ASSERT_NE(shuffled.add_face(corners), SurfaceMesh::null_face());
+  }
+  for (const bool postprocess : {false, true}) {
+    ShapeDiameterOptions o;
+    o.postprocess = postprocess;
+    const std::vector<double> a = mrf::mesh::shape_diameter(m, o).values;
+    const std::vector<double> b = mrf::mesh::shape_diameter(shuffled, o).values;
+    for (std::size_t j = 0; j < order.size(); ++j) ASSERT_EQ(b[j], a[order[j]]) << "face " << j;
+  }
+}
+
 TEST(ShapeDiameter, CountsWhatItCouldNotMeasure) {
   // An open cylinder seen with the whole cone: rays near its ends run out.
   const SurfaceMesh m = mrf::mesh::cylinder(0.5, 1.0, 32, 8);
