@@ -46,11 +46,16 @@ endforeach()
 # The Python module's pytest suite (tests/python, docs/python.md), one ctest
 # test per file; they compare the module with the tool built here.
 if(MESHMRF_PYTHON)
+  # Where `cmake --install` puts the package (test_install.py stages it under DESTDIR).
+  set(python_site ${MESHMRF_PYTHON_INSTALL_DIR})
+  if(NOT IS_ABSOLUTE "${python_site}")
+    set(python_site ${CMAKE_INSTALL_PREFIX}/${python_site})
+  endif()
   file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
   foreach(file IN LISTS python_tests)
     get_filename_component(name ${file} NAME_WE)
     add_test(NAME python.${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file})
     set_tests_properties(python.${name} PROPERTIES LABELS fast TIMEOUT 600 ENVIRONMENT
-      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MESHMRF_CLI=$<TARGET_FILE:meshmrf>;MESHMRF_DATA_DIR=${MESHMRF_DATA_DIR};MESHMRF_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MESHMRF_CLI=$<TARGET_FILE:meshmrf>;MESHMRF_DATA_DIR=${MESHMRF_DATA_DIR};MESHMRF_SOURCE_DIR=${PROJECT_SOURCE_DIR};MESHMRF_BUILD_DIR=${PROJECT_BINARY_DIR};MESHMRF_CMAKE=${CMAKE_COMMAND};MESHMRF_PYTHON_SITE=${python_site}")
   endforeach()
 endif()

@@ -39,9 +39,12 @@ if(MODE STREQUAL "find_package" OR MODE STREQUAL "engine")
   else()
     set(consumer_source ${SOURCE}/tests/package/find_package_consumer)
   endif()
-  run(${CMAKE_COMMAND} --install ${BUILD} --prefix ${WORK}/prefix)
+  # Staged under DESTDIR: the Python package's destination is the
+  # interpreter's site-packages, an absolute path that --prefix does not move,
+  # and a test must not write into the system.
+  run(${CMAKE_COMMAND} -E env DESTDIR=${WORK}/stage ${CMAKE_COMMAND} --install ${BUILD} --prefix /prefix)
   run(${CMAKE_COMMAND} -S ${consumer_source} -B ${consumer_build} -G ${GENERATOR}
-      -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${WORK}/prefix -DCONSUMER_SOURCE=${WORK}/consumer.cpp)
+      -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${WORK}/stage/prefix -DCONSUMER_SOURCE=${WORK}/consumer.cpp)
 else()
   run(${CMAKE_COMMAND} -S ${SOURCE}/tests/package/subdirectory_consumer -B ${consumer_build} -G ${GENERATOR}
       -DCMAKE_BUILD_TYPE=Release -DMESHMRF_SOURCE_DIR=${SOURCE} -DCONSUMER_SOURCE=${WORK}/consumer.cpp)
