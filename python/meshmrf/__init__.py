@@ -8,6 +8,10 @@ input, options and seed; bad input raises meshmrf.Error (a ValueError) with
 the tool's message. See docs/python.md; meshmrf.dask labels datasets.
 """
 
+# NumPy is imported with the package rather than by the first call that
+# returns an array, which would otherwise take a tenth of a second more.
+import numpy as _numpy  # noqa: F401
+
 from ._meshmrf import Error, Result, __version__, attribute, label, label_graph, read_mesh, segment
 
 __all__ = ["Error", "Result", "__version__", "attribute", "label", "label_graph", "read_mesh", "segment",

@@ -46,15 +46,26 @@ def label_folder(paths_or_folder, attribute, k, *, client=None, partitions=None,
 
     attribute, k and options as for meshmrf.label (a spec string such as
     "curvature:max:0.06"; threads=1 per task is usually best, the tasks
-    using the cores). client: a distributed.Client to run on (None: dask's
-    default scheduler, or the client set as default). partitions: the
+    using the cores). client: a distributed.Client to run on (None: the
+    client set as default, if any, else the threads of this process). partitions: the
     number of dask.bag partitions (default: one per mesh).
     Returns a dict {path: (labels, report)} in mesh order.
     """
+    import dask
     import dask.bag
 
     meshes = mesh_paths(paths_or_folder)
-    bag = dask.bag.from_sequence(meshes, npartitions=partitions or len(meshes))
+    # Largest files first: the last tasks to start are then the short ones,
+    # so the workers finish together (longest-processing-time order).
+    by_size = sorted(meshes, key=lambda path: -os.path.getsize(path))
+    bag = dask.bag.from_sequence(by_size, npartitions=partitions or len(meshes))
     tasks = bag.map(label_mesh, attribute, k, **options)
-    results = client.compute(tasks).result() if client is not None else tasks.compute()
-    return {path: (labels, report) for path, labels, report in results}
+    if client is not None:
+        results = client.compute(tasks).result()
+    else:
+        # dask.bag's own default is a pool of processes; the module releases
+        # the GIL, so threads label side by side without pickling. A scheduler
+        # set in dask's configuration (a default Client sets one) is used instead.
+        results = tasks.compute(scheduler=dask.config.get("scheduler", "threads"))
+    found = {path: (labels, report) for path, labels, report in results}
+    return {path: found[path] for path in meshes}

@@ -49,10 +49,12 @@ def test_label_folder_on_dask_bag_matches_a_serial_loop(folder):
         assert report["input"]["mesh"] == path
 
 
-def test_label_folder_on_a_distributed_cluster_matches_a_serial_loop(folder):
+@pytest.mark.parametrize("processes", [True, False], ids=["worker processes", "worker threads"])
+def test_label_folder_on_a_distributed_cluster_matches_a_serial_loop(folder, processes):
     distributed = pytest.importorskip("distributed")
     expected = serial(folder)
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=processes,
+                                  dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
         got = meshmrf.dask.label_folder(folder, "mean-curvature", 3, client=client, seed=2, threads=1)
     assert list(got) == list(expected)
