@@ -24,26 +24,13 @@ std::vector<Gaussian> estimate_gaussians(const Eigen::MatrixXd& y, const Labelli
   const Eigen::MatrixXd floor = eps * Eigen::MatrixXd::Identity(d, d);
 
   std::vector<Gaussian> out(static_cast<std::size_t>(C), Gaussian{Eigen::VectorXd::Zero(d), Eigen::MatrixXd::Zero(d, d)});
-  if (d == 1) {  // the usual scalar attribute, on plain arrays: same sums, no per-row expressions
-    std::vector<double> sum(static_cast<std::size_t>(C), 0.0), sq(static_cast<std::size_t>(C), 0.0);
-    const double* v = y.data();
-    for (Eigen::Index i = 0; i < n; ++i) sum[labels[i]] += v[i];
-    for (int l = 0; l < C; ++l)
-      if (counts[l] > 0) out[l].mean[0] = sum[l] / static_cast<double>(counts[l]);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double r = v[i] - out[labels[i]].mean[0];
-      sq[labels[i]] += r * r;
-    }
-    for (int l = 0; l < C; ++l) out[l].covariance(0, 0) = sq[l];
-  } else {
-    for (Eigen::Index i = 0; i < n; ++i) out[labels[i]].mean += y.row(i).transpose();
-    for (int l = 0; l < C; ++l)
-      if (counts[l] > 0) out[l].mean /= static_cast<double>(counts[l]);
-    Eigen::VectorXd r(d);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      r.noalias() = y.row(i).transpose() - out[labels[i]].mean;
-      out[labels[i]].covariance.noalias() += r * r.transpose();
-    }
+  for (Eigen::Index i = 0; i < n; ++i) out[labels[i]].mean += y.row(i).transpose();
+  for (int l = 0; l < C; ++l)
+    if (counts[l] > 0) out[l].mean /= static_cast<double>(counts[l]);
+  Eigen::VectorXd r(d);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    r.noalias() = y.row(i).transpose() - out[labels[i]].mean;
+    out[labels[i]].covariance.noalias() += r * r.transpose();
   }
   for (int l = 0; l < C; ++l) {
     if (counts[l] == 0) {
