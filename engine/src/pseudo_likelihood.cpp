@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <type_traits>
 #include <unordered_map>
 #include <utility>
 
@@ -24,18 +23,14 @@ struct Config {
   std::vector<double> a, b;  // 2 A_l, 2 B_l
 };
 
-// The pooled configurations, keys (label, A_1..A_C, B_1..B_C) of type T:
-// exact integers on an unweighted graph, exact double sums on a weighted one.
-template <class T>
+// The pooled configurations, keys (label, A_1..A_C, B_1..B_C): the exact sums,
+// integer counts on an unweighted graph.
 std::vector<Config> pool_configurations(const SiteGraph& graph, const Labelling& labels, int C) {
-  std::unordered_map<std::vector<T>, std::size_t, detail::ConfigurationHash> pooled;
-  std::vector<T> key(static_cast<std::size_t>(2 * C + 1));
+  std::unordered_map<std::vector<double>, std::size_t, detail::ConfigurationHash> pooled;
+  std::vector<double> key(static_cast<std::size_t>(2 * C + 1));
   for (SiteIndex s = 0; s < graph.size(); ++s) {
-    key[0] = static_cast<T>(labels[s]);
-    if constexpr (std::is_same_v<T, double>)
-      detail::neighbourhood_sums(graph, labels, C, s, key.data() + 1);
-    else
-      detail::neighbourhood_counts(graph, labels, C, s, key.data() + 1);
+    key[0] = labels[s];
+    detail::neighbourhood_sums(graph, labels, C, s, key.data() + 1);
     ++pooled[key];
   }
   std::vector<Config> configs;
@@ -75,10 +70,8 @@ PriorEstimate estimate_prior_mpl(const SiteGraph& graph, const Labelling& labels
     for (int l = 0; l < C; ++l) offset[l] = -(*options.alpha)[l];
   if (graph.size() == 0 || C < 2 || p == 0) return est;
 
-  // Pool sites by (label, A_1..A_C, B_1..B_C): integer counts, or the exact
-  // weighted sums on a weighted graph.
-  std::vector<Config> configs = graph.weighted() ? pool_configurations<double>(graph, labels, C)
-                                                 : pool_configurations<std::int32_t>(graph, labels, C);
+  // Pool sites by (label, A_1..A_C, B_1..B_C).
+  std::vector<Config> configs = pool_configurations(graph, labels, C);
   // Deterministic summation order whatever the hash map's.
   std::sort(configs.begin(), configs.end(), [](const Config& x, const Config& y) {
     if (x.label != y.label) return x.label < y.label;
