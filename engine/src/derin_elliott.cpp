@@ -122,8 +122,7 @@ Attempt solve_attempt(const ConfigurationCounts& cc, int C, bool has3, bool has2
   const int col_beta = has3 ? n_alpha : -1;
   const int col_beta2 = has2 ? n_alpha + (has3 ? 1 : 0) : -1;
   const int unknowns = n_alpha + (has3 ? 1 : 0) + (has2 ? 1 : 0);
-  std::vector<std::vector<double>> rows;
-  std::vector<double> rhs;
+  std::vector<double> coefficients, rhs;  // the rows of the system, `unknowns` coefficients each
   std::size_t group_count = 0;
   const bool weighted = !cc.means.empty();
   struct Group {
@@ -176,7 +175,7 @@ Attempt solve_attempt(const ConfigurationCounts& cc, int C, bool has3, bool has2
         const double x2 = weighted ? group.x2 / sites : static_cast<double>(group.d2);
         if (has3) row[col_beta] = 2.0 * x3;
         if (has2) row[col_beta2] = 2.0 * x2;
-        rows.push_back(std::move(row));
+        coefficients.insert(coefficients.end(), row.begin(), row.end());
         rhs.push_back(b);
       }
     }
@@ -184,14 +183,12 @@ Attempt solve_attempt(const ConfigurationCounts& cc, int C, bool has3, bool has2
 
   Attempt out;
   out.groups = group_count;
-  out.equations = rows.size();
-  if (rows.empty() || unknowns == 0) return out;
-  Eigen::MatrixXd A(static_cast<Eigen::Index>(rows.size()), unknowns);
-  Eigen::VectorXd bvec(static_cast<Eigen::Index>(rows.size()));
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    for (int j = 0; j < unknowns; ++j) A(static_cast<Eigen::Index>(i), j) = rows[i][j];
-    bvec[static_cast<Eigen::Index>(i)] = rhs[i];
-  }
+  out.equations = rhs.size();
+  if (rhs.empty() || unknowns == 0) return out;
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const auto equations = static_cast<Eigen::Index>(rhs.size());
+  const Eigen::MatrixXd A = Eigen::Map<const RowMajor>(coefficients.data(), equations, unknowns);
+  const Eigen::VectorXd bvec = Eigen::Map<const Eigen::VectorXd>(rhs.data(), equations);
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(A);
   out.theta = cod.solve(bvec);
   out.rank = static_cast<int>(cod.rank());
