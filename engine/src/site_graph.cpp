@@ -120,17 +120,6 @@ void check_cliques(std::size_t n, const std::vector<std::array<SiteIndex, K>>& c
   });
 }
 
-// Insertion sort: rows hold about a dozen keys, where it beats std::sort.
-void sort_small(std::uint64_t* a, std::size_t n) {
-  if (n > 32) return std::sort(a, a + n);
-  for (std::size_t i = 1; i < n; ++i) {
-    const std::uint64_t v = a[i];
-    std::size_t j = i;
-    for (; j > 0 && a[j - 1] > v; --j) a[j] = a[j - 1];
-    a[j] = v;
-  }
-}
-
 // Throws unless `weights` is empty or holds `count` finite weights >= 0.
 void check_weights(const std::vector<double>& weights, std::size_t count, const char* kind) {
   if (weights.empty()) return;
@@ -291,7 +280,7 @@ SiteGraph::SiteGraph(std::size_t sites, std::vector<Pair> pairs, std::vector<Tri
         const auto [t, p] = others(s);
         for (SiteIndex u : t) row.push_back(std::uint64_t{u} << 1);
         for (SiteIndex u : p) row.push_back((std::uint64_t{u} << 1) | 1);
-        sort_small(row.data(), row.size());
+        std::sort(row.begin(), row.end());
         std::size_t k = rowstart[s];
         for (std::size_t a = 0; a < row.size(); ++k) {
           const SiteIndex u = static_cast<SiteIndex>(row[a] >> 1);
