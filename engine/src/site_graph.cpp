@@ -24,27 +24,11 @@ namespace {
 // Colour classes are ordered by stretches of 2^stretch_bits site indices.
 constexpr unsigned stretch_bits = 16;
 
-// Counting-sort style incidence index: offsets[s]..offsets[s+1] into incidence.
-template <std::size_t K>
-void build_incidence(std::size_t n, const std::vector<std::array<SiteIndex, K>>& cliques,
-                     std::vector<std::uint32_t>& offsets, std::vector<std::uint32_t>& incidence) {
-  offsets.assign(n + 1, 0);
-  for (const auto& c : cliques)
-    for (SiteIndex s : c) ++offsets[s + 1];
-  for (std::size_t s = 0; s < n; ++s) offsets[s + 1] += offsets[s];
-  incidence.resize(offsets[n]);
-  std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
-  for (std::uint32_t i = 0; i < cliques.size(); ++i)
-    for (SiteIndex s : cliques[i]) incidence[fill[s]++] = i;
-}
-
-// The other K − 1 sites of each K-site clique of s, in clique order, in the
-// layout of the incidence index (offsets count cliques): the rows then read
-// them consecutively, where clique indices would send them to the clique
-// list in random order (a cache miss per entry, a sixth of building a face
-// graph).
 // The other K − 1 sites of each K-site clique of every site s, in clique
-// order: entries[(K − 1)·offsets[s], (K − 1)·offsets[s + 1]).
+// order: entries[(K − 1)·offsets[s], (K − 1)·offsets[s + 1]), offsets
+// counting each site's cliques. The rows then read them consecutively, where
+// clique indices would send them to the clique list in random order (a cache
+// miss per entry, a sixth of building a face graph).
 struct OtherSites {
   std::vector<std::uint32_t> offsets;
   // Not zero-filled: its pages are first written by the filling threads, so
@@ -333,16 +317,6 @@ const ColourClasses& SiteGraph::colour_classes() const {
     for (std::size_t s = 0; s < n; ++s) out.sites[fill[key(s)]++] = static_cast<SiteIndex>(s);
   });
   return colouring_->classes;
-}
-
-const SiteGraph::Incidence& SiteGraph::incidence() const {
-  static const Incidence none;  // moved-from graphs
-  if (!incidence_) return none;
-  std::call_once(incidence_->built, [this] {
-    build_incidence(sites_, pairs_, incidence_->pairs.offsets, incidence_->pairs.entries);
-    build_incidence(sites_, triples_, incidence_->triples.offsets, incidence_->triples.entries);
-  });
-  return *incidence_;
 }
 
 }  // namespace mrf

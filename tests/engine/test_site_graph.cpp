@@ -47,14 +47,6 @@ TEST(SiteGraph, TwoTrianglesShareAnEdge) {
   // Sites 0 and 2 lie in both triangles: 2 + 1 + 1 over their neighbours.
   EXPECT_EQ(g.max_clique_sums().triples, 4u);
   EXPECT_EQ(g.max_clique_sums().pairs, 1u);
-  EXPECT_EQ(g.triples_of(0).size(), 2u);
-  EXPECT_EQ(g.triples_of(1).size(), 1u);
-  EXPECT_EQ(g.pairs_of(4).size(), 1u);
-  EXPECT_EQ(g.triples_of(4).size(), 0u);
-  for (std::uint32_t c : g.triples_of(2)) {
-    const Triple& t = g.triples()[c];
-    EXPECT_TRUE(t[0] == 2 || t[1] == 2 || t[2] == 2);
-  }
 }
 
 TEST(SiteGraph, NeighbourArraysAreSortedCompressedRows) {
@@ -93,7 +85,6 @@ TEST(SiteGraph, TorusGridIsSixRegular) {
   const SiteGraph g = test::torus_grid(7, 5);
   for (SiteIndex s = 0; s < g.size(); ++s) {
     EXPECT_EQ(g.degree(s), 6u);
-    EXPECT_EQ(g.triples_of(s).size(), 6u);
   }
 }
 

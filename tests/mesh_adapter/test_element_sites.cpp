@@ -105,7 +105,9 @@ TEST(ElementSites, TetrahedronCliquesAndDegrees) {
   EXPECT_EQ(e.triples().size(), 4u);  // one per triangle
   for (mrf::SiteIndex s = 0; s < 6; ++s) {
     EXPECT_EQ(e.degree(s), 4u) << s;       // every edge but the opposite one
-    EXPECT_EQ(e.triples_of(s).size(), 2u);  // its two triangles
+    EXPECT_EQ(std::count_if(e.triples().begin(), e.triples().end(),
+                            [&](const mrf::Triple& t) { return std::find(t.begin(), t.end(), s) != t.end(); }),
+              2);  // its two triangles
     EXPECT_EQ(neighbours_of(e, s).count(5 - s), 0u) << "opposite edges are not neighbours";
   }
   // The triangle (0, 2, 1) has edges 01, 02, 12 = sites 0, 1, 3.

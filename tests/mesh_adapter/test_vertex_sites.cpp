@@ -40,7 +40,9 @@ TEST(VertexSites, ClosedMeshNeighboursAreEdgeNeighbours) {
     std::set<mrf::SiteIndex> ring;
     for (const auto w : sphere.vertices_around_target(sphere.halfedge(v))) ring.insert(w.idx());
     EXPECT_EQ(neighbours_of(g, s), ring) << "vertex " << s;
-    EXPECT_EQ(g.triples_of(s).size(), sphere.degree(v));
+    EXPECT_EQ(std::count_if(g.triples().begin(), g.triples().end(),
+                            [&](const mrf::Triple& t) { return std::find(t.begin(), t.end(), s) != t.end(); }),
+              static_cast<std::ptrdiff_t>(sphere.degree(v)));
     degree_sum += g.degree(s);
   }
   // Euler: the sum of degrees is twice the edge count; V - E + F = 2.
@@ -81,7 +83,8 @@ TEST(VertexSites, QuadIsFanTriangulatedAndIsolatedVertexKept) {
     for (auto s : g.triples()[t]) pentagon_sites.insert(s);
   EXPECT_EQ(pentagon_sites, (std::set<mrf::SiteIndex>{1, 2, 4, 5, 6}));
   EXPECT_EQ(g.degree(7), 0u);
-  EXPECT_TRUE(g.triples_of(7).empty());
+  EXPECT_TRUE(std::none_of(g.triples().begin(), g.triples().end(),
+                           [](const mrf::Triple& t) { return std::find(t.begin(), t.end(), 7u) != t.end(); }));
   // Quad corners: every vertex sees its two edge neighbours, plus the diagonal at fan ends.
   EXPECT_TRUE(neighbours_of(g, 3).count(0) && neighbours_of(g, 3).count(2));
 }

@@ -57,8 +57,7 @@ struct ColourClasses {
   std::vector<std::size_t> begin;   ///< #classes + 1 offsets into sites
 };
 
-/// n sites, their explicit 2- and 3-site clique lists, a per-site incidence
-/// index into each list, and the neighbour graph (two sites are neighbours when
+/// n sites, their explicit 2- and 3-site clique lists, and the neighbour graph (two sites are neighbours when
 /// they share a clique) in compressed sparse rows.
 ///
 /// The neighbour graph stores both directions of every relation: row s lists
@@ -79,9 +78,6 @@ struct ColourClasses {
 /// An unweighted graph stores neither weights nor sums, so it costs and
 /// computes exactly what it would without weights.
 ///
-/// The incidence index (pairs_of, triples_of) is built on first use, once,
-/// thread-safely: no optimizer needs it, and it would cost 28 bytes per site
-/// of a triangle mesh. Copies share it.
 class SiteGraph {
  public:
   SiteGraph() = default;
@@ -106,7 +102,7 @@ class SiteGraph {
 
   /// The same sites and cliques with new weights (same rules as the weighted
   /// constructor), without rebuilding the neighbour graph; the result shares
-  /// the incidence index and colouring of *this, which depend on the cliques only.
+  /// the colouring of *this, which depends on the cliques only.
   SiteGraph with_weights(std::vector<double> pair_weights, std::vector<double> triple_weights,
                          int threads = 1) const;
 
@@ -123,11 +119,6 @@ class SiteGraph {
   std::span<const double> pair_weights() const;
   /// The weights of the 3-site cliques, #T entries (all 1 on an unweighted graph).
   std::span<const double> triple_weights() const;
-
-  /// Indices into pairs() of the 2-site cliques that contain site s, in increasing order.
-  std::span<const std::uint32_t> pairs_of(SiteIndex s) const { return incidence().pairs.of(s); }
-  /// Indices into triples() of the 3-site cliques that contain site s, in increasing order.
-  std::span<const std::uint32_t> triples_of(SiteIndex s) const { return incidence().triples.of(s); }
 
   /// Row offsets of the neighbour graph, n + 1 entries, offsets[0] = 0 and
   /// offsets[n] = #E: row s is entries [offsets[s], offsets[s + 1]) of
@@ -167,18 +158,6 @@ class SiteGraph {
   const ColourClasses& colour_classes() const;
 
  private:
-  struct Index {
-    std::vector<std::uint32_t> offsets, entries;  // entries[offsets[s]..offsets[s+1])
-    std::span<const std::uint32_t> of(SiteIndex s) const {
-      if (offsets.empty()) return {};
-      return {entries.data() + offsets[s], entries.data() + offsets[s + 1]};
-    }
-  };
-  struct Incidence {
-    std::once_flag built;
-    Index pairs, triples;
-  };
-  const Incidence& incidence() const;
   struct Ones {
     std::once_flag built;
     std::vector<double> ones;  // max(#P, #T) entries
@@ -193,7 +172,6 @@ class SiteGraph {
   std::size_t sites_ = 0;
   std::vector<Pair> pairs_;
   std::vector<Triple> triples_;
-  std::shared_ptr<Incidence> incidence_ = std::make_shared<Incidence>();
   std::shared_ptr<Colouring> colouring_ = std::make_shared<Colouring>();
   std::shared_ptr<Ones> ones_ = std::make_shared<Ones>();
   std::vector<double> pair_weights_, triple_weights_;  // both empty, or #P and #T, when weighted
