@@ -129,7 +129,6 @@ MeshArrays build_mesh_arrays(const SurfaceMesh& mesh, bool edge_geometry) {
 
   // Edges.
   m.edges.assign(m.ne, EdgeRecord{{0, 0}, 0.0, {0, 0, 0, 0, 0, 0}});
-  if (edge_geometry) m.edge_angle.assign(m.ne, 0.0);
   double total_length = 0.0;
   for (std::uint32_t ei = 0; ei < m.ne; ++ei) {
     const auto h = mesh.halfedge(EI(edge_old[ei]));
@@ -150,7 +149,6 @@ MeshArrays build_mesh_arrays(const SurfaceMesh& mesh, bool edge_geometry) {
     const Eigen::Vector3d u = d / len;
     // h runs a -> b with f1 on its left: the edge is convex when n1 x n2 points along u.
     const double beta = std::atan2(n1.cross(n2).dot(u), n1.dot(n2));
-    m.edge_angle[ei] = beta;
     const double t[6] = {beta * u.x() * u.x(), beta * u.x() * u.y(), beta * u.x() * u.z(),
                          beta * u.y() * u.y(), beta * u.y() * u.z(), beta * u.z() * u.z()};
     std::copy(t, t + 6, rec.tensor);

@@ -43,7 +43,6 @@ struct MeshArrays {
   std::vector<double> face_area;                    // fan-triangulated area
   std::vector<Eigen::Vector3d> face_normal;         // unit Newell normal, 0 if degenerate
   std::vector<EdgeRecord> edges;                    // ne
-  std::vector<double> edge_angle;                   // signed dihedral angle β (0 on borders)
   std::vector<std::uint32_t> vf_begin, vf_face;     // vertex -> incident faces
   std::vector<std::uint32_t> vv_begin, vv_vertex;   // vertex -> neighbour vertices
   double bbox_max_side = 0.0;
