@@ -4,20 +4,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include <CGAL/Bbox_3.h>
+
 namespace mrf::mesh {
 
 double bounding_box_max_side(const SurfaceMesh& mesh) {
-  bool first = true;
-  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-  for (auto v : mesh.vertices()) {
-    const Point& p = mesh.point(v);
-    for (int i = 0; i < 3; ++i) {
-      lo[i] = first ? p[i] : std::min(lo[i], p[i]);
-      hi[i] = first ? p[i] : std::max(hi[i], p[i]);
-    }
-    first = false;
-  }
-  return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  if (mesh.number_of_vertices() == 0) return 0.0;
+  CGAL::Bbox_3 box;
+  for (const auto v : mesh.vertices()) box += mesh.point(v).bbox();
+  return std::max({box.x_span(), box.y_span(), box.z_span()});
 }
 
 double mean_edge_length(const SurfaceMesh& mesh) {
