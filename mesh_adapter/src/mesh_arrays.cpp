@@ -7,6 +7,7 @@
 #include <string>
 
 #include "mrf/error.hpp"
+#include "mrf/mesh/mesh_scale.hpp"
 
 namespace mrf::mesh::detail {
 
@@ -89,15 +90,7 @@ MeshArrays build_mesh_arrays(const SurfaceMesh& mesh, bool edge_geometry) {
   m.pos.resize(m.nv);
   for (std::uint32_t i = 0; i < m.nv; ++i) m.pos[i] = to_eigen(mesh.point(VI(m.original_vertex[i])));
 
-  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = lo;
-  if (m.nv > 0) {
-    lo = hi = m.pos[0];
-    for (const auto& p : m.pos) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-  }
-  m.bbox_max_side = (hi - lo).maxCoeff();
+  m.bbox_max_side = bounding_box_max_side(mesh);
 
   // Faces: corners, fan area, Newell normal.
   m.face_begin.assign(m.nf + 1, 0);
