@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <mrf/error.hpp>
@@ -20,38 +21,19 @@ Soup read_stl(const std::string& path, std::string_view bytes) {
   Soup soup;
   // Equal points are one vertex, numbered in the order of their first corner;
   // -0.0 and 0.0 are equal. The coordinates are finite and without -0.0 when
-  // they are looked up, so equal points have equal bits: an open-addressing
-  // table of point numbers (no allocation per point) hashes and compares bits.
-  std::vector<std::int64_t> slots(1024, -1);
-  std::size_t used = 0;
-  const auto bits_hash = [](const std::array<double, 3>& p) {
-    std::uint64_t h = 0;
-    for (double c : p) h = (h ^ std::bit_cast<std::uint64_t>(c)) * 0x9E3779B97F4A7C15ull, h ^= h >> 29;
-    return h;
+  // they are looked up, so equal points have equal bits, which the hash mixes.
+  struct BitsHash {
+    std::size_t operator()(const std::array<double, 3>& p) const {
+      std::uint64_t h = 0;
+      for (double c : p) h = (h ^ std::bit_cast<std::uint64_t>(c)) * 0x9E3779B97F4A7C15ull, h ^= h >> 29;
+      return h;
+    }
   };
-  const auto same = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
-    return std::memcmp(a.data(), b.data(), sizeof a) == 0;
-  };
+  std::unordered_map<std::array<double, 3>, std::int64_t, BitsHash> index;
   const auto index_of = [&](const std::array<double, 3>& p) {
-    if (2 * (used + 1) > slots.size()) {  // keep the table at most half full
-      std::vector<std::int64_t> bigger(2 * slots.size(), -1);
-      for (const std::int64_t i : slots) {
-        if (i < 0) continue;
-        std::size_t k = bits_hash(soup.points[i]) & (bigger.size() - 1);
-        while (bigger[k] >= 0) k = (k + 1) & (bigger.size() - 1);
-        bigger[k] = i;
-      }
-      slots.swap(bigger);
-    }
-    std::size_t k = bits_hash(p) & (slots.size() - 1);
-    while (slots[k] >= 0) {
-      if (same(soup.points[slots[k]], p)) return slots[k];
-      k = (k + 1) & (slots.size() - 1);
-    }
-    slots[k] = static_cast<std::int64_t>(soup.points.size());
-    ++used;
-    soup.points.push_back(p);
-    return slots[k];
+    const auto [it, added] = index.try_emplace(p, static_cast<std::int64_t>(soup.points.size()));
+    if (added) soup.points.push_back(p);
+    return it->second;
   };
   const auto add_triangle = [&](const std::array<std::array<double, 3>, 3>& corners, std::size_t t) {
     for (auto p : corners) {
@@ -74,6 +56,7 @@ Soup read_stl(const std::string& path, std::string_view bytes) {
     if (bytes.size() == 84 + 50 * std::uint64_t(n)) {
       soup.reserve_faces(n, 3 * std::size_t(n));
       soup.points.reserve(n / 2 + 1);  // a closed triangle mesh has about half as many vertices as triangles
+      index.reserve(n / 2 + 1);
       for (std::uint32_t t = 0; t < n; ++t) {
         std::array<std::array<double, 3>, 3> corners;
         for (int v = 0; v < 3; ++v)
