@@ -302,22 +302,25 @@ Soup read_ply(const std::string& path, std::string_view bytes) {
 }  // namespace mrf::mesh::detail
 
 namespace mrf::mesh {
+namespace {
 
-std::vector<std::string> ply_vertex_property_names(const SurfaceMesh& mesh) {
+template <class Index>
+std::vector<std::string> ply_property_names(const SurfaceMesh& mesh, std::string_view prefix) {
   std::vector<std::string> names;
-  for (const std::string& name : mesh.properties<SurfaceMesh::Vertex_index>())
-    if (name.starts_with(ply_property_prefix)) names.push_back(name.substr(ply_property_prefix.size()));
+  for (const std::string& name : mesh.properties<Index>())
+    if (name.starts_with(prefix)) names.push_back(name.substr(prefix.size()));
   std::sort(names.begin(), names.end());
   return names;
 }
 
+}  // namespace
+
+std::vector<std::string> ply_vertex_property_names(const SurfaceMesh& mesh) {
+  return ply_property_names<SurfaceMesh::Vertex_index>(mesh, ply_property_prefix);
+}
+
 std::vector<std::string> ply_face_property_names(const SurfaceMesh& mesh) {
-  std::vector<std::string> names;
-  for (const std::string& name : mesh.properties<SurfaceMesh::Face_index>())
-    if (name.starts_with(ply_face_property_prefix))
-      names.push_back(name.substr(ply_face_property_prefix.size()));
-  std::sort(names.begin(), names.end());
-  return names;
+  return ply_property_names<SurfaceMesh::Face_index>(mesh, ply_face_property_prefix);
 }
 
 }  // namespace mrf::mesh
