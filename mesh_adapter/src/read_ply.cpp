@@ -35,14 +35,10 @@ bool ply_type(std::string_view name, PlyType& type) {
   return false;
 }
 
+// Bytes of a binary value, in PlyType's order.
 std::size_t ply_size(PlyType type) {
-  switch (type) {
-    case PlyType::Int8: case PlyType::Uint8: return 1;
-    case PlyType::Int16: case PlyType::Uint16: return 2;
-    case PlyType::Int32: case PlyType::Uint32: case PlyType::Float32: return 4;
-    case PlyType::Float64: return 8;
-  }
-  return 0;
+  constexpr std::size_t sizes[] = {1, 1, 2, 2, 4, 4, 4, 8};
+  return sizes[static_cast<int>(type)];
 }
 
 struct PlyProperty {
