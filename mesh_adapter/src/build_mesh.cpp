@@ -87,6 +87,22 @@ std::vector<std::size_t> add_faces(MeshInput& input, const std::string& path, st
   return kept;
 }
 
+// Each soup property as the mesh property prefix + NAME, element i taking
+// values[source(i)] for i < count; a repeated name keeps the first.
+template <class Index, class Source>
+void add_properties(MeshInput& input, const std::vector<std::pair<std::string, std::vector<double>>>& properties,
+                    std::string_view prefix, const char* element, std::size_t count, Source source) {
+  for (const auto& [name, values] : properties) {
+    auto [map, created] = input.mesh.add_property_map<Index, double>(std::string(prefix) + name, 0.0);
+    if (!created) {
+      input.warnings.push_back("PLY " + std::string(element) + " property '" + name +
+                               "' is repeated; the first is kept");
+      continue;
+    }
+    for (std::size_t i = 0; i < count; ++i) map[Index(static_cast<SurfaceMesh::size_type>(i))] = values[source(i)];
+  }
+}
+
 template <class Index>
 MeshInput arrays_to_mesh(std::span<const double> points, std::span<const Index> faces, std::size_t corners,
                          const std::string& name) {
@@ -111,16 +127,8 @@ MeshInput build_mesh(const std::string& path, Soup soup) {
   input.warnings = std::move(soup.warnings);
   const std::size_t n = soup.points.size();
   add_vertices(input, path, n, [&](std::size_t i) { return soup.points[i]; }, soup.face_count(), soup.corners.size());
-  SurfaceMesh& mesh = input.mesh;
-  for (const auto& [name, values] : soup.vertex_properties) {
-    auto [map, created] = mesh.add_property_map<SurfaceMesh::Vertex_index, double>(
-        std::string(ply_property_prefix) + name, 0.0);
-    if (!created) {
-      input.warnings.push_back("PLY vertex property '" + name + "' is repeated; the first is kept");
-      continue;
-    }
-    for (std::size_t i = 0; i < n; ++i) map[SurfaceMesh::Vertex_index(static_cast<SurfaceMesh::size_type>(i))] = values[i];
-  }
+  add_properties<SurfaceMesh::Vertex_index>(input, soup.vertex_properties, ply_property_prefix, "vertex", n,
+                                            [](std::size_t i) { return i; });
   std::vector<std::string> skips;  // after the property warnings
   const std::vector<std::size_t> kept = add_faces(
       input, path, soup.face_count(),
@@ -129,16 +137,8 @@ MeshInput build_mesh(const std::string& path, Soup soup) {
                                                                    soup.face_starts[f + 1] - soup.face_starts[f]);
       },
       skips);
-  for (const auto& [name, values] : soup.face_properties) {
-    auto [map, created] = mesh.add_property_map<SurfaceMesh::Face_index, double>(
-        std::string(ply_face_property_prefix) + name, 0.0);
-    if (!created) {
-      input.warnings.push_back("PLY face property '" + name + "' is repeated; the first is kept");
-      continue;
-    }
-    for (std::size_t i = 0; i < kept.size(); ++i)
-      map[SurfaceMesh::Face_index(static_cast<SurfaceMesh::size_type>(i))] = values[kept[i]];
-  }
+  add_properties<SurfaceMesh::Face_index>(input, soup.face_properties, ply_face_property_prefix, "face", kept.size(),
+                                          [&](std::size_t i) { return kept[i]; });
   input.warnings.insert(input.warnings.end(), skips.begin(), skips.end());
   return input;
 }
