@@ -3,6 +3,15 @@
 
 namespace mrf::mesh {
 
+CurvatureResult CurvatureResult::zeros(std::size_t vertices, double radius) {
+  const auto n = static_cast<Eigen::Index>(vertices);
+  CurvatureResult r;
+  r.kappa_max = r.kappa_min = Eigen::VectorXd::Zero(n);
+  r.dir_max = r.dir_min = r.normal = Eigen::MatrixXd::Zero(n, 3);
+  r.radius = radius;
+  return r;
+}
+
 const Eigen::VectorXd& CurvatureResult::values(CurvatureMeasure m) const {
   switch (m) {
     case CurvatureMeasure::max: return kappa_max;

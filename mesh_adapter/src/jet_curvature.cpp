@@ -82,13 +82,7 @@ CurvatureResult jet_curvature(const SurfaceMesh& mesh, const JetCurvatureOptions
   const std::size_t min_points = (d + 1) * (d + 2) / 2;
 
   const std::size_t n = m.nv;
-  CurvatureResult res;
-  res.radius = r;
-  res.kappa_max = Eigen::VectorXd::Zero(n);
-  res.kappa_min = Eigen::VectorXd::Zero(n);
-  res.dir_max = Eigen::MatrixXd::Zero(n, 3);
-  res.dir_min = Eigen::MatrixXd::Zero(n, 3);
-  res.normal = Eigen::MatrixXd::Zero(n, 3);
+  CurvatureResult res = CurvatureResult::zeros(n, r);
   const unsigned nt = static_cast<unsigned>(mrf::detail::worker_count(options.threads, n));
   std::vector<Scratch> scratch(nt);
   std::atomic<std::size_t> failed{0};

@@ -126,13 +126,7 @@ void accumulate_ring(const MeshArrays& m, std::uint32_t v, Scratch& s, Accumulat
 
 CurvatureResult normal_cycle_on(const MeshArrays& m, double abs_radius, unsigned threads) {
   const std::size_t n = m.nv;
-  CurvatureResult res;
-  res.radius = abs_radius;
-  res.kappa_max = Eigen::VectorXd::Zero(n);
-  res.kappa_min = Eigen::VectorXd::Zero(n);
-  res.dir_max = Eigen::MatrixXd::Zero(n, 3);
-  res.dir_min = Eigen::MatrixXd::Zero(n, 3);
-  res.normal = Eigen::MatrixXd::Zero(n, 3);
+  CurvatureResult res = CurvatureResult::zeros(n, abs_radius);
   const unsigned nt = static_cast<unsigned>(mrf::detail::worker_count(threads, n));
   std::vector<Scratch> scratch(nt);
   std::atomic<std::size_t> empty{0};

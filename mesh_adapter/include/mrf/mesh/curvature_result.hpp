@@ -4,6 +4,7 @@
 /// Per-vertex principal curvatures, shared by every curvature estimator.
 
 #include <array>
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -54,6 +55,8 @@ struct CurvatureResult {
   double radius = 0.0;        ///< absolute neighbourhood radius used; 0 = ring neighbourhoods
   std::vector<std::string> warnings;  ///< one-line notes for the run report
 
+  /// #V vertices, every estimate 0 (what a vertex without one keeps), at `radius`.
+  static CurvatureResult zeros(std::size_t vertices, double radius);
   /// The #V values of measure m.
   const Eigen::VectorXd& values(CurvatureMeasure m) const;
   /// Fills mean, gauss and abs_max from kappa_max and kappa_min.
