@@ -96,6 +96,14 @@ Eigen::VectorXd compute_attribute(const SurfaceMesh& mesh, const AttributeSpec& 
     if (spec.on_stage) spec.on_stage(s);
   };
   const std::string where = ball ? "ball r = " + format_number(out.radius, 4) : std::string();
+  // The first warning when a ball radius is below 2 mean edge lengths.
+  const auto check_radius = [&](const std::string& what, const std::string& effect) {
+    if (!ball || out.radius >= 2.0 * out.mean_edge_length) return;
+    out.warnings.insert(out.warnings.begin(), what + " r = " + format_number(out.radius, 4) +
+                                                  " is below 2 mean edge lengths (" +
+                                                  format_number(2.0 * out.mean_edge_length, 4) + "; mean edge length " +
+                                                  format_number(out.mean_edge_length, 4) + "): " + effect);
+  };
 
   switch (spec.kind) {
     case AttributeKind::curvature: {
@@ -114,11 +122,7 @@ Eigen::VectorXd compute_attribute(const SurfaceMesh& mesh, const AttributeSpec& 
       stage("jet-fitting curvature, " + (ball ? where : out.neighbourhood));
       CurvatureResult c = jet_curvature(mesh, {.rings = 2, .radius = spec.radius, .degree = 2, .threads = spec.threads});
       out.warnings = std::move(c.warnings);
-      if (ball && out.radius < 2.0 * out.mean_edge_length)
-        out.warnings.insert(out.warnings.begin(),
-                            "jet radius r = " + format_number(out.radius, 4) + " is below 2 mean edge lengths (" +
-                                format_number(2.0 * out.mean_edge_length, 4) + "; mean edge length " +
-                                format_number(out.mean_edge_length, 4) + "): the neighbourhood was grown by rings");
+      check_radius("jet radius", "the neighbourhood was grown by rings");
       return c.values(spec.measure);
     }
     case AttributeKind::roughness: {
@@ -135,11 +139,7 @@ Eigen::VectorXd compute_attribute(const SurfaceMesh& mesh, const AttributeSpec& 
       out.smoothing_mu = o.smoothing.mu;
       RoughnessResult r = roughness(mesh, o);
       out.warnings = std::move(r.warnings);
-      if (ball && out.radius < 2.0 * out.mean_edge_length)
-        out.warnings.insert(out.warnings.begin(),
-                            "roughness window r = " + format_number(out.radius, 4) + " is below 2 mean edge lengths (" +
-                                format_number(2.0 * out.mean_edge_length, 4) + "; mean edge length " +
-                                format_number(out.mean_edge_length, 4) + "): the window is about the 1-ring");
+      check_radius("roughness window", "the window is about the 1-ring");
       return r.roughness;
     }
   }
