@@ -28,25 +28,17 @@ struct SortedEdge {
   SurfaceMesh::Edge_index edge;
 };
 
+// The edges sorted by (smaller vertex, larger vertex), ties (a multigraph's) by edge index.
 std::vector<SortedEdge> sorted_edges(const SurfaceMesh& mesh) {
-  // Counting sort on the smaller vertex, then each vertex's few edges sorted
-  // by (larger vertex, edge index): linear, unlike a comparison sort of all
-  // edges. The edge index breaks ties, which only a multigraph could have.
-  const std::size_t nv = mesh.number_of_vertices();
-  std::vector<std::uint32_t> start(nv + 1, 0);
-  for (const auto e : mesh.edges())
-    ++start[std::min(mesh.vertex(e, 0).idx(), mesh.vertex(e, 1).idx()) + 1];
-  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-  std::vector<SortedEdge> edges(mesh.number_of_edges());
-  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  std::vector<SortedEdge> edges;
+  edges.reserve(mesh.number_of_edges());
   for (const auto e : mesh.edges()) {
     const std::uint32_t a = mesh.vertex(e, 0).idx(), b = mesh.vertex(e, 1).idx();
-    edges[fill[std::min(a, b)]++] = {std::min(a, b), std::max(a, b), e};
+    edges.push_back({std::min(a, b), std::max(a, b), e});
   }
-  const auto less = [](const SortedEdge& x, const SortedEdge& y) {
-    return std::tie(x.high, x.edge) < std::tie(y.high, y.edge);
-  };
-  for (std::size_t v = 0; v < nv; ++v) std::sort(edges.begin() + start[v], edges.begin() + start[v + 1], less);
+  std::sort(edges.begin(), edges.end(), [](const SortedEdge& x, const SortedEdge& y) {
+    return std::tie(x.low, x.high, x.edge) < std::tie(y.low, y.high, y.edge);
+  });
   return edges;
 }
 
