@@ -40,10 +40,9 @@ void Progress::sweep(int sweep, int sweeps, double temperature, double energy) {
   if (quiet_) return;
   const bool cycles = stage_ == "expansion";
   char text[160];
-  if (cycles)
-    std::snprintf(text, sizeof text, "expansion cycle %d/%d  U = %.6g", sweep, sweeps, energy);
-  else if (stage_ == "icm")
-    std::snprintf(text, sizeof text, "icm sweep %d/%d  U = %.6g", sweep, sweeps, energy);
+  if (cycles || stage_ == "icm")  // no temperature
+    std::snprintf(text, sizeof text, "%s %s %d/%d  U = %.6g", stage_.c_str(), cycles ? "cycle" : "sweep", sweep,
+                  sweeps, energy);
   else
     std::snprintf(text, sizeof text, "%s sweep %d/%d  T = %.4f  U = %.6g", stage_.c_str(), sweep, sweeps, temperature,
                   energy);
