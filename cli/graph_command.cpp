@@ -73,7 +73,7 @@ int label_and_report(const ModelArgs& m, const mrf::SiteGraph& graph, const Eige
   extra(result, written);
   written.write(m.labels_file, [&] { mrf::write_labels_file(m.labels_file, result.labels); });
   const double write_s = seconds_since(t);
-  if (!m.report.empty()) {
+  written.write(m.report, [&] {
     ReportInput r;
     r.input_path = input;
     r.sites = graph.size();
@@ -89,8 +89,7 @@ int label_and_report(const ModelArgs& m, const mrf::SiteGraph& graph, const Eige
     r.clique_weights = clique_weights;
     r.seconds = {{"read", read_s}, {"attribute", 0.0}, {"write", write_s}, {"total", seconds_since(start)}};
     write_report(m.report, make_report(r));
-    written.add(m.report);
-  }
+  });
   written.commit();
   print_summary(progress, result, graph, seconds_since(start), outputs);
   return 0;
@@ -135,17 +134,17 @@ int run_image(const ImageArgs& a) {
   const nlohmann::json weights = apply_weights(weight_options, graph, y, progress);
   return label_and_report(a.model, graph, y, weights, a.input, "grey level", "pixel", start, read_s, progress, outputs,
                           [&](const mrf::LabelResult& r, OutputSet& written) {
-                            if (a.out.empty()) return;
-                            // Label l is drawn as grey l·255/(C−1): label order is mean order.
-                            mrf::GreyImage out{img.width, img.height, 255, {}};
-                            out.pixels.resize(r.labels.size());
-                            const int C = r.model.labels();
-                            for (std::size_t i = 0; i < r.labels.size(); ++i)
-                              out.pixels[i] = static_cast<std::uint16_t>(
-                                  C > 1 ? std::lround(255.0 * r.labels[i] / (C - 1)) : 0);
-                            if (format == PictureFormat::pgm) mrf::write_pgm(a.out, out);
-                            else mrf::mesh::write_png(a.out, grey_to_rgb(out));
-                            written.add(a.out);
+                            written.write(a.out, [&] {
+                              // Label l is drawn as grey l·255/(C−1): label order is mean order.
+                              mrf::GreyImage out{img.width, img.height, 255, {}};
+                              out.pixels.resize(r.labels.size());
+                              const int C = r.model.labels();
+                              for (std::size_t i = 0; i < r.labels.size(); ++i)
+                                out.pixels[i] = static_cast<std::uint16_t>(
+                                    C > 1 ? std::lround(255.0 * r.labels[i] / (C - 1)) : 0);
+                              if (format == PictureFormat::pgm) mrf::write_pgm(a.out, out);
+                              else mrf::mesh::write_png(a.out, grey_to_rgb(out));
+                            });
                           });
 }
 

@@ -78,36 +78,30 @@ int run_segment(SegmentArgs& a) {
 
   t = std::chrono::steady_clock::now();
   OutputSet written;
-  if (!a.segments.empty()) {
+  written.write(a.segments, [&] {
     write_per_input_element(a.segments, mrf::mesh::input_sites(input, mrf::mesh::SiteKind::face), result.segments);
-    written.add(a.segments);
-  }
-  if (!a.out.empty()) {
-    mrf::mesh::write_labelled_mesh(a.out, input, mrf::mesh::SiteKind::face, part_labels, format);
-    written.add(a.out);
-  }
+  });
+  written.write(a.out,
+                [&] { mrf::mesh::write_labelled_mesh(a.out, input, mrf::mesh::SiteKind::face, part_labels, format); });
   const double write_s = seconds_since(t);
   t = std::chrono::steady_clock::now();
-  if (!a.render.empty()) {
+  written.write(a.render, [&] {
     mrf::mesh::write_png(a.render,
                          mrf::mesh::render_labels(input.mesh, mrf::mesh::SiteKind::face, part_labels, picture));
-    written.add(a.render);
-  }
+  });
   const double render_s = seconds_since(t);
 
-  if (!a.report.empty()) {
-    const nlohmann::json report = segment_report(a, input, result,
-                                                 {{"read", read_s},
-                                                  {"attribute", result.seconds.attribute},
-                                                  {"graph", result.seconds.graph},
-                                                  {"label", result.seconds.label},
-                                                  {"merge", result.seconds.merge},
-                                                  {"write", write_s},
-                                                  {"total", seconds_since(start)}},
-                                                 a.render.empty() ? std::nullopt : std::optional(render_s));
-    write_report(a.report, report);
-    written.add(a.report);
-  }
+  written.write(a.report, [&] {
+    write_report(a.report, segment_report(a, input, result,
+                                          {{"read", read_s},
+                                           {"attribute", result.seconds.attribute},
+                                           {"graph", result.seconds.graph},
+                                           {"label", result.seconds.label},
+                                           {"merge", result.seconds.merge},
+                                           {"write", write_s},
+                                           {"total", seconds_since(start)}},
+                                          a.render.empty() ? std::nullopt : std::optional(render_s)));
+  });
   written.commit();
   char summary[160];
   std::snprintf(summary, sizeof summary, "done in %.3f s: %zu parts, beta2 %s, energy %.6g", seconds_since(start),
