@@ -65,11 +65,63 @@ bool lloyd_step_1d(const double* y, Eigen::Index n, int C, const double* centre,
 
 using ValueRow = std::pair<double, std::uint32_t>;
 
-// The values y[0..n) with their rows in increasing order of value, ties by row.
+struct FromPairs {
+  const ValueRow* pairs;
+  ValueRow operator()(std::size_t i) const { return pairs[i]; }
+};
+
+// Sorts m (value, row) pairs by value, ties by row, into out[0..m): a
+// counting sort into about m/2 equal-width buckets (at most 2^16, so the
+// counters stay in L2), then each bucket by insertion sort when it holds a
+// few values, by the same procedure when it holds many (a heavy tail crowds
+// the low buckets), and by std::sort when a pass fails to split it, which
+// bounds the cost by that of one std::sort. The input is read through
+// at(i), in increasing row order for equal values (the scatter is stable).
+template <class At>
+void bucket_sort(At at, std::size_t m, ValueRow* out, int depth) {
+  if (m == 0) return;
+  double lo = at(0).first, hi = lo;
+  for (std::size_t i = 1; i < m; ++i) lo = std::min(lo, at(i).first), hi = std::max(hi, at(i).first);
+  if (!(hi > lo) || !std::isfinite(hi - lo) || depth > 8) {
+    for (std::size_t i = 0; i < m; ++i) out[i] = at(i);
+    if (hi > lo) std::sort(out, out + m);  // all equal: already in row order
+    return;
+  }
+  const std::size_t buckets = std::clamp<std::size_t>(m / 2, 2, std::size_t{1} << 16);
+  const double scale = static_cast<double>(buckets) / (hi - lo);
+  const auto bucket_of = [&](double value) -> std::size_t {
+    const double b = (value - lo) * scale;  // in [0, buckets]
+    return b < static_cast<double>(buckets) ? static_cast<std::size_t>(b) : buckets - 1;
+  };
+  std::vector<std::uint32_t> start(buckets + 1, 0);
+  for (std::size_t i = 0; i < m; ++i) ++start[bucket_of(at(i).first) + 1];
+  for (std::size_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
+  {
+    std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < m; ++i) {
+      const ValueRow p = at(i);
+      out[next[bucket_of(p.first)]++] = p;
+    }
+  }
+  for (std::size_t b = 0; b < buckets; ++b) {
+    ValueRow* first = out + start[b];
+    const std::size_t size = start[b + 1] - start[b];
+    if (size <= 48) {
+      for (std::size_t i = 1; i < size; ++i)
+        for (std::size_t j = i; j > 0 && first[j] < first[j - 1]; --j) std::swap(first[j], first[j - 1]);
+    } else {
+      const std::vector<ValueRow> copy(first, first + size);
+      bucket_sort(FromPairs{copy.data()}, size, first, depth + 1);
+    }
+  }
+}
+
+// The values y[0..n) with their rows in increasing order of value, ties by
+// row: the order one std::sort of (value, row) pairs gives, in near-linear
+// time (bucket_sort).
 std::vector<ValueRow> sort_values(const double* y, std::size_t n) {
   std::vector<ValueRow> out(n);
-  for (std::size_t i = 0; i < n; ++i) out[i] = {y[i], static_cast<std::uint32_t>(i)};
-  std::sort(out.begin(), out.end());
+  bucket_sort([&](std::size_t i) { return ValueRow{y[i], static_cast<std::uint32_t>(i)}; }, n, out.data(), 0);
   return out;
 }
 
@@ -198,13 +250,14 @@ Run kmeans_run(const Eigen::MatrixXd& y, int C, const KMeansOptions& options, st
   std::vector<int>& assign = result.assign;
   assign.assign(static_cast<std::size_t>(n), -1);
   if (y1) {
-    // Up to 2^17 values the iterations run on the sorted values from the
-    // start: the sort's work arrays stay in cache, and fields need ten or more
-    // iterations. Above, passes over all values run first, and a run still
-    // going after 9 log2(n) / C of them (an estimate of the sort's cost in
-    // passes) switches to the sorted iterations, so it costs at most about
-    // twice the cheaper of the two (ski rental). The two round the centres
-    // differently: the switch point is a fixed function of n and C.
+    // Sorted iterations from the start while the bucket sort's 24 n bytes of
+    // work arrays stay in cache (n <= 2^17): measured on one core, values in
+    // mesh order, it then costs about two passes over all values (a pass
+    // mispredicts the nearest centre), and fields need ten or more
+    // iterations. Above, page faults and cache misses make the sort cost
+    // about 9 log2(n) / C passes: passes run first, and a run still going
+    // then switches, so it costs at most about twice the cheaper of the two
+    // (ski rental).
     const int switch_at = n <= (Eigen::Index{1} << 17)
                               ? 0
                               : static_cast<int>(9.0 * std::log2(static_cast<double>(n) + 2.0) / C) + 1;
