@@ -2,6 +2,7 @@
 #include <mrf/kmeans.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -19,20 +20,60 @@
 namespace mrf {
 namespace {
 
-// One Lloyd step on n scalar observations: each goes to its nearest centre
-// (the lower index at equal distance) and is added to that cluster's sum and count.
-bool lloyd_step_chunk(const double* y, Eigen::Index n, int C, const double* centre, int* assign, double* sum,
+// One Lloyd step on scalar observations: assignment and per-cluster sums in
+// one pass, with the comparisons and summation order of the generic path.
+// The sums live in registers for small C: accumulating into sum[best] in
+// memory chains every point through a store-to-load forward. Adding 0.0 to
+// the other clusters' sums leaves them unchanged.
+template <int K>
+bool lloyd_step_fixed(const double* y, Eigen::Index n, const double* centre, int* assign, double* sum,
                       std::size_t* count) {
+  std::array<double, K> cen{}, acc{};
+  std::array<std::size_t, K> cnt{};
+  for (int c = 0; c < K; ++c) cen[c] = centre[c];
   bool changed = false;
   for (Eigen::Index i = 0; i < n; ++i) {
     int best = 0;
     double best_d = std::numeric_limits<double>::infinity();
-    for (int c = 0; c < C; ++c) {  // selects, not branches: the winner is unpredictable
-      const double r = y[i] - centre[c];
+    for (int c = 0; c < K; ++c) {  // selects, not branches: the winner is unpredictable
+      const double r = y[i] - cen[c];
       const double dd = r * r;
       const bool closer = dd < best_d;
       best_d = closer ? dd : best_d;
       best = closer ? c : best;
+    }
+    changed |= assign[i] != best;
+    assign[i] = best;
+    for (int c = 0; c < K; ++c) {
+      acc[c] += best == c ? y[i] : 0.0;
+      cnt[c] += best == c;
+    }
+  }
+  for (int c = 0; c < K; ++c) sum[c] = acc[c], count[c] = cnt[c];
+  return changed;
+}
+
+bool lloyd_step_chunk(const double* y, Eigen::Index n, int C, const double* centre, int* assign, double* sum,
+                      std::size_t* count) {
+  switch (C) {
+    case 1: return lloyd_step_fixed<1>(y, n, centre, assign, sum, count);
+    case 2: return lloyd_step_fixed<2>(y, n, centre, assign, sum, count);
+    case 3: return lloyd_step_fixed<3>(y, n, centre, assign, sum, count);
+    case 4: return lloyd_step_fixed<4>(y, n, centre, assign, sum, count);
+    case 5: return lloyd_step_fixed<5>(y, n, centre, assign, sum, count);
+    case 6: return lloyd_step_fixed<6>(y, n, centre, assign, sum, count);
+    case 7: return lloyd_step_fixed<7>(y, n, centre, assign, sum, count);
+    case 8: return lloyd_step_fixed<8>(y, n, centre, assign, sum, count);
+    default: break;
+  }
+  bool changed = false;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    int best = 0;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < C; ++c) {
+      const double r = y[i] - centre[c];
+      const double dd = r * r;
+      if (dd < best_d) best_d = dd, best = c;
     }
     changed |= assign[i] != best;
     assign[i] = best;
