@@ -52,9 +52,7 @@ Eigen::MatrixXd face_sdf(const MeshInput& input, const std::string& spec, Attrib
                                  " faces had no ray meeting the mesh from inside (open or inward-oriented there?); "
                                  "their values are their neighbours' mean");
   }
-  Eigen::MatrixXd out(static_cast<Eigen::Index>(r.values.size()), 1);
-  for (std::size_t i = 0; i < r.values.size(); ++i) out(static_cast<Eigen::Index>(i), 0) = r.values[i];
-  return out;
+  return Eigen::Map<const Eigen::VectorXd>(r.values.data(), static_cast<Eigen::Index>(r.values.size()));
 }
 
 Eigen::MatrixXd face_sdf_cgal(const MeshInput& input, const std::string& spec, const AttributeOptions& options) {
