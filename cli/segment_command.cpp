@@ -33,8 +33,7 @@ std::size_t parse_parts(const std::string& text) {
   if (text == "auto") return 0;
   std::size_t n = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
-  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || ec != std::errc() ||
-      end != text.data() + text.size() || n < 1)
+  if (ec != std::errc() || end != text.data() + text.size() || n < 1)  // digits only: no sign, no blank
     throw mrf::Error("--parts: expected an integer >= 1 or 'auto', got '" + text + "'");
   return n;
 }
