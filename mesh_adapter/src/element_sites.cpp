@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <numeric>
 #include <string>
 #include <tuple>
 
@@ -121,7 +122,7 @@ std::vector<SiteIndex> input_sites(const MeshInput& input, SiteKind kind,
   std::vector<SiteIndex> sites;
   if (kind == SiteKind::vertex) {
     sites.resize(mesh.number_of_vertices());
-    for (std::size_t j = 0; j < sites.size(); ++j) sites[j] = static_cast<SiteIndex>(j);
+    std::iota(sites.begin(), sites.end(), SiteIndex{0});
     return sites;
   }
   if (kind == SiteKind::face) {
