@@ -7,6 +7,7 @@
 #include <string>
 
 #include "mrf/error.hpp"
+#include "mrf/mesh/mesh_scale.hpp"
 
 namespace mrf::mesh::detail {
 
@@ -89,15 +90,7 @@ MeshArrays build_mesh_arrays(const SurfaceMesh& mesh, bool edge_geometry) {
   m.pos.resize(m.nv);
   for (std::uint32_t i = 0; i < m.nv; ++i) m.pos[i] = to_eigen(mesh.point(VI(m.original_vertex[i])));
 
-  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = lo;
-  if (m.nv > 0) {
-    lo = hi = m.pos[0];
-    for (const auto& p : m.pos) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-  }
-  m.bbox_max_side = (hi - lo).maxCoeff();
+  m.bbox_max_side = bounding_box_max_side(mesh);
 
   // Faces: corners, fan area, Newell normal.
   m.face_begin.assign(m.nf + 1, 0);
@@ -129,7 +122,6 @@ MeshArrays build_mesh_arrays(const SurfaceMesh& mesh, bool edge_geometry) {
 
   // Edges.
   m.edges.assign(m.ne, EdgeRecord{{0, 0}, 0.0, {0, 0, 0, 0, 0, 0}});
-  if (edge_geometry) m.edge_angle.assign(m.ne, 0.0);
   double total_length = 0.0;
   for (std::uint32_t ei = 0; ei < m.ne; ++ei) {
     const auto h = mesh.halfedge(EI(edge_old[ei]));
@@ -150,7 +142,6 @@ MeshArrays build_mesh_arrays(const SurfaceMesh& mesh, bool edge_geometry) {
     const Eigen::Vector3d u = d / len;
     // h runs a -> b with f1 on its left: the edge is convex when n1 x n2 points along u.
     const double beta = std::atan2(n1.cross(n2).dot(u), n1.dot(n2));
-    m.edge_angle[ei] = beta;
     const double t[6] = {beta * u.x() * u.x(), beta * u.x() * u.y(), beta * u.x() * u.z(),
                          beta * u.y() * u.y(), beta * u.y() * u.z(), beta * u.z() * u.z()};
     std::copy(t, t + 6, rec.tensor);
