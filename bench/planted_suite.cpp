@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Planted-partition accuracy suite (GitHub issue #6).
 //
-//   bench_planted_suite [--cases] [--only SUBSTRING] [--no-auto] [--oracle] [--subdivide L]
+//   bench_planted_suite [--cases] [--only SUBSTRING] [--no-auto] [--oracle] [--subdivide L] [--mpm]
 //     --cases  also prints one line per case
 //     --only   runs only the strategies whose name contains SUBSTRING (and the default)
 //     --no-auto  skips the automatic choice of C
@@ -12,6 +12,12 @@
 //     --subdivide  Loop-subdivides every mesh L times first (each level has
 //                about 4× the vertices): the same slabs on finer meshes, where
 //                a boundary's ring of sites is a smaller share of the mesh
+//     --mpm      instead of the strategies: on the cases of Δμ/σ ≤ 1.2, the
+//                default strategy's MAP labelling against the MPM labellings
+//                of its posterior marginals (Gibbs sampling at T = 1 from the
+//                MAP labelling, mrf::estimate_marginals) for a few sampler
+//                settings, and the calibration of the confidence: sites by
+//                bin of confidence against the fraction labelled right
 //
 // Cases: meshes elephant.off, dino.off, lion-head.off (vertex sites) ×
 // C ∈ {2, 3, 4, 5} × region sizes {balanced, unbalanced 4:1} × Δμ/σ ∈ {0.8, 1,
@@ -62,6 +68,7 @@
 #include <mrf/error.hpp>
 #include <mrf/optimize.hpp>
 #include <mrf/label.hpp>
+#include <mrf/marginals.hpp>
 #include <mrf/random.hpp>
 #include <mrf/regions.hpp>
 #include <mrf/select_labels.hpp>
@@ -78,20 +85,29 @@ using meshmrf_bench::Normal;
 
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
-/// Fraction of sites correctly labelled under the best one-to-one matching
-/// (labels may have up to C values, the truth too).
-double best_matching_accuracy(const mrf::Labelling& labels, const mrf::Labelling& truth, int C) {
+/// The one-to-one matching of labels to true labels (labels may have up to C
+/// values, the truth too) under which most sites agree: entry l is the true
+/// label that label l stands for.
+std::vector<int> best_matching(const mrf::Labelling& labels, const mrf::Labelling& truth, int C) {
   std::vector<std::size_t> confusion(static_cast<std::size_t>(C * C), 0);
   for (std::size_t s = 0; s < labels.size(); ++s) ++confusion[static_cast<std::size_t>(labels[s] * C + truth[s])];
-  std::vector<int> perm(static_cast<std::size_t>(C));
+  std::vector<int> perm(static_cast<std::size_t>(C)), best_perm;
   std::iota(perm.begin(), perm.end(), 0);
   std::size_t best = 0;
   do {
     std::size_t agree = 0;
     for (int l = 0; l < C; ++l) agree += confusion[static_cast<std::size_t>(l * C + perm[static_cast<std::size_t>(l)])];
-    best = std::max(best, agree);
+    if (best_perm.empty() || agree > best) best = agree, best_perm = perm;
   } while (std::next_permutation(perm.begin(), perm.end()));
-  return static_cast<double>(best) / static_cast<double>(labels.size());
+  return best_perm;
+}
+
+/// Fraction of sites correctly labelled under the best one-to-one matching.
+double best_matching_accuracy(const mrf::Labelling& labels, const mrf::Labelling& truth, int C) {
+  const std::vector<int> perm = best_matching(labels, truth, C);
+  std::size_t agree = 0;
+  for (std::size_t s = 0; s < labels.size(); ++s) agree += perm[labels[s]] == truth[s];
+  return static_cast<double>(agree) / static_cast<double>(labels.size());
 }
 
 struct Strategy {
@@ -134,21 +150,187 @@ struct Case {
   double snr;
 };
 
+
+// The MPM study (--mpm). A sampler setting: the sweeps counted, and whether
+// the β, β₂ of the labelling's model are divided by its beta_scale (the
+// spatial estimate before the island bound raised it) for the sampling.
+struct SamplerVariant {
+  const char* name;
+  int samples;
+  bool unscaled;
+};
+
+// Sites by bin of confidence [edges[i], edges[i + 1]) (the last bin closed),
+// and how many of them are labelled right.
+struct Calibration {
+  static constexpr std::array<double, 9> edges{0.0, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 0.99, 1.0};
+  std::array<std::size_t, 8> sites{}, right{};
+  void add(double c, bool ok) {
+    std::size_t b = 0;
+    while (b + 1 < sites.size() && c >= edges[b + 1]) ++b;
+    ++sites[b];
+    right[b] += ok;
+  }
+  // Sites at or above `lo` (a bin edge) and the fraction of them right.
+  std::pair<std::size_t, double> at_least(double lo) const {
+    std::size_t n = 0, r = 0;
+    for (std::size_t b = 0; b < sites.size(); ++b)
+      if (edges[b] >= lo) n += sites[b], r += right[b];
+    return {n, n ? static_cast<double>(r) / static_cast<double>(n) : std::nan("")};
+  }
+  std::size_t total() const { return std::accumulate(sites.begin(), sites.end(), std::size_t{0}); }
+};
+
+void print_calibration(const char* title, const Calibration& c) {
+  std::printf("\n%s\n%-12s %10s %8s %9s\n", title, "confidence", "sites", "share", "accuracy");
+  const double total = static_cast<double>(c.total());
+  for (std::size_t b = 0; b < c.sites.size(); ++b) {
+    char bin[32];
+    std::snprintf(bin, sizeof bin, "[%.2f, %.2f%c", Calibration::edges[b], Calibration::edges[b + 1],
+                  b + 1 == c.sites.size() ? ']' : ')');
+    std::printf("%-12s %10zu %8.4f %9.4f\n", bin, c.sites[b], static_cast<double>(c.sites[b]) / total,
+                c.sites[b] ? static_cast<double>(c.right[b]) / static_cast<double>(c.sites[b]) : std::nan(""));
+  }
+  const auto [n, acc] = c.at_least(0.9);
+  std::printf("%-12s %10zu %8.4f %9.4f  (goal: >= 0.99 right)\n", ">= 0.90", n, static_cast<double>(n) / total, acc);
+}
+
+template <class GraphOf, class Plant>
+int mpm_study(const std::vector<Case>& cases, GraphOf graph_of, Plant planted, bool print_cases) {
+  const std::vector<SamplerVariant> variants = {
+      {"mpm", mrf::MarginalOptions{}.samples, false}, {"mpm/1000", 1000, false}, {"mpm/unscaled", mrf::MarginalOptions{}.samples, true}};
+  const std::size_t V = variants.size();
+  const Strategy st{default_strategy, mrf::Estimation::automatic, 2};
+  struct Row {
+    std::size_t k;
+    double map_acc;
+    std::vector<double> acc;
+  };
+  std::vector<Row> rows;
+  std::vector<Calibration> mpm_cal(V), map_cal(V);
+  std::vector<double> sample_seconds(V, 0.0);
+  double label_seconds = 0.0;
+  const double t_start = now();
+  if (print_cases) {
+    std::printf("%-14s %2s %2s %-5s %4s %7s", "mesh", "C", "d", "sizes", "snr", "MAP");
+    for (const SamplerVariant& v : variants) std::printf(" %13s", v.name);
+    std::printf("\n");
+  }
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const Case& cs = cases[k];
+    if (cs.snr > 1.2) continue;
+    const auto plant = planted(k);
+    const mrf::SiteGraph& graph = graph_of(k);
+    const std::size_t n = graph.size();
+    mrf::LabelOptions o = options_for(st, cs.C, k);
+    o.confidence = true;
+    double t0 = now();
+    const mrf::LabelResult r = mrf::label(graph, plant.y, o);
+    label_seconds += now() - t0 - r.seconds.marginals;
+    Row row{k, best_matching_accuracy(r.labels, plant.truth, cs.C), {}};
+    const std::vector<int> map_perm = best_matching(r.labels, plant.truth, cs.C);
+    for (std::size_t vi = 0; vi < V; ++vi) {
+      const SamplerVariant& v = variants[vi];
+      mrf::Marginals m;
+      if (!v.unscaled && v.samples == o.marginals.samples) {
+        m = r.marginals;  // what label() sampled
+        sample_seconds[vi] += r.seconds.marginals;
+      } else {
+        t0 = now();
+        mrf::Model model = r.model;
+        if (v.unscaled) model.beta /= r.beta_scale, model.beta2 /= r.beta_scale;
+        const mrf::Energy e(graph, model, plant.y);
+        mrf::MarginalOptions mo = o.marginals;
+        mo.samples = v.samples;
+        mo.seed = mrf::mix64(k ^ 0x6d617267696eULL);
+        mo.threads = 1;
+        m = mrf::estimate_marginals(e, r.labels, mo);
+        sample_seconds[vi] += now() - t0;
+      }
+      const mrf::Labelling decided = mrf::mpm_labels(m);
+      const std::vector<int> perm = best_matching(decided, plant.truth, cs.C);
+      const std::vector<double> confidence = mrf::label_confidence(m, decided),
+                                map_confidence = mrf::label_confidence(m, r.labels);
+      std::size_t right = 0;
+      for (std::size_t s = 0; s < n; ++s) {
+        const bool ok = perm[decided[s]] == plant.truth[s];
+        right += ok;
+        mpm_cal[vi].add(confidence[s], ok);
+        map_cal[vi].add(map_confidence[s], map_perm[r.labels[s]] == plant.truth[s]);
+      }
+      row.acc.push_back(static_cast<double>(right) / static_cast<double>(n));
+    }
+    if (print_cases) {
+      std::printf("%-14s %2d %2d %-5s %4.1f %7.4f", cs.mesh.c_str(), cs.C, cs.d, cs.unbalanced ? "4:1" : "equal", cs.snr,
+                  row.map_acc);
+      for (double a : row.acc) std::printf(" %13.4f", a);
+      std::printf("\n");
+    }
+    rows.push_back(std::move(row));
+  }
+
+  // Median accuracy by group, MAP against each variant's MPM.
+  auto table = [&](const char* title, auto key_of) {
+    std::map<std::string, std::vector<const Row*>> groups;
+    for (const Row& row : rows) groups[key_of(cases[row.k])].push_back(&row);
+    std::printf("\nmedian accuracy by %s\n%-16s %5s %8s", title, title, "cases", "MAP");
+    for (const SamplerVariant& v : variants) std::printf(" %13s", v.name);
+    std::printf("\n");
+    for (const auto& [key, members] : groups) {
+      std::vector<double> map;
+      std::vector<std::vector<double>> acc(V);
+      for (const Row* row : members) {
+        map.push_back(row->map_acc);
+        for (std::size_t vi = 0; vi < V; ++vi) acc[vi].push_back(row->acc[vi]);
+      }
+      std::printf("%-16s %5zu %8.4f", key.c_str(), members.size(), median(map));
+      for (std::size_t vi = 0; vi < V; ++vi) std::printf(" %13.4f", median(acc[vi]));
+      std::printf("\n");
+    }
+  };
+  auto snr_name = [](double snr) {
+    char b[16];
+    std::snprintf(b, sizeof b, "%.1f", snr);
+    return std::string(b);
+  };
+  table("dmu/sigma", [&](const Case& c) { return snr_name(c.snr); });
+  table("dmu/sigma,sizes", [&](const Case& c) { return snr_name(c.snr) + " " + (c.unbalanced ? "4:1" : "equal"); });
+  table("dmu/sigma,d", [&](const Case& c) { return snr_name(c.snr) + " d=" + std::to_string(c.d); });
+  table("C", [&](const Case& c) { return std::to_string(c.C); });
+  std::printf("goals (median accuracy of mpm): >= 0.96 at dmu/sigma 0.8, >= 0.975 at 1.0, >= 0.98 at 1.2\n");
+
+  for (std::size_t vi = 0; vi < V; ++vi) {
+    const std::string a = std::string("calibration of ") + variants[vi].name +
+                          ": the MPM labels' confidence (the largest marginal) against the fraction right";
+    print_calibration(a.c_str(), mpm_cal[vi]);
+    const std::string b = std::string("calibration of ") + variants[vi].name +
+                          ": the MAP labels' confidence (their marginal) against the fraction right";
+    print_calibration(b.c_str(), map_cal[vi]);
+  }
+  std::printf("\n%zu cases in %.1f s (1 thread): labelling %.1f s; sampling", rows.size(), now() - t_start,
+              label_seconds);
+  for (std::size_t vi = 0; vi < V; ++vi) std::printf(" %s %.1f s", variants[vi].name, sample_seconds[vi]);
+  std::printf("\n");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool print_cases = false, run_auto = true, oracle = false;
+  bool print_cases = false, run_auto = true, oracle = false, mpm = false;
   int subdivide = 0;
   std::string only;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--cases") == 0) print_cases = true;
     else if (std::strcmp(argv[i], "--no-auto") == 0) run_auto = false;
     else if (std::strcmp(argv[i], "--oracle") == 0) oracle = true;
+    else if (std::strcmp(argv[i], "--mpm") == 0) mpm = true;
     else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) only = argv[++i];
     else if (std::strcmp(argv[i], "--subdivide") == 0 && i + 1 < argc) subdivide = std::atoi(argv[++i]);
     else {
       std::fprintf(stderr,
-                   "usage: bench_planted_suite [--cases] [--only SUBSTRING] [--no-auto] [--oracle] [--subdivide L]\n");
+                   "usage: bench_planted_suite [--cases] [--only SUBSTRING] [--no-auto] [--oracle] [--subdivide L] "
+                   "[--mpm]\n");
       return 2;
     }
   }
@@ -213,6 +395,54 @@ int main(int argc, char** argv) {
     loaded.emplace(m, std::move(L));
   }
 
+  // Case k's truth, the means of its labels and its observations.
+  struct Planted {
+    mrf::Labelling truth;
+    Eigen::MatrixXd mu, y;
+  };
+  auto planted = [&](std::size_t k) {
+    const Case& cs = cases[k];
+    const Loaded& L = loaded.at(cs.mesh);
+    const std::size_t n = L.graph.size();
+    // Truth: slabs with the requested proportions.
+    std::vector<double> w(static_cast<std::size_t>(cs.C), 1.0);
+    if (cs.unbalanced)
+      for (int l = 0; l < cs.C; ++l) w[static_cast<std::size_t>(l)] = 4.0 - 3.0 * l / (cs.C - 1);
+    const double wsum = std::accumulate(w.begin(), w.end(), 0.0);
+    mrf::Labelling truth(n);
+    double acc_w = 0;
+    std::size_t start = 0;
+    for (int l = 0; l < cs.C; ++l) {
+      acc_w += w[static_cast<std::size_t>(l)];
+      const std::size_t end = l == cs.C - 1 ? n : static_cast<std::size_t>(std::llround(acc_w / wsum * n));
+      for (std::size_t i = start; i < end; ++i) truth[L.order[i]] = static_cast<mrf::Label>(l);
+      start = end;
+    }
+    // Attribute.
+    Eigen::MatrixXd mu(cs.C, cs.d);
+    mu.setZero();
+    const double radius = cs.snr / (2.0 * std::sin(std::numbers::pi / cs.C));
+    for (int l = 0; l < cs.C; ++l) {
+      if (cs.d == 1) {
+        mu(l, 0) = l * cs.snr;
+      } else {
+        const double a = 2.0 * std::numbers::pi * l / cs.C;
+        mu(l, 0) = radius * std::cos(a);
+        mu(l, 1) = radius * std::sin(a);
+      }
+    }
+    Normal normal(1000 + k);
+    Eigen::MatrixXd y(static_cast<Eigen::Index>(n), cs.d);
+    for (std::size_t s = 0; s < n; ++s)
+      for (int j = 0; j < cs.d; ++j) y(static_cast<Eigen::Index>(s), j) = mu(truth[s], j) + normal();
+
+    return Planted{std::move(truth), std::move(mu), std::move(y)};
+  };
+  if (mpm)
+    return mpm_study(
+        cases, [&](std::size_t k) -> const mrf::SiteGraph& { return loaded.at(cases[k].mesh).graph; }, planted,
+        print_cases);
+
   std::vector<std::vector<Outcome>> results(cases.size(), std::vector<Outcome>(S));
   // Oracle: the cut with the true Gaussians and equal alpha, per beta (minimum
   // started from the truth). Last entry (-1): alpha and beta by MPL on the truth.
@@ -233,39 +463,10 @@ int main(int argc, char** argv) {
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& cs = cases[k];
     const Loaded& L = loaded.at(cs.mesh);
-    const std::size_t n = L.graph.size();
-    // Truth: slabs with the requested proportions.
-    std::vector<double> w(static_cast<std::size_t>(cs.C), 1.0);
-    if (cs.unbalanced)
-      for (int l = 0; l < cs.C; ++l) w[static_cast<std::size_t>(l)] = 4.0 - 3.0 * l / (cs.C - 1);
-    const double wsum = std::accumulate(w.begin(), w.end(), 0.0);
-    mrf::Labelling truth(n);
-    double acc_w = 0;
-    std::size_t start = 0;
-    for (int l = 0; l < cs.C; ++l) {
-      acc_w += w[static_cast<std::size_t>(l)];
-      const std::size_t end = l == cs.C - 1 ? n : static_cast<std::size_t>(std::llround(acc_w / wsum * n));
-      for (std::size_t i = start; i < end; ++i) truth[L.order[i]] = static_cast<mrf::Label>(l);
-      start = end;
-    }
+    const Planted plant = planted(k);
+    const mrf::Labelling& truth = plant.truth;
+    const Eigen::MatrixXd &mu = plant.mu, &y = plant.y;
     const double true_regions = static_cast<double>(mrf::find_regions(L.graph, truth).count());
-    // Attribute.
-    Eigen::MatrixXd mu(cs.C, cs.d);
-    mu.setZero();
-    const double radius = cs.snr / (2.0 * std::sin(std::numbers::pi / cs.C));
-    for (int l = 0; l < cs.C; ++l) {
-      if (cs.d == 1) {
-        mu(l, 0) = l * cs.snr;
-      } else {
-        const double a = 2.0 * std::numbers::pi * l / cs.C;
-        mu(l, 0) = radius * std::cos(a);
-        mu(l, 1) = radius * std::sin(a);
-      }
-    }
-    Normal normal(1000 + k);
-    Eigen::MatrixXd y(static_cast<Eigen::Index>(n), cs.d);
-    for (std::size_t s = 0; s < n; ++s)
-      for (int j = 0; j < cs.d; ++j) y(static_cast<Eigen::Index>(s), j) = mu(truth[s], j) + normal();
 
     if (oracle) {
       mrf::Model m;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <tuple>
 #include <utility>
 
@@ -75,7 +76,53 @@ CLI::Validator parse_check(Parse parse, const std::string& option, const std::st
       name);
 }
 
+// --decision, --confidence and the sampler's sweeps.
+void add_marginal_options(CLI::App* cmd, ModelArgs& a, const std::string& order) {
+  a.decision_option =
+      add_enum_option(cmd, "--decision", a.decision, mrf::decision_names, "The labelling returned: ");
+  cmd->add_option("--confidence", a.confidence_file,
+                  "Write each site's confidence, the posterior marginal of its label in [0, 1] (Gibbs sampling at "
+                  "T = 1 from the MAP labelling), one number per line, in " + order);
+  a.burn_in_option = cmd->add_option("--burn-in", a.burn_in,
+                                     "Sampler sweeps before the marginals are counted (--decision mpm, --confidence)")
+                         ->capture_default_str()
+                         ->check(integer_in(0, 1000000));
+  a.sample_sweeps_option =
+      cmd->add_option("--sample-sweeps", a.sample_sweeps,
+                      "Sampler sweeps counted into the marginals (--decision mpm, --confidence)")
+          ->capture_default_str()
+          ->check(integer_in(1, 1000000));
+}
+
+// Writes lines of "%.6g"-style numbers (std::to_chars: the same in any locale).
+void write_numbers(const std::string& path, std::size_t count, const std::function<double(std::size_t)>& value) {
+  mrf::write_file_atomically(
+      path,
+      [&](std::ostream& os) {
+        std::string text;
+        text.reserve(count * 9);
+        char digits[32];
+        for (std::size_t i = 0; i < count; ++i) {
+          const auto end = std::to_chars(digits, digits + sizeof digits, value(i), std::chars_format::general, 6).ptr;
+          text.append(digits, end);
+          text += '\n';
+        }
+        os.write(text.data(), static_cast<std::streamsize>(text.size()));
+      },
+      false);
+}
+
 }  // namespace
+
+void write_confidence_per_input_element(const std::string& path, const std::vector<mrf::SiteIndex>& sites,
+                                        const std::vector<double>& confidence) {
+  write_numbers(path, sites.size(),
+                [&](std::size_t i) { return sites[i] == mrf::mesh::no_site ? -1.0 : confidence[sites[i]]; });
+}
+
+void write_confidence_file(const std::string& path, const std::vector<double>& confidence) {
+  write_numbers(path, confidence.size(), [&](std::size_t i) { return confidence[i]; });
+}
 
 void add_threads_and_quiet(CLI::App* cmd, int& threads, bool& quiet, const std::string& threads_help) {
   cmd->add_option("--threads", threads, threads_help)
@@ -150,6 +197,7 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& sites, co
   a.filter_passes_option = cmd->add_option("--filter-passes", a.filter_passes, "Median filter passes on the k-means labels")
       ->capture_default_str()
       ->check(integer_in(0, 1000));
+  add_marginal_options(cmd, a, order);
   add_threads_and_quiet(cmd, a.threads, a.quiet,
                         "Threads for the site graph, k-means, the filter and the annealing sweeps, 0 = all cores "
                         "(same result for any count)");
@@ -188,6 +236,15 @@ mrf::LabelOptions make_label_options(const ModelArgs& a, Progress& progress) {
   if (given(a.iterations_option)) o.optimizer.schedule.iterations = a.iterations;
   o.optimizer.schedule.threads = a.threads;  // batch mode sets it for each job
   if (given(a.certify_option)) o.certify = a.certify;
+  if (given(a.decision_option)) o.decision = mrf::parse_decision(a.decision);
+  o.confidence = !a.confidence_file.empty();
+  if (given(a.burn_in_option)) o.marginals.burn_in = a.burn_in;
+  if (given(a.sample_sweeps_option)) o.marginals.samples = a.sample_sweeps;
+  if (o.decision != mrf::Decision::mpm && !o.confidence)
+    for (const CLI::Option* option : {a.burn_in_option, a.sample_sweeps_option})
+      if (given(option))
+        throw mrf::Error(option->get_name() +
+                         " has no effect without --decision mpm or --confidence (it sets the sampler of the marginals)");
   // Options of anneal and gibbs given to an optimizer that has none (auto may
   // anneal, so it is checked after the run, in run_labelling).
   const mrf::Optimizer method = o.optimizer.method;
@@ -205,6 +262,7 @@ mrf::LabelOptions make_label_options(const ModelArgs& a, Progress& progress) {
     progress.sweep(i.sweep, i.sweeps, i.temperature, i.energy);
     return true;
   };
+  o.marginals.on_sweep = o.optimizer.schedule.on_sweep;
   return o;
 }
 
@@ -309,6 +367,18 @@ void print_summary(Progress& progress, const mrf::LabelResult& r, const mrf::Sit
   progress.line(summary);
   if (r.optimum) {
     std::snprintf(summary, sizeof summary, "exact minimum %.6g, gap %.4g%%", *r.optimum, 100.0 * *r.gap);
+    progress.line(summary);
+  }
+  if (!r.confidence.empty()) {
+    double sum = 0.0;
+    std::size_t sure = 0;
+    for (const double c : r.confidence) sum += c, sure += c >= 0.9;
+    const double n = static_cast<double>(r.confidence.size());
+    std::string changed;
+    if (r.decision == mrf::Decision::mpm)
+      changed = std::to_string(r.mpm_changes) + " sites relabelled from the MAP labelling, ";
+    std::snprintf(summary, sizeof summary, "decision %s: %sconfidence mean %.4f, %.1f%% of sites >= 0.9",
+                  std::string(mrf::to_string(r.decision)).c_str(), changed.c_str(), sum / n, 100.0 * sure / n);
     progress.line(summary);
   }
   bool any = false;

@@ -49,6 +49,12 @@ struct ModelArgs {
               *certify_option = nullptr;
   // The schedule of anneal and gibbs: refused where it has no effect.
   CLI::Option *iterations_option = nullptr, *t1_option = nullptr, *cooling_option = nullptr;
+  // --decision, --confidence FILE and the sampler of the marginals (refused
+  // unless the marginals are sampled: decision mpm or a confidence file).
+  std::string decision{mrf::to_string(mrf::LabelOptions{}.decision)};
+  std::string confidence_file;
+  int burn_in = mrf::LabelOptions{}.marginals.burn_in, sample_sweeps = mrf::LabelOptions{}.marginals.samples;
+  CLI::Option *decision_option = nullptr, *burn_in_option = nullptr, *sample_sweeps_option = nullptr;
 };
 
 /// CLI11 check of an integer option: only digits (no sign, no fraction), at
@@ -170,6 +176,14 @@ void write_per_input_element(const std::string& path, const std::vector<mrf::Sit
       },
       false);
 }
+
+/// Writes one confidence value in [0, 1] per input element (`sites`, as
+/// write_per_input_element), or -1 for an element without a site; atomically.
+void write_confidence_per_input_element(const std::string& path, const std::vector<mrf::SiteIndex>& sites,
+                                        const std::vector<double>& confidence);
+
+/// Writes one confidence value in [0, 1] per site, in site order; atomically.
+void write_confidence_file(const std::string& path, const std::vector<double>& confidence);
 
 /// "done in … s: …" (with the β of the graph's 3-site cliques and the β₂ of
 /// its 2-site ones, each named) and "wrote …" lines.

@@ -72,6 +72,7 @@ int label_and_report(const ModelArgs& m, const mrf::SiteGraph& graph, const Eige
   OutputSet written;
   extra(result, written);
   written.write(m.labels_file, [&] { mrf::write_labels_file(m.labels_file, result.labels); });
+  written.write(m.confidence_file, [&] { write_confidence_file(m.confidence_file, result.confidence); });
   const double write_s = seconds_since(t);
   if (!m.report.empty()) {
     ReportInput r;
@@ -99,7 +100,7 @@ int label_and_report(const ModelArgs& m, const mrf::SiteGraph& graph, const Eige
 int run_graph(const GraphArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   Progress progress(a.model.quiet);
-  const std::vector<std::string> outputs = {a.model.labels_file, a.model.report};
+  const std::vector<std::string> outputs = {a.model.labels_file, a.model.report, a.model.confidence_file};
   const mrf::mesh::CliqueWeightOptions weight_options = parse_weights(a.weights, false);
   check_outputs(outputs, {a.cliques, a.observations, weight_options.file});
   progress.line("reading " + a.cliques);
@@ -116,7 +117,7 @@ int run_graph(const GraphArgs& a) {
 int run_image(const ImageArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   Progress progress(a.model.quiet);
-  const std::vector<std::string> outputs = {a.out, a.model.labels_file, a.model.report};
+  const std::vector<std::string> outputs = {a.out, a.model.labels_file, a.model.report, a.model.confidence_file};
   const mrf::mesh::CliqueWeightOptions weight_options = parse_weights(a.weights, false);
   check_outputs(outputs, {a.input, weight_options.file});
   const std::optional<PictureFormat> format =

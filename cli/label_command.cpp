@@ -80,7 +80,8 @@ int run_label(const LabelArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   Progress progress(a.model.quiet, a.batch ? a.mesh + ": " : std::string());
   const std::string attribute = attribute_spec(a);
-  const std::vector<std::string> outputs = {a.out, a.model.labels_file, a.regions, a.render, a.model.report};
+  const std::vector<std::string> outputs = {a.out,    a.model.labels_file, a.regions,
+                                            a.render, a.model.report,      a.model.confidence_file};
   const mrf::mesh::MeshFormat format = a.out.empty() ? mrf::mesh::MeshFormat::ply : out_format(a);
   const mrf::mesh::CliqueWeightOptions weight_options = parse_weights(a.weights, true);
   check_outputs(outputs, {a.mesh, attribute, weight_options.file});
@@ -111,8 +112,12 @@ int run_label(const LabelArgs& a) {
   // outputs keep a line for them (-1), so that line j is input element j.
   const std::vector<mrf::SiteIndex> sites = mrf::mesh::input_sites(input, kind);
   OutputSet written;
-  written.write(a.out, [&] { mrf::mesh::write_labelled_mesh(a.out, input, kind, result.labels, format, !a.ascii); });
+  written.write(a.out, [&] {
+    mrf::mesh::write_labelled_mesh(a.out, input, kind, result.labels, format, !a.ascii, result.confidence);
+  });
   written.write(a.model.labels_file, [&] { write_per_input_element(a.model.labels_file, sites, result.labels); });
+  written.write(a.model.confidence_file,
+                [&] { write_confidence_per_input_element(a.model.confidence_file, sites, result.confidence); });
   written.write(a.regions, [&] { write_per_input_element(a.regions, sites, m.regions.region); });
   const double write_s = seconds_since(t);
   t = std::chrono::steady_clock::now();
@@ -169,6 +174,9 @@ int run_batch(const LabelArgs& a) {
       !a.model.report.empty())
     throw mrf::Error("with --output-dir the outputs are named after each mesh: drop -o, --labels, --regions, "
                      "--render and --report");
+  if (!a.model.confidence_file.empty())
+    throw mrf::Error("with --output-dir the outputs are named after each mesh: drop --confidence (each NAME.ply has "
+                     "the confidence as its quality property with --decision mpm)");
   if (a.jobs < 1) throw mrf::Error("--jobs must be at least 1");
   if (parse_weights(a.weights, true).scheme == mrf::mesh::WeightScheme::file)
     throw mrf::Error("--weights " + a.weights + ": a clique weight file is for one mesh (its cliques), not a batch");
@@ -285,6 +293,7 @@ LabelledMesh label_mesh(const LabelArgs& a, const mrf::LabelOptions& options, co
     if (a.min_region > 1) {
       result.labels = mrf::merge_small_regions(graph, std::move(result.labels), a.min_region);
       result.label_counts = mrf::label_counts(result.labels, m.run.options.labels);
+      if (!result.confidence.empty()) result.confidence = mrf::label_confidence(result.marginals, result.labels);
     }
     m.regions = mrf::find_regions(graph, result.labels);
     m.regions_json = {{"count", m.regions.count()},

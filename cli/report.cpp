@@ -7,6 +7,32 @@
 #include <mrf/text_io.hpp>
 
 namespace meshmrf_cli {
+namespace {
+
+// The decision, the sampler of the marginals and the confidence summary
+// (null entries when nothing was sampled).
+nlohmann::json decision_json(const mrf::LabelResult& r, const mrf::LabelOptions& o) {
+  using nlohmann::json;
+  const bool sampled = !r.confidence.empty();
+  json out{{"method", std::string(mrf::to_string(r.decision))},
+           {"map_energy", r.map_energy},
+           {"changed_sites", sampled && r.decision == mrf::Decision::mpm ? json(r.mpm_changes) : json(nullptr)},
+           {"sampler", nullptr},
+           {"confidence", nullptr}};
+  if (!sampled) return out;
+  out["sampler"] = {{"burn_in", o.marginals.burn_in},
+                    {"samples", o.marginals.samples},
+                    {"sweeps", r.marginals.sweeps},
+                    {"samples_counted", r.marginals.samples}};
+  double sum = 0.0;
+  std::size_t sure = 0;
+  for (const double c : r.confidence) sum += c, sure += c >= 0.9;
+  const double n = static_cast<double>(r.confidence.size());
+  out["confidence"] = {{"mean", sum / n}, {"fraction_at_least_0_9", static_cast<double>(sure) / n}};
+  return out;
+}
+
+}  // namespace
 
 nlohmann::json make_report(const ReportInput& in) {
   using nlohmann::json;
@@ -30,6 +56,7 @@ nlohmann::json make_report(const ReportInput& in) {
                   {"estimate", r.seconds.estimate},
                   {"anneal", r.seconds.anneal}};
   if (o.certify) seconds["certify"] = r.seconds.certify;
+  if (!r.confidence.empty()) seconds["marginals"] = r.seconds.marginals;
   if (r.estimation == mrf::Estimation::em) seconds["mixture"] = r.seconds.mixture;
   json selection = nullptr;
   if (in.selection && in.selection_options) {
@@ -121,6 +148,7 @@ nlohmann::json make_report(const ReportInput& in) {
       {"warnings", warnings},
   };
   if (!in.clique_weights.is_null()) report["clique_weights"] = in.clique_weights;
+  report["decision"] = decision_json(r, o);
   return report;
 }
 

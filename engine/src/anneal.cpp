@@ -21,6 +21,7 @@ namespace mrf {
 namespace {
 
 using detail::BlockResult;
+using detail::ConditionalSums;
 using detail::CountedMetropolis;
 using detail::propose;
 
@@ -41,9 +42,9 @@ constexpr std::size_t block_size = 2048;
 // depend on the order of the updates or on the thread that runs them.
 class Sweep {
  public:
-  Sweep(const Energy& energy, Labelling& x, const AnnealOptions& o)
+  Sweep(const Energy& energy, Labelling& x, const AnnealOptions& o, ConditionalSums tally)
       : energy_(energy), x_(x), o_(o), C_(static_cast<unsigned>(energy.labels())),
-        two_beta_(2.0 * energy.beta()), two_beta2_(2.0 * energy.beta2()) {
+        two_beta_(2.0 * energy.beta()), two_beta2_(2.0 * energy.beta2()), tally_(tally) {
     // The neighbour rows in CSR form: row s is [offsets_[s], offsets_[s + 1])
     // of neighbours_ and cliques_.
     offsets_ = energy.graph().neighbour_offsets().data();
@@ -56,11 +57,12 @@ class Sweep {
   // of one colour class share no clique, so blocks of a class may run at once.
   BlockResult run(const SiteIndex* sites, std::size_t count, int sweep, double inv_t) const {
     const std::uint64_t key = stream_key(o_.seed, static_cast<std::uint64_t>(sweep));
+    double* const sums = sweep >= tally_.from ? tally_.sums : nullptr;
     if (weights_)
       return o_.update == SiteUpdate::metropolis ? metropolis(weights_, sites, count, key, inv_t)
-                                                 : heat_bath(weights_, sites, count, key, inv_t);
+                                                 : heat_bath(weights_, sites, count, key, inv_t, sums);
     return o_.update == SiteUpdate::metropolis ? metropolis(cliques_, sites, count, key, inv_t)
-                                               : heat_bath(cliques_, sites, count, key, inv_t);
+                                               : heat_bath(cliques_, sites, count, key, inv_t, sums);
   }
 
  private:
@@ -101,9 +103,10 @@ class Sweep {
   // Heat bath: draw l with probability e^{−U_s(l)/T} / Σ_m e^{−U_s(m)/T}, by
   // inverting the cumulative weights at the uniform from the high 53 bits of
   // r. The weights are taken relative to the lowest U_s, so none overflows.
+  // With sums (ConditionalSums), the normalised weights are added to the site's row.
   template <class Relation>
   BlockResult heat_bath(const Relation* cliques, const SiteIndex* sites, std::size_t count, std::uint64_t key,
-                        double inv_t) const {
+                        double inv_t, double* sums) const {
     using Sum = std::conditional_t<std::is_same_v<Relation, NeighbourWeights>, double, long>;
     BlockResult out;
     std::vector<double> local(C_), weight(C_);
@@ -127,6 +130,11 @@ class Sweep {
       }
       double sum = 0.0;
       for (unsigned l = 0; l < C_; ++l) sum += weight[l] = std::exp(-(local[l] - lowest) * inv_t);
+      if (sums) {
+        double* const row = sums + static_cast<std::size_t>(s) * C_;
+        const double scale = 1.0 / sum;
+        for (unsigned l = 0; l < C_; ++l) row[l] += weight[l] * scale;
+      }
       double pick = unit_double(r) * sum;
       unsigned chosen = C_ - 1;
       for (unsigned l = 0; l < C_; ++l)
@@ -152,11 +160,13 @@ class Sweep {
   const SiteIndex* neighbours_;
   const NeighbourCliques* cliques_;
   const NeighbourWeights* weights_;  // null on an unweighted graph
+  const ConditionalSums tally_;
 };
 
 }  // namespace
 
-OptimizeResult detail::anneal(const Energy& energy, Labelling x, const AnnealOptions& o, bool fast_path) {
+OptimizeResult detail::anneal(const Energy& energy, Labelling x, const AnnealOptions& o, bool fast_path,
+                              ConditionalSums tally) {
   energy.check(x);
   if (!(o.t1 > 0.0) || !std::isfinite(o.t1)) throw Error("start temperature must be > 0");
   if (!(o.cooling > 0.0) || !std::isfinite(o.cooling)) throw Error("cooling factor must be > 0");
@@ -184,7 +194,7 @@ OptimizeResult detail::anneal(const Energy& energy, Labelling x, const AnnealOpt
   result.trace.reserve(static_cast<std::size_t>(o.iterations));
   // long double: the running sum absorbs up to 50·n small increments.
   long double running = energy.total(x, static_cast<int>(threads));
-  const Sweep generic(energy, x, o);
+  const Sweep generic(energy, x, o, tally);
   // Where it applies, the fast path (anneal_fast_path.hpp) runs the
   // Metropolis updates instead: the same results from fewer reads.
   std::optional<CountedMetropolis> counted;

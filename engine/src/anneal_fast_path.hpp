@@ -68,8 +68,20 @@ class CountedMetropolis {
   std::vector<double> unary_;                      // the unary rows by position (n by C)
 };
 
+/// Where heat-bath updates add the distribution they draw from (the sampler
+/// of marginals.hpp): n·C values, row-major; every heat-bath update of sweep
+/// `from` or later adds e^{−U_s(l)/T} / Σ_m e^{−U_s(m)/T} to entry s·C + l.
+/// A site is updated by one block per sweep, so the sums are the same for any
+/// thread count.
+struct ConditionalSums {
+  double* sums = nullptr;  // null: nothing is added
+  int from = 1;
+};
+
 /// anneal, with the fast path used where it applies unless fast_path is false
-/// (the results are the same; the tests compare them).
-OptimizeResult anneal(const Energy& energy, Labelling labels, const AnnealOptions& options, bool fast_path);
+/// (the results are the same; the tests compare them), and with the heat-bath
+/// conditionals added to `tally`.
+OptimizeResult anneal(const Energy& energy, Labelling labels, const AnnealOptions& options, bool fast_path,
+                      ConditionalSums tally = {});
 
 }  // namespace mrf::detail

@@ -9,6 +9,7 @@
 
 #include <mrf/energy.hpp>
 #include <mrf/error.hpp>
+#include <mrf/marginals.hpp>
 #include <mrf/random.hpp>
 #include <mrf/smooth_observations.hpp>
 
@@ -74,6 +75,8 @@ void check_options(const SiteGraph& graph, const Eigen::MatrixXd& y, const Label
   if (!(e.spatial_beta_scale > 0.0) || !std::isfinite(e.spatial_beta_scale))
     throw Error("spatial beta scale must be > 0");
   if (o.smoothing_passes.value_or(0) < 0) throw Error("smoothing passes must be >= 0");
+  if (o.marginals.burn_in < 0) throw Error("burn-in sweeps must be >= 0");
+  if (o.marginals.samples < 1) throw Error("sample sweeps must be >= 1");
 }
 
 // k-means (step 1), on neighbour-averaged observations when smoothing is on.
@@ -127,6 +130,24 @@ void record_mixture(const MixtureResult& mixture, LabelResult& r) {
   r.mixture_log_likelihood = mixture.log_likelihood;
   r.mixture_weights = mixture.weights;
   r.warnings.insert(r.warnings.end(), mixture.warnings.begin(), mixture.warnings.end());
+}
+
+// Decision mpm or confidence: the posterior marginals of the final model,
+// sampled from the MAP labelling r.labels (U = r.final_energy), then the MPM
+// labelling in its place for decision mpm, and the confidence of the result.
+void apply_decision(const Energy& energy, const LabelOptions& o, LabelResult& r) {
+  MarginalOptions mo = o.marginals;
+  mo.seed = mix64(o.seed ^ 0x6d617267696eULL);  // a stream of its own, apart from k-means and annealing
+  mo.threads = o.optimizer.schedule.threads;
+  r.marginals = estimate_marginals(energy, r.labels, mo);
+  if (r.marginals.stopped) r.completed = false;
+  if (o.decision == Decision::mpm) {
+    Labelling mpm = mpm_labels(r.marginals);
+    for (std::size_t s = 0; s < mpm.size(); ++s) r.mpm_changes += mpm[s] != r.labels[s];
+    r.labels = std::move(mpm);
+    r.final_energy = energy.total(r.labels, mo.threads);
+  }
+  r.confidence = label_confidence(r.marginals, r.labels);
 }
 
 // The MAP labelling (step 4), and for ice (and spatial with
@@ -332,6 +353,13 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
   r.final_energy = opt.result.energy;
   r.trace = std::move(opt.result.trace);
   r.completed = !opt.result.stopped;
+  r.decision = o.decision;
+  r.map_energy = r.final_energy;
+  if (o.decision == Decision::mpm || o.confidence) {
+    stage("marginals");
+    apply_decision(*opt.energy, o, r);
+    r.seconds.marginals = clock.lap();
+  }
   r.label_counts = label_counts(r.labels, C);
   if (const std::string empty = empty_labels(r.label_counts); !empty.empty())
     r.warnings.push_back("final labelling: " + empty);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <utility>
 
 #include "render_internal.hpp"
 
@@ -28,6 +29,24 @@ Colour cool_warm(double t) {
   Colour c;
   for (int k = 0; k < 3; ++k) c[k] = std::uint8_t(std::lround((1 - u) * table[i][k] + u * table[i + 1][k]));
   return c;
+}
+
+// Stops chosen so that the range where labellings differ, 0.5 to 1, spans
+// red, orange and yellow, and near-certain sites fade into a neutral grey.
+Colour confidence_ramp(double c) {
+  static constexpr std::array<std::pair<double, std::array<double, 3>>, 5> stops{{{0.0, {70, 0, 90}},
+                                                                                  {0.5, {200, 25, 30}},
+                                                                                  {0.75, {240, 140, 40}},
+                                                                                  {0.9, {245, 220, 90}},
+                                                                                  {1.0, {235, 235, 228}}}};
+  c = std::clamp(c, 0.0, 1.0);
+  std::size_t i = 0;
+  while (i + 2 < stops.size() && c > stops[i + 1].first) ++i;
+  const double u = (c - stops[i].first) / (stops[i + 1].first - stops[i].first);
+  Colour out;
+  for (int k = 0; k < 3; ++k)
+    out[k] = std::uint8_t(std::lround((1 - u) * stops[i].second[k] + u * stops[i + 1].second[k]));
+  return out;
 }
 
 namespace {
@@ -89,12 +108,12 @@ Legend legend_layout(int width, int height) {
 }
 
 // The colour bar from lo to hi and both numbers, in the band at the bottom.
-void draw_legend(Image& im, const Legend& l, double lo, double hi) {
+void draw_legend(Image& im, const Legend& l, double lo, double hi, Colour (*map)(double)) {
   const int s = l.scale, top = im.height - l.band;
   const int margin = std::max(2 * s, im.width / 20);
   const int x0 = margin, x1 = im.width - margin;  // bar columns [x0, x1)
   for (int x = x0; x < x1; ++x)
-    fill(im, x, top + 4 * s, 1, 8 * s, cool_warm(x1 - x0 > 1 ? double(x - x0) / double(x1 - x0 - 1) : 0.5));
+    fill(im, x, top + 4 * s, 1, 8 * s, map(x1 - x0 > 1 ? double(x - x0) / double(x1 - x0 - 1) : 0.5));
   const std::string a = number(lo), b = number(hi);
   const int ty = top + 15 * s;
   draw_text(im, x0, ty, a, s);

@@ -72,6 +72,39 @@ Image render_labels(const SurfaceMesh& mesh, SiteKind kind, std::span<const std:
   return detail::render(s, options);
 }
 
+Image render_confidence(const SurfaceMesh& mesh, SiteKind kind, std::span<const double> confidence,
+                        std::span<const std::uint8_t> labels, const RenderOptions& options) {
+  if (mesh.has_garbage()) throw Error("render: mesh has removed elements");
+  if (kind == SiteKind::edge) throw Error("render: confidence is drawn per vertex or per face, not per edge");
+  const std::size_t n = site_count(mesh, kind);
+  const std::string noun = kind == SiteKind::vertex ? (n == 1 ? "vertex" : "vertices") : (n == 1 ? "face" : "faces");
+  if (confidence.size() != n)
+    throw Error("render: " + std::to_string(confidence.size()) + " confidence values for " + std::to_string(n) + " " +
+                noun);
+  if (!labels.empty() && labels.size() != n)
+    throw Error("render: " + std::to_string(labels.size()) + " labels for " + std::to_string(n) + " " + noun);
+  std::vector<Colour> colours(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(confidence[i] >= 0.0 && confidence[i] <= 1.0))
+      throw Error("render: " + std::string(to_string(kind)) + " " + std::to_string(i) +
+                  " has a confidence outside [0, 1]");
+    colours[i] = detail::confidence_ramp(confidence[i]);
+  }
+  std::vector<std::uint32_t> keys;
+  if (options.label_edges) keys.assign(labels.begin(), labels.end());
+  const detail::Legend legend =
+      options.legend ? detail::legend_layout(options.width, options.height) : detail::Legend{};
+  Scene s;
+  s.mesh = &mesh;
+  s.colours = colours;
+  s.per_face = kind == SiteKind::face;
+  s.keys = keys;
+  s.bottom_band = legend.band;
+  Image image = detail::render(s, options);
+  if (legend.band > 0) detail::draw_legend(image, legend, 0.0, 1.0, detail::confidence_ramp);
+  return image;
+}
+
 Image render_scalar(const SurfaceMesh& mesh, const Eigen::VectorXd& vertex_values, const RenderOptions& options) {
   const std::size_t nv = mesh.number_of_vertices();
   if (std::size_t(vertex_values.size()) != nv)

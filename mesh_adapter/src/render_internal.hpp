@@ -46,6 +46,10 @@ Image render(const Scene& scene, const RenderOptions& options);
 /// Moreland's cool-warm diverging map at t in [0, 1] (clamped): blue, white at 0.5, red.
 Colour cool_warm(double t);
 
+/// The ramp of render_confidence at c in [0, 1] (clamped): dark purple at 0,
+/// red at 0.5, orange at 0.75, yellow at 0.9, pale grey at 1.
+Colour confidence_ramp(double c);
+
 /// Legend geometry: glyph scale and band height (0: the picture is too small).
 struct Legend {
   int scale = 1, band = 0;
@@ -54,8 +58,8 @@ struct Legend {
 /// The legend of a width x height picture (render_scalar in render.hpp).
 Legend legend_layout(int width, int height);
 
-/// Draws the colour bar from lo to hi and both numbers in the band of l at
-/// the bottom of im.
-void draw_legend(Image& im, const Legend& l, double lo, double hi);
+/// Draws the colour bar of `map` (over [0, 1]) from lo to hi and both numbers
+/// in the band of l at the bottom of im.
+void draw_legend(Image& im, const Legend& l, double lo, double hi, Colour (*map)(double) = cool_warm);
 
 }  // namespace mrf::mesh::detail

@@ -105,28 +105,39 @@ struct Labelled {
   std::vector<std::array<std::uint32_t, 2>> edge_vertices;  // edge kind: input edges
   std::vector<SiteIndex> edge_sites;                   // edge kind: site of each input edge
   std::size_t face_count = 0;                          // faces of the file
+  std::span<const double> quality;                     // empty, or one per site (PLY only)
+  std::vector<double> vertex_quality;                  // with quality, vertex and edge kinds: one per vertex
 };
+
+// The quality of an element: 0 for no site.
+float quality_of(SiteIndex site, std::span<const double> quality) {
+  return site == no_site ? 0.0f : static_cast<float>(quality[site]);
+}
 
 std::string ply_file(const Labelled& in, bool binary) {
   const SurfaceMesh& mesh = in.mesh;
   const bool vertex_colours = in.kind != SiteKind::face, face_colours = in.kind == SiteKind::face;
+  const bool quality = !in.quality.empty();
   PlyBody body(binary);
   body.reserve(mesh.number_of_vertices() * 36 + in.face_count * 20 + in.edge_sites.size() * 16);
   for (const auto v : mesh.vertices()) {
     const Point& p = mesh.point(v);
     body.put(p.x()), body.put(p.y()), body.put(p.z());
     if (vertex_colours) body.colour_and_label(in.vertex_labels[v.idx()]);
+    if (vertex_colours && quality) body.put(static_cast<float>(in.vertex_quality[v.idx()]));
     body.end_record();
   }
   for_each_input_face(mesh, in.skipped, [&](std::span<const std::uint32_t> corners, SiteIndex site) {
     body.put(static_cast<std::uint8_t>(corners.size()));
     for (const std::uint32_t c : corners) body.put(static_cast<std::int32_t>(c));
     if (face_colours) body.colour_and_label(label_of(site, in.labels));
+    if (face_colours && quality) body.put(quality_of(site, in.quality));
     body.end_record();
   });
   for (std::size_t i = 0; i < in.edge_sites.size(); ++i) {
     body.put(static_cast<std::int32_t>(in.edge_vertices[i][0])), body.put(static_cast<std::int32_t>(in.edge_vertices[i][1]));
     body.colour_and_label(label_of(in.edge_sites[i], in.labels));
+    if (quality) body.put(quality_of(in.edge_sites[i], in.quality));
     body.end_record();
   }
   const char* comment = in.kind == SiteKind::vertex ? "meshmrf vertex labels"
@@ -135,12 +146,13 @@ std::string ply_file(const Labelled& in, bool binary) {
   std::string header = std::string("ply\nformat ") + (binary ? "binary_little_endian" : "ascii") +
                        " 1.0\ncomment " + comment + "\nelement vertex " + std::to_string(mesh.number_of_vertices()) +
                        "\nproperty double x\nproperty double y\nproperty double z\n";
-  if (vertex_colours) header += colour_label_properties;
+  const std::string quality_property = quality ? "property float quality\n" : "";
+  if (vertex_colours) header += colour_label_properties + quality_property;
   header += "element face " + std::to_string(in.face_count) + "\nproperty list uchar int vertex_indices\n";
-  if (face_colours) header += colour_label_properties;
+  if (face_colours) header += colour_label_properties + quality_property;
   if (in.kind == SiteKind::edge)
     header += "element edge " + std::to_string(in.edge_sites.size()) +
-              "\nproperty int vertex1\nproperty int vertex2\n" + colour_label_properties;
+              "\nproperty int vertex1\nproperty int vertex2\n" + colour_label_properties + quality_property;
   header += "end_header\n";
   return header + body.str();
 }
@@ -201,12 +213,15 @@ std::string obj_file(const Labelled& in) {
 }
 
 void write_labelled(const std::string& path, const SurfaceMesh& mesh, const MeshInput* input, SiteKind kind,
-                    std::span<const std::uint8_t> labels, MeshFormat format, bool binary) {
+                    std::span<const std::uint8_t> labels, MeshFormat format, bool binary,
+                    std::span<const double> quality) {
   if (mesh.has_garbage()) throw Error(path + ": cannot write a mesh with removed elements");
   const std::size_t n = site_count(mesh, kind);
   if (labels.size() != n)
     throw Error(path + ": " + std::to_string(labels.size()) + " labels for " + std::to_string(n) + " " +
                 (kind == SiteKind::vertex && n != 1 ? "vertices" : std::string(to_string(kind)) + (n == 1 ? "" : "s")));
+  if (!quality.empty() && quality.size() != n)
+    throw Error(path + ": " + std::to_string(quality.size()) + " quality values for " + std::to_string(n) + " sites");
   const std::span<const SkippedFace> skipped =
       input ? std::span<const SkippedFace>(input->skipped_faces) : std::span<const SkippedFace>();
   if (format == MeshFormat::ply) {
@@ -215,7 +230,8 @@ void write_labelled(const std::string& path, const SurfaceMesh& mesh, const Mesh
       if (f.vertices.size() > 255)
         throw Error(path + ": face " + std::to_string(f.index) + " has more than 255 vertices");
   }
-  Labelled in{mesh, skipped, kind, labels, {}, {}, {}, mesh.number_of_faces() + skipped.size()};
+  Labelled in{mesh, skipped, kind, labels, {}, {}, {}, mesh.number_of_faces() + skipped.size(),
+               format == MeshFormat::ply ? quality : std::span<const double>(), {}};
   if (kind == SiteKind::vertex) in.vertex_labels.assign(labels.begin(), labels.end());
   if (kind == SiteKind::edge) {
     in.vertex_labels = vertex_labels_from_edges(mesh, labels);
@@ -226,6 +242,17 @@ void write_labelled(const std::string& path, const SurfaceMesh& mesh, const Mesh
       in.edge_sites.resize(in.edge_vertices.size());
       for (std::size_t i = 0; i < in.edge_sites.size(); ++i) in.edge_sites[i] = static_cast<SiteIndex>(i);
     }
+  }
+  if (!in.quality.empty() && kind == SiteKind::vertex) in.vertex_quality.assign(quality.begin(), quality.end());
+  if (!in.quality.empty() && kind == SiteKind::edge) {
+    // A vertex: the mean quality of its edges (0 without edges).
+    const auto pairs = edge_vertex_pairs(mesh);
+    std::vector<std::uint32_t> count(mesh.number_of_vertices(), 0);
+    in.vertex_quality.assign(mesh.number_of_vertices(), 0.0);
+    for (std::size_t e = 0; e < pairs.size(); ++e)
+      for (const std::uint32_t v : pairs[e]) in.vertex_quality[v] += quality[e], ++count[v];
+    for (std::size_t v = 0; v < count.size(); ++v)
+      if (count[v] > 0) in.vertex_quality[v] /= count[v];
   }
   const std::string file = format == MeshFormat::ply ? ply_file(in, binary)
                            : format == MeshFormat::off ? off_file(in)
@@ -272,13 +299,14 @@ std::optional<MeshFormat> mesh_format_of(std::string_view path) {
 }
 
 void write_labelled_mesh(const std::string& path, const MeshInput& input, SiteKind kind,
-                        std::span<const std::uint8_t> labels, MeshFormat format, bool binary) {
-  write_labelled(path, input.mesh, &input, kind, labels, format, binary);
+                        std::span<const std::uint8_t> labels, MeshFormat format, bool binary,
+                        std::span<const double> quality) {
+  write_labelled(path, input.mesh, &input, kind, labels, format, binary, quality);
 }
 
 void write_labelled_mesh(const std::string& path, const SurfaceMesh& mesh, SiteKind kind,
                         std::span<const std::uint8_t> labels, bool binary) {
-  write_labelled(path, mesh, nullptr, kind, labels, MeshFormat::ply, binary);
+  write_labelled(path, mesh, nullptr, kind, labels, MeshFormat::ply, binary, {});
 }
 
 }  // namespace mrf::mesh

@@ -25,7 +25,7 @@ using meshmrf_cli::seconds_since;
 // returns its results instead.
 const std::vector<std::string> refused_label_options = {
     "out", "out_format", "render", "render_each", "render_size", "render_view", "render_up", "regions",
-    "labels", "report", "quiet", "ascii", "attribute", "sites", "seed", "output_dir", "jobs"};
+    "labels", "confidence", "report", "quiet", "ascii", "attribute", "sites", "seed", "output_dir", "jobs"};
 
 struct Result {
   py::object labels, regions, report;
@@ -158,7 +158,7 @@ Result label_graph(const py::handle& cliques, const py::handle& observations, co
   std::vector<std::string> args = {"-k", option_text(k), "--seed=" + option_text(seed)};
   const bool weight_arrays = !weights.is_none() && !py::isinstance<py::str>(weights);
   if (!weights.is_none() && !weight_arrays) args.push_back("--weights=" + weights.cast<std::string>());
-  append_options(args, options, cmd, {"labels", "report", "quiet", "weights", "seed"});
+  append_options(args, options, cmd, {"labels", "confidence", "report", "quiet", "weights", "seed"});
   parse_options(cmd, args);
 
   const auto y_rows = float_rows(observations, "observations", std::nullopt, "site");

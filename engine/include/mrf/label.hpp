@@ -20,12 +20,34 @@
 #include <mrf/optimize.hpp>
 #include <mrf/kmeans.hpp>
 #include <mrf/label_filter.hpp>
+#include <mrf/marginals.hpp>
 #include <mrf/mixture.hpp>
 #include <mrf/model.hpp>
 #include <mrf/site_graph.hpp>
 #include <mrf/smooth_observations.hpp>
 
 namespace mrf {
+
+/// Which labelling the pipeline returns.
+enum class Decision {
+  /// The optimizer's labelling: the maximum a posteriori (lowest U).
+  map,
+  /// The maximiser of the posterior marginals (marginals.hpp): at each site
+  /// the label of largest P(x_s = l | y), which minimises the expected number
+  /// of wrong sites.
+  mpm,
+};
+
+/// The names of the decisions, with a phrase of help each.
+inline constexpr std::array<EnumName<Decision>, 2> decision_names{{
+    {Decision::map, "map", "the optimizer's lowest-energy labelling"},
+    {Decision::mpm, "mpm", "at each site the label of largest posterior marginal, by Gibbs sampling"},
+}};
+
+/// "map" or "mpm".
+constexpr std::string_view to_string(Decision d) { return enum_name(decision_names, d); }
+/// Parses "map" or "mpm"; throws mrf::Error otherwise.
+inline Decision parse_decision(std::string_view name) { return parse_enum(decision_names, name, "decision"); }
 
 /// The settings of Algorithm 1. The defaults are those of `meshmrf label`
 /// without options (the best labelling the model allows: spatial estimation,
@@ -71,15 +93,25 @@ struct LabelOptions {
   OptimizeOptions optimizer{.method = Optimizer::automatic, .schedule = {.threads = 0}};
   /// Also compute the exact minimum of U (C ≤ 2, β ≥ 0) to certify the result.
   bool certify = false;
+  /// The labelling returned: the MAP labelling, or the MPM one from the
+  /// posterior marginals of the final model, sampled from the MAP labelling.
+  Decision decision = Decision::map;
+  /// Also estimate the posterior marginals (with Decision::map) and give each
+  /// site's confidence, the marginal of its label (LabelResult::confidence).
+  bool confidence = false;
+  /// The sampler of the marginals (decision mpm or confidence); its seed is
+  /// derived from `seed` and its threads are the optimizer's.
+  MarginalOptions marginals;
   /// Called when a stage starts: "kmeans", "mixture" (em only), "filter", "estimate", then the name of the
   /// optimizer that runs (to_string of the resolved method: "exact", "expansion", "anneal", "gibbs", "icm"),
-  /// "certify".
+  /// "certify", "marginals".
   std::function<void(std::string_view stage)> on_stage;
 };
 
 /// Wall-clock seconds of each stage ("anneal" is the optimizer, whichever it is).
 struct StageSeconds {
   double kmeans = 0, mixture = 0, filter = 0, estimate = 0, anneal = 0, certify = 0;
+  double marginals = 0;
 };
 
 struct LabelResult {
@@ -108,6 +140,15 @@ struct LabelResult {
   std::optional<double> optimum, gap;
   /// C entries: sites per final label.
   std::vector<std::size_t> label_counts;
+  /// The decision that made `labels`; with decision mpm or confidence, the
+  /// posterior marginals of `model` (empty otherwise), n entries of
+  /// confidence (label_confidence of `labels`), the energy of the MAP
+  /// labelling and the sites where the MPM labelling differs from it.
+  Decision decision = Decision::map;
+  Marginals marginals;
+  std::vector<double> confidence;
+  double map_energy = 0.0;
+  std::size_t mpm_changes = 0;
   StageSeconds seconds;
   /// The estimation strategy that ran (Estimation::automatic resolved).
   Estimation estimation = Estimation::spatial;

@@ -141,6 +141,22 @@ Image render_labels(const SurfaceMesh& mesh, SiteKind kind, std::span<const std:
 ///         the vertex of a non-finite value
 Image render_scalar(const SurfaceMesh& mesh, const Eigen::VectorXd& vertex_values, const RenderOptions& options);
 
+/// Draws the confidence of a labelling, values in [0, 1] per vertex
+/// (interpolated over each triangle) or per face, through a ramp from dark
+/// purple (0) over red (0.5), orange (0.75) and yellow (0.9) to a pale grey
+/// (1), so that the sites a labelling is unsure of stand out. With
+/// options.label_edges and labels given, black lines where the labels change
+/// (as render_colored draws them between keys); with options.legend, the
+/// colour bar of render_scalar from 0 to 1.
+///
+/// \param kind        vertex or face
+/// \param confidence  site_count(mesh, kind) values in [0, 1]
+/// \param labels      empty (no lines) or site_count(mesh, kind) labels
+/// \throws mrf::Error as render_colored, for edge sites, a wrong count, or
+///         naming the element of a value outside [0, 1]
+Image render_confidence(const SurfaceMesh& mesh, SiteKind kind, std::span<const double> confidence,
+                        std::span<const std::uint8_t> labels, const RenderOptions& options);
+
 /// Writes image as an 8-bit RGB PNG (libpng), as mrf::write_file_atomically
 /// writes: a regular file atomically, a pipe or device in place, "-" to
 /// standard output.

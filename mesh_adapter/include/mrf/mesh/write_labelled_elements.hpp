@@ -74,6 +74,11 @@ inline constexpr std::array<std::uint8_t, 3> unlabelled_colour{0x80, 0x80, 0x80}
 ///   an "edge" element of int vertex1, int vertex2 (the smaller index first),
 ///   uchar red, green, blue and int label, one per input edge in input edge
 ///   order (read_mesh skips that element).
+/// - with `quality` (one value per site, such as the confidence of the
+///   labels): a "float quality" after each element's label, the property
+///   MeshLab shows as colours; 0 for an element without a site. Edge sites:
+///   on the edge element, and each vertex has the mean over its edges (read
+///   back as attribute "ply:quality", per face for face sites).
 ///
 /// OFF (ASCII): vertex and edge sites as COFF, each vertex "x y z r g b 255"
 /// (RGBA, 0..255; edge sites: the majority colour as for PLY); face sites as
@@ -95,12 +100,15 @@ inline constexpr std::array<std::uint8_t, 3> unlabelled_colour{0x80, 0x80, 0x80}
 /// \param labels  site_count(input.mesh, kind) labels in site order
 /// \param format  file format (the extension of path is not looked at)
 /// \param binary  PLY only: binary_little_endian if true, ascii otherwise
+/// \param quality PLY only: empty, or site_count(mesh, kind) values written as "quality"
+///                (OFF and OBJ have no such property and ignore it)
 /// \throws mrf::Error if the label count is not site_count(mesh, kind) (naming
-///         both counts and the kind), the mesh has garbage or a face is too
-///         large, or naming path if it cannot be written
+///         both counts and the kind), or the quality count is neither 0 nor
+///         that, the mesh has garbage or a face is too large, or naming path
+///         if it cannot be written
 void write_labelled_mesh(const std::string& path, const MeshInput& input, SiteKind kind,
                         std::span<const std::uint8_t> labels, MeshFormat format = MeshFormat::ply,
-                        bool binary = true);
+                        bool binary = true, std::span<const double> quality = {});
 
 /// As above for a mesh without skipped faces, as PLY.
 void write_labelled_mesh(const std::string& path, const SurfaceMesh& mesh, SiteKind kind,
