@@ -16,8 +16,10 @@
 //                default strategy's MAP labelling against the MPM labellings
 //                of its posterior marginals (Gibbs sampling at T = 1 from the
 //                MAP labelling, mrf::estimate_marginals) for a few sampler
-//                settings, and the calibration of the confidence: sites by
-//                bin of confidence against the fraction labelled right
+//                settings (mpm: label()'s; /1000: 1000 counted sweeps;
+//                /raised: the β the island bound raised, which the MAP
+//                labelling uses), and the calibration of the confidence:
+//                sites by bin of confidence against the fraction labelled right
 //
 // Cases: meshes elephant.off, dino.off, lion-head.off (vertex sites) ×
 // C ∈ {2, 3, 4, 5} × region sizes {balanced, unbalanced 4:1} × Δμ/σ ∈ {0.8, 1,
@@ -153,7 +155,8 @@ struct Case {
 
 // The MPM study (--mpm). A sampler setting: the sweeps counted, and whether
 // the β, β₂ of the labelling's model are divided by its beta_scale (the
-// spatial estimate before the island bound raised it) for the sampling.
+// spatial estimate before the island bound raised it) for the sampling, as
+// label() does (LabelOptions::marginal_beta_unscaled), or kept raised.
 struct SamplerVariant {
   const char* name;
   int samples;
@@ -198,7 +201,9 @@ void print_calibration(const char* title, const Calibration& c) {
 template <class GraphOf, class Plant>
 int mpm_study(const std::vector<Case>& cases, GraphOf graph_of, Plant planted, bool print_cases) {
   const std::vector<SamplerVariant> variants = {
-      {"mpm", mrf::MarginalOptions{}.samples, false}, {"mpm/1000", 1000, false}, {"mpm/unscaled", mrf::MarginalOptions{}.samples, true}};
+      {"mpm", mrf::MarginalOptions{}.samples, true},  // what label() samples
+      {"mpm/1000", 1000, true},
+      {"mpm/raised", mrf::MarginalOptions{}.samples, false}};
   const std::size_t V = variants.size();
   const Strategy st{default_strategy, mrf::Estimation::automatic, 2};
   struct Row {
@@ -232,12 +237,12 @@ int mpm_study(const std::vector<Case>& cases, GraphOf graph_of, Plant planted, b
     for (std::size_t vi = 0; vi < V; ++vi) {
       const SamplerVariant& v = variants[vi];
       mrf::Marginals m;
-      if (!v.unscaled && v.samples == o.marginals.samples) {
+      if (v.unscaled == o.marginal_beta_unscaled && v.samples == o.marginals.samples) {
         m = r.marginals;  // what label() sampled
         sample_seconds[vi] += r.seconds.marginals;
       } else {
         t0 = now();
-        mrf::Model model = r.model;
+        mrf::Model model = r.model;  // the MAP labelling's, with the raised β
         if (v.unscaled) model.beta /= r.beta_scale, model.beta2 /= r.beta_scale;
         const mrf::Energy e(graph, model, plant.y);
         mrf::MarginalOptions mo = o.marginals;

@@ -23,7 +23,9 @@ nlohmann::json decision_json(const mrf::LabelResult& r, const mrf::LabelOptions&
   out["sampler"] = {{"burn_in", o.marginals.burn_in},
                     {"samples", o.marginals.samples},
                     {"sweeps", r.marginals.sweeps},
-                    {"samples_counted", r.marginals.samples}};
+                    {"samples_counted", r.marginals.samples},
+                    {"beta", r.marginal_beta},
+                    {"beta2", r.marginal_beta2}};
   double sum = 0.0;
   std::size_t sure = 0;
   for (const double c : r.confidence) sum += c, sure += c >= 0.9;

@@ -135,11 +135,22 @@ void record_mixture(const MixtureResult& mixture, LabelResult& r) {
 // Decision mpm or confidence: the posterior marginals of the final model,
 // sampled from the MAP labelling r.labels (U = r.final_energy), then the MPM
 // labelling in its place for decision mpm, and the confidence of the result.
-void apply_decision(const Energy& energy, const LabelOptions& o, LabelResult& r) {
+// With marginal_beta_unscaled, the sampled model has β, β₂ divided by
+// r.beta_scale (the estimate before the island bound).
+void apply_decision(const SiteGraph& graph, const Eigen::MatrixXd& y, const Energy& energy, const LabelOptions& o,
+                    LabelResult& r) {
   MarginalOptions mo = o.marginals;
   mo.seed = mix64(o.seed ^ 0x6d617267696eULL);  // a stream of its own, apart from k-means and annealing
   mo.threads = o.optimizer.schedule.threads;
-  r.marginals = estimate_marginals(energy, r.labels, mo);
+  r.marginal_beta = r.model.beta, r.marginal_beta2 = r.model.beta2;
+  if (o.marginal_beta_unscaled && r.beta_scale != 1.0) {
+    Model sampled = r.model;
+    sampled.beta = r.marginal_beta = r.model.beta / r.beta_scale;
+    sampled.beta2 = r.marginal_beta2 = r.model.beta2 / r.beta_scale;
+    r.marginals = estimate_marginals(Energy(graph, sampled, y, mo.threads), r.labels, mo);
+  } else {
+    r.marginals = estimate_marginals(energy, r.labels, mo);
+  }
   if (r.marginals.stopped) r.completed = false;
   if (o.decision == Decision::mpm) {
     Labelling mpm = mpm_labels(r.marginals);
@@ -357,7 +368,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
   r.map_energy = r.final_energy;
   if (o.decision == Decision::mpm || o.confidence) {
     stage("marginals");
-    apply_decision(*opt.energy, o, r);
+    apply_decision(graph, y, *opt.energy, o, r);
     r.seconds.marginals = clock.lap();
   }
   r.label_counts = label_counts(r.labels, C);

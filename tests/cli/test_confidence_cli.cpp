@@ -85,6 +85,10 @@ TEST(ConfidenceCli, MpmOnAMeshWritesConfidenceQualityAndReport) {
               static_cast<double>(sure) / static_cast<double>(vertices), 1e-3);
   EXPECT_GE(j["energy"]["final"].get<double>(), d["map_energy"].get<double>() - 1e-6);  // the MAP is the lowest
   EXPECT_TRUE(j["seconds"].contains("marginals"));
+  // The sampled β is the estimate before the island bound raised it.
+  EXPECT_NEAR(d["sampler"]["beta"].get<double>() * j["estimation"]["beta_scale"].get<double>(),
+              j["parameters"]["beta"].get<double>(), 1e-12);
+  EXPECT_GT(d["sampler"]["beta"].get<double>(), 0.0);
 
   // render --colour confidence draws it; a PLY without quality is refused in one line.
   const test::Run v = test::run_cli(dir, "render " + q(dir / "o.ply") + " -q --colour confidence --size 160x120 -o " +

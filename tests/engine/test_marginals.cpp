@@ -326,6 +326,16 @@ TEST(LabelDecision, MpmAndConfidenceInThePipeline) {
   EXPECT_GT(changed, 0u);
   for (std::size_t s = 0; s < n; ++s) EXPECT_GE(mpm.confidence[s], 0.5);  // the argmax of two labels
 
+  // The marginals are those of β / beta_scale, or of the raised β on request.
+  o.estimation.spatial_beta_scale = 1.5;
+  const LabelResult scaled = label(graph, y, o);
+  EXPECT_GE(scaled.beta_scale, 1.5);
+  EXPECT_DOUBLE_EQ(scaled.marginal_beta * scaled.beta_scale, scaled.model.beta);
+  o.marginal_beta_unscaled = false;
+  const LabelResult raised = label(graph, y, o);
+  EXPECT_EQ(raised.marginal_beta, raised.model.beta);
+  EXPECT_NE(raised.marginals.p, scaled.marginals.p);
+
   o.marginals.samples = 0;
   EXPECT_THROW(label(graph, y, o), Error);
 }

@@ -102,6 +102,12 @@ struct LabelOptions {
   /// The sampler of the marginals (decision mpm or confidence); its seed is
   /// derived from `seed` and its threads are the optimizer's.
   MarginalOptions marginals;
+  /// Sample the marginals with β, β₂ divided by LabelResult::beta_scale, the
+  /// spatial estimate before the island bound raised it (the MAP labelling
+  /// keeps the raised β): on the planted suite the confidence is then
+  /// calibrated (sites of confidence ≥ 0.9 right 99.2 % of the time, against
+  /// 98.6 % with the raised β) at the same accuracy (docs/benchmarks.md).
+  bool marginal_beta_unscaled = true;
   /// Called when a stage starts: "kmeans", "mixture" (em only), "filter", "estimate", then the name of the
   /// optimizer that runs (to_string of the resolved method: "exact", "expansion", "anneal", "gibbs", "icm"),
   /// "certify", "marginals".
@@ -149,6 +155,8 @@ struct LabelResult {
   std::vector<double> confidence;
   double map_energy = 0.0;
   std::size_t mpm_changes = 0;
+  /// The β, β₂ the marginals were sampled with (LabelOptions::marginal_beta_unscaled).
+  double marginal_beta = 0.0, marginal_beta2 = 0.0;
   StageSeconds seconds;
   /// The estimation strategy that ran (Estimation::automatic resolved).
   Estimation estimation = Estimation::spatial;
