@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
           o.optimizer.schedule.threads = 1;
           o.certify = true;
           const mrf::LabelResult r = mrf::label(graph, y, o);
-          gaps.push_back(*r.gap);
+          gaps.push_back((r.final_energy - *r.optimum) / std::abs(*r.optimum));  // relative to U*, as §2 states
           std::size_t agree = 0;
           for (std::size_t s = 0; s < n; ++s) agree += r.labels[s] == truth[s];
           const double acc = static_cast<double>(agree) / static_cast<double>(n);

@@ -146,7 +146,8 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& sites, co
   a.polish_option =
       cmd->add_flag("--polish", a.polish, "After anneal or gibbs, run ICM to a local minimum (zero-temperature polish)");
   a.certify_option = cmd->add_flag("--certify", a.certify,
-                "Also compute the exact minimum of the energy (C <= 2) and report energy.optimum and energy.gap");
+                "Also bound the minimum of the energy from below (exact for C <= 2 with beta >= 0, else TRW-S) and "
+                "report energy.lower_bound, energy.gap and energy.gap_per_site");
   a.filter_passes_option = cmd->add_option("--filter-passes", a.filter_passes, "Median filter passes on the k-means labels")
       ->capture_default_str()
       ->check(integer_in(0, 1000));
@@ -169,9 +170,6 @@ mrf::LabelOptions make_label_options(const ModelArgs& a, Progress& progress) {
     throw mrf::Error("--k-range needs -k auto");
   if (labels != 0 && a.k_criterion_option && a.k_criterion_option->count() > 0)
     throw mrf::Error("--k-criterion needs -k auto");
-  const int top = labels != 0 ? labels : parse_k_range(a.k_range).second;
-  if (a.certify && top > 2)
-    throw mrf::Error("--certify needs -k 1 or 2, or -k auto with --k-range up to 2 (the exact minimum is a single cut)");
   const auto given = [](const CLI::Option* option) { return option && option->count() > 0; };
   mrf::LabelOptions o = mrf::preset_options(mrf::parse_label_preset(a.preset));
   o.labels = labels;
@@ -191,7 +189,8 @@ mrf::LabelOptions make_label_options(const ModelArgs& a, Progress& progress) {
   // Options of anneal and gibbs given to an optimizer that has none (auto may
   // anneal, so it is checked after the run, in run_labelling).
   const mrf::Optimizer method = o.optimizer.method;
-  if (method == mrf::Optimizer::icm || method == mrf::Optimizer::exact || method == mrf::Optimizer::expansion) {
+  if (method == mrf::Optimizer::icm || method == mrf::Optimizer::exact || method == mrf::Optimizer::expansion ||
+      method == mrf::Optimizer::trws) {
     const std::string name(mrf::to_string(method));
     if (o.optimizer.polish)
       throw mrf::Error("--polish has no effect with --optimizer " + name + " (it polishes anneal and gibbs)");
@@ -307,8 +306,10 @@ void print_summary(Progress& progress, const mrf::LabelResult& r, const mrf::Sit
   std::snprintf(summary, sizeof summary, "done in %.3f s: %senergy %.6g -> %.6g, label counts [%s]", seconds,
                 weights.c_str(), r.kmeans_energy, r.final_energy, counts.c_str());
   progress.line(summary);
-  if (r.optimum) {
-    std::snprintf(summary, sizeof summary, "exact minimum %.6g, gap %.4g%%", *r.optimum, 100.0 * *r.gap);
+  if (r.lower_bound) {
+    std::snprintf(summary, sizeof summary, "%s %.10g, gap %.4g%% (%.3g per site)",
+                  r.optimum ? "exact minimum" : "lower bound (TRW-S)", *r.lower_bound, 100.0 * *r.gap,
+                  *r.gap_per_site);
     progress.line(summary);
   }
   bool any = false;

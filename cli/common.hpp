@@ -84,7 +84,7 @@ void check_clique_weights(const ModelArgs& a, const mrf::SiteGraph& graph);
 /// The pipeline options for these arguments: those of the preset, with the
 /// options given on the command line replacing its values, and progress
 /// callbacks. With -k auto, labels is 0. Throws mrf::Error on inconsistent options (--k-range
-/// without -k auto, --certify with C > 2, ...).
+/// without -k auto, --polish with an optimizer it does not polish, ...).
 mrf::LabelOptions make_label_options(const ModelArgs& a, Progress& progress);
 
 /// -k auto: the selection settings (range of --k-range), or nullopt for a given C.

@@ -44,6 +44,8 @@ void Progress::sweep(int sweep, int sweeps, double temperature, double energy) {
     std::snprintf(text, sizeof text, "expansion cycle %d/%d  U = %.6g", sweep, sweeps, energy);
   else if (stage_ == "icm")
     std::snprintf(text, sizeof text, "icm sweep %d/%d  U = %.6g", sweep, sweeps, energy);
+  else if (stage_ == "trws" || stage_ == "certify")  // TRW-S iterations; U of the iteration's labels
+    std::snprintf(text, sizeof text, "%s iteration %d/%d  U = %.6g", stage_.c_str(), sweep, sweeps, energy);
   else
     std::snprintf(text, sizeof text, "%s sweep %d/%d  T = %.4f  U = %.6g", stage_.c_str(), sweep, sweeps, temperature,
                   energy);

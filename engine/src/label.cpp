@@ -9,6 +9,7 @@
 
 #include <mrf/energy.hpp>
 #include <mrf/error.hpp>
+#include <mrf/format.hpp>
 #include <mrf/random.hpp>
 #include <mrf/smooth_observations.hpp>
 
@@ -275,6 +276,38 @@ void keep_lowest(Optimization& opt, int threads, LabelResult& r) {
                          "; they are the result");
 }
 
+// The certificate of the final labelling, of energy result.energy: the exact
+// minimum where one cut gives it, else a TRW-S bound (the optimizer's own when
+// it ran trws), stopped once it certifies result.energy within the tolerance.
+// A certificate does not change the result (the same labels with and without
+// --certify); a TRW-S labelling below it is reported instead.
+void certify(const Energy& energy, const OptimizeResult& result, const LabelOptions& o, LabelResult& r) {
+  const double final_energy = result.energy;
+  double bound = 0.0;
+  if (energy.labels() <= 2 && energy.beta() >= 0.0 && energy.beta2() >= 0.0) {
+    r.optimum = minimize_exact(energy).energy;
+    bound = *r.optimum;
+  } else if (result.lower_bound) {
+    bound = *result.lower_bound;
+  } else {
+    TrwsOptions t = o.optimizer.trws;
+    t.upper_bound = final_energy;
+    if (!t.on_sweep) t.on_sweep = o.optimizer.schedule.on_sweep;
+    const TrwsResult w = trws(energy, t);
+    bound = w.lower_bound;
+    r.certify_energy = w.energy;
+    if (w.energy < final_energy - 1e-12 * std::max(1.0, std::abs(final_energy)))
+      r.warnings.push_back("certify: TRW-S reached a labelling of energy " + format_number(w.energy, 10) +
+                           ", below the result's " + format_number(final_energy, 10) +
+                           "; the result is kept (--optimizer trws labels with TRW-S)");
+  }
+  // The bound is ≤ min U ≤ final_energy: above it only by rounding.
+  r.lower_bound = std::min(bound, final_energy);
+  const double gap = final_energy - *r.lower_bound;
+  r.gap = gap / std::max(std::abs(final_energy), 1e-300);
+  r.gap_per_site = gap / static_cast<double>(std::max<std::size_t>(energy.graph().size(), 1));
+}
+
 }  // namespace
 
 // The steps of docs/algorithm.md, "Algorithm 1", as stages run one after
@@ -323,8 +356,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
 
   if (o.certify) {
     stage("certify");
-    r.optimum = minimize_exact(*opt.energy).energy;
-    r.gap = (opt.result.energy - *r.optimum) / std::max(std::abs(*r.optimum), 1e-300);
+    certify(*opt.energy, opt.result, o, r);
     r.seconds.certify = clock.lap();
   }
 

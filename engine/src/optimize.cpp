@@ -52,7 +52,24 @@ OptimizeResult run(const Energy& energy, Labelling labels, const OptimizeOptions
       return r;
     }
     case Optimizer::icm: return icm(energy, std::move(labels), IcmOptions{o.max_icm_sweeps, o.schedule.on_sweep});
-    case Optimizer::exact: return minimize_exact(energy);
+    case Optimizer::exact: {
+      OptimizeResult r = minimize_exact(energy);
+      r.lower_bound = r.energy;
+      return r;
+    }
+    case Optimizer::trws: {
+      TrwsOptions t = o.trws;
+      if (!t.on_sweep) t.on_sweep = o.schedule.on_sweep;
+      TrwsResult w = trws(energy, t);
+      OptimizeResult r;
+      r.labels = std::move(w.labels);
+      r.energy = w.energy;
+      r.trace = std::move(w.energy_trace);
+      r.sweeps = w.iterations;
+      r.stopped = w.stopped;
+      r.lower_bound = w.lower_bound;
+      return r;
+    }
     case Optimizer::expansion:
       return alpha_expansion(energy, std::move(labels), ExpansionOptions{o.max_expansion_cycles, o.schedule.on_sweep});
     case Optimizer::automatic: break;  // resolved before

@@ -149,7 +149,6 @@ TEST(AutoLabelsCli, BadLabelRangesFailWithOneLine) {
   expect_one_line_failure(dir, base + "2:4 --k-criterion aic", "--k-criterion");
   expect_one_line_failure(dir, "label '" + mesh + "' -k bogus", "-k");
   expect_one_line_failure(dir, "label '" + mesh + "' -k 256", "-k");
-  expect_one_line_failure(dir, "label '" + mesh + "' -k auto --certify", "--certify");
 }
 
 // Issue #6: two regions of 3 : 1 at Δμ/σ = 1, where the paper's estimation lets

@@ -133,7 +133,8 @@ TEST(LabelCli, OptimizersAndCertificate) {
     EXPECT_EQ(j["optimizer"], opt);
     const double final_u = j["energy"]["final"], optimum = j["energy"]["optimum"], gap = j["energy"]["gap"];
     EXPECT_GE(final_u, optimum - 1e-9 * std::abs(optimum));
-    EXPECT_NEAR(gap, (final_u - optimum) / std::abs(optimum), 1e-12);
+    EXPECT_NEAR(gap, (final_u - optimum) / std::abs(final_u), 1e-12);
+    EXPECT_EQ(j["energy"]["lower_bound"].get<double>(), optimum);
     if (std::string(opt) == "exact") {
       EXPECT_DOUBLE_EQ(gap, 0.0);
       exact_final = final_u;
@@ -142,9 +143,6 @@ TEST(LabelCli, OptimizersAndCertificate) {
       EXPECT_TRUE(j["polish"].get<bool>());
     }
   }
-  const test::Run bad = run_cli(dir, "label '" + mesh + "' -k 3 -q --certify");
-  EXPECT_NE(bad.exit_code, 0);
-  EXPECT_NE(bad.err.find("--certify"), std::string::npos) << bad.err;
 }
 
 namespace {

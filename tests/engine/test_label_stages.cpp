@@ -80,7 +80,7 @@ TEST(EnumNames, EveryNameParsesBackAndOthersAreRefused) {
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()),
-              "unknown optimizer 'annealing' (expected auto, anneal, gibbs, icm, exact or expansion)");
+              "unknown optimizer 'annealing' (expected auto, anneal, gibbs, icm, exact, expansion or trws)");
   }
   EXPECT_THROW(parse_label_preset("Paper"), Error);
   EXPECT_EQ(enum_help(observation_energy_names),

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Conformance suite: every optimizer on tiny random models against the
-// brute-force optimum.
+// brute-force optimum, and the lower bounds of those that give one.
 
 #include <mrf/icm.hpp>
 #include <mrf/optimize.hpp>
@@ -92,12 +92,13 @@ TEST_P(Conformance, OptimizersAgainstBruteForce) {
     const double optimum = brute_force_minimum(e);
     const Labelling start(static_cast<std::size_t>(n), 0);
     for (Optimizer method : {Optimizer::anneal, Optimizer::gibbs, Optimizer::icm, Optimizer::exact,
-                             Optimizer::expansion}) {
+                             Optimizer::expansion, Optimizer::trws}) {
       if (method == Optimizer::exact && C > 2) {
         EXPECT_THROW(optimize(e, start, {method}), Error);
         continue;
       }
       for (bool polish : {false, true}) {
+        if (polish && method == Optimizer::trws) continue;  // polish is of anneal and gibbs
         OptimizeOptions o;
         o.method = method;
         o.polish = polish;
@@ -111,6 +112,10 @@ TEST_P(Conformance, OptimizersAgainstBruteForce) {
         if (method == Optimizer::exact) ASSERT_NEAR(r.energy, optimum, 1e-9) << what;
         if (method == Optimizer::expansion)  // Boykov et al. 2001: within 2x for Potts
           ASSERT_LE(shifted(e, r.energy), 2.0 * shifted(e, optimum) + 1e-9) << what;
+        // A lower bound exactly where the method gives one, and never above the optimum.
+        ASSERT_EQ(r.lower_bound.has_value(), method == Optimizer::exact || method == Optimizer::trws) << what;
+        if (r.lower_bound) ASSERT_LE(*r.lower_bound, optimum + 1e-9 * std::max(1.0, std::abs(optimum))) << what;
+        if (method == Optimizer::exact) ASSERT_NEAR(*r.lower_bound, optimum, 1e-9) << what;
         if (method == Optimizer::icm || polish) {
           // A local minimum: no single-site change lowers U.
           for (SiteIndex s = 0; s < static_cast<SiteIndex>(n); ++s)

@@ -222,11 +222,11 @@ TEST(RobustStarts, LabelKeepsAStartThatHotAnnealingCannotBeat) {
 }
 
 // A C whose labelling fails is skipped with a warning naming it, and the
-// others are still tried (here --certify: the exact minimum exists for C ≤ 2 only).
+// others are still tried (here the exact optimizer, which takes C ≤ 2 only).
 TEST(RobustStarts, SelectLabelsSkipsACThatCannotBeLabelled) {
   const Bands b;
   LabelOptions o = test::paper_nll_options();
-  o.certify = true;
+  o.optimizer.method = Optimizer::exact;
   SelectLabelsOptions sel;
   sel.min_labels = 1;
   sel.max_labels = 4;

@@ -54,7 +54,7 @@ def test_too_few_sites_and_bad_values_are_the_tools_messages(cli, tmp_path):
                          (["-k", 2, "--optimizer", "fast"], dict(k=2, optimizer="fast")),
                          (["-k", 300], dict(k=300)),
                          (["-k", 2, "--k-range", "2:4"], dict(k=2, k_range="2:4")),
-                         (["-k", 3, "--certify"], dict(k=3, certify=True)),
+                         (["-k", 2, "--optimizer", "icm", "--polish"], dict(k=2, optimizer="icm", polish=True)),
                          (["-k", 2, "-a", "curvature:max:x"], dict(k=2, attribute="curvature:max:x"))]:
         attribute = kwargs.pop("attribute", "mean-curvature")
         k = kwargs.pop("k")

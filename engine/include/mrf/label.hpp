@@ -69,11 +69,14 @@ struct LabelOptions {
   /// does not depend on it) also run k-means, the filter and the energy.
   /// Default: Optimizer::automatic (exact for C ≤ 2, expansion for C > 2).
   OptimizeOptions optimizer{.method = Optimizer::automatic, .schedule = {.threads = 0}};
-  /// Also compute the exact minimum of U (C ≤ 2, β ≥ 0) to certify the result.
+  /// Also bound the minimum of U from below to certify the result, for any C:
+  /// the exact minimum by one cut where C ≤ 2 and β, β₂ ≥ 0, else the bound of
+  /// TRW-S (optimizer.trws's settings; the optimizer's own bound when it was
+  /// trws). The labelling is the same with and without it.
   bool certify = false;
   /// Called when a stage starts: "kmeans", "mixture" (em only), "filter", "estimate", then the name of the
-  /// optimizer that runs (to_string of the resolved method: "exact", "expansion", "anneal", "gibbs", "icm"),
-  /// "certify".
+  /// optimizer that runs (to_string of the resolved method: "exact", "expansion", "anneal", "gibbs", "icm",
+  /// "trws"), "certify".
   std::function<void(std::string_view stage)> on_stage;
 };
 
@@ -104,8 +107,15 @@ struct LabelResult {
   /// within-cluster sum of squares (KMeansResult).
   int kmeans_restarts = 1, kmeans_restart = 0;
   double kmeans_sum_of_squares = 0.0;
-  /// With certify: the exact minimum of U, and (final − optimum) / |optimum|.
-  std::optional<double> optimum, gap;
+  /// With certify: the exact minimum of U where a cut gives it (C ≤ 2, β, β₂ ≥ 0).
+  std::optional<double> optimum;
+  /// With certify: a lower bound on min U (the optimum where known, else
+  /// TRW-S's bound, at most final_energy), gap = (final − bound) / |final| and
+  /// gap_per_site = (final − bound) / n. The optimum lies within the gap.
+  std::optional<double> lower_bound, gap, gap_per_site;
+  /// With certify by TRW-S: U of TRW-S's own labelling. Below final_energy, it
+  /// is named in a warning but not returned (Optimizer::trws labels with TRW-S).
+  std::optional<double> certify_energy;
   /// C entries: sites per final label.
   std::vector<std::size_t> label_counts;
   StageSeconds seconds;
@@ -165,7 +175,7 @@ std::string empty_labels(const std::vector<std::size_t>& counts);
 
 /// Runs Algorithm 1: its stages one after another (docs/algorithm.md): k-means
 /// (on smooth_observations for spatial), fit_mixture (em), filter_labels,
-/// estimate_model, optimize (then the rounds of ice), and minimize_exact with certify.
+/// estimate_model, optimize (then the rounds of ice), and minimize_exact or trws with certify.
 /// \param graph        n sites and their cliques
 /// Every label of the k-means start has a site (mrf::kmeans); the result never
 /// has a higher energy than the optimizer's start or the k-means labels

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include <mrf/labelling.hpp>
@@ -43,6 +44,9 @@ struct OptimizeResult {
   /// whether every labelling the run reached was above it, so that the start is returned.
   double start_energy = 0.0;
   bool start_kept = false;
+  /// A lower bound on the minimum of U, from the optimizers that give one
+  /// (exact: the minimum itself; trws: its bound); unset for the others.
+  std::optional<double> lower_bound;
 };
 
 }  // namespace mrf
