@@ -155,9 +155,13 @@ int main(int argc, char** argv) {
               repeat);
   std::printf("gap (U - L)/|U|:      median %.4f%%  max %.4f%%\n", 100 * median(gaps), 100 * max_of(gaps));
   std::printf("gap per site:         median %.2e  max %.2e\n", median(per_site), max_of(per_site));
-  std::printf("goal (gap <= 0.5%% or <= 1e-3 per site): %zu of %zu\n", met, cases);
-  std::printf("certified / default time: median %.2fx  max %.2fx (certify stage median %.3f s, default run median %.3f s)\n",
-              median(ratios), max_of(ratios), median(certify_s), median(default_s));
+  std::size_t relative = 0, fast = 0;
+  for (double g : gaps) relative += g <= 0.005;
+  for (double r : ratios) fast += r <= 3.0;
+  std::printf("goal (gap <= 0.5%% or <= 1e-3 per site): %zu of %zu (gap <= 0.5%%: %zu)\n", met, cases, relative);
+  std::printf("certified / default time: median %.2fx  max %.2fx, within 3x: %zu of %zu (certify stage median %.3f s, "
+              "default run median %.3f s)\n",
+              median(ratios), max_of(ratios), fast, cases, median(certify_s), median(default_s));
   std::printf("labels with certify = without: %zu of %zu; TRW-S labelling below the result: %zu\n", same_labels, cases,
               certifier_below);
   std::vector<double> sorted = trws_excess;

@@ -74,6 +74,7 @@ void check_options(const SiteGraph& graph, const Eigen::MatrixXd& y, const Label
   if (e.spatial_iterations < 1) throw Error("spatial iterations must be >= 1");
   if (!(e.spatial_beta_scale > 0.0) || !std::isfinite(e.spatial_beta_scale))
     throw Error("spatial beta scale must be > 0");
+  if (!(o.certify_tolerance >= 0.0)) throw Error("certify tolerance must be >= 0");
   if (o.smoothing_passes.value_or(0) < 0) throw Error("smoothing passes must be >= 0");
 }
 
@@ -278,7 +279,7 @@ void keep_lowest(Optimization& opt, int threads, LabelResult& r) {
 
 // The certificate of the final labelling, of energy result.energy: the exact
 // minimum where one cut gives it, else a TRW-S bound (the optimizer's own when
-// it ran trws), stopped once it certifies result.energy within the tolerance.
+// it ran trws), stopped once it certifies result.energy within certify_tolerance.
 // A certificate does not change the result (the same labels with and without
 // --certify); a TRW-S labelling below it is reported instead.
 void certify(const Energy& energy, const OptimizeResult& result, const LabelOptions& o, LabelResult& r) {
@@ -292,6 +293,7 @@ void certify(const Energy& energy, const OptimizeResult& result, const LabelOpti
   } else {
     TrwsOptions t = o.optimizer.trws;
     t.upper_bound = final_energy;
+    t.tolerance = o.certify_tolerance;
     if (!t.on_sweep) t.on_sweep = o.optimizer.schedule.on_sweep;
     const TrwsResult w = trws(energy, t);
     bound = w.lower_bound;

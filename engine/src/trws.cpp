@@ -70,24 +70,127 @@ Chains chains_of(const Energy& energy) {
 }
 
 // The Potts message M(b) = min(h(b) − w, min_{a≠b} h(a)) into out, shifted to
-// a minimum of 0; returns the shift.
+// a minimum of 0; returns the shift. K = C when fixed at compile time, else 0.
+template <int K>
 double potts_message(const double* h, double w, int C, double* out) {
+  if constexpr (K > 0) C = K;
   double first = infinity, second = infinity;
   int arg = 0;
-  for (int l = 0; l < C; ++l) {
-    if (h[l] < first) {
-      second = first, first = h[l], arg = l;
-    } else if (h[l] < second) {
-      second = h[l];
+  for (int l = 0; l < C; ++l) {  // selects, not branches: the order of h is unpredictable
+    const double v = h[l];
+    const bool lower = v < first;
+    second = lower ? first : std::min(second, v);
+    arg = lower ? l : arg;
+    first = lower ? v : first;
+  }
+  // With w ≥ 0 the minimum is first − w, at arg; with w < 0 it is first, at
+  // every b ≠ arg (h(arg) − w > first, second ≥ first).
+  const double shift = w >= 0.0 || C == 1 ? first - w : first;
+  for (int b = 0; b < C; ++b) out[b] = std::min(h[b] - w, b == arg ? second : first) - shift;
+  return shift;
+}
+
+// The chain counts n_s = max(#lower, #higher, 1) and their inverses.
+struct Shares {
+  std::vector<std::uint32_t> chains;
+  std::vector<double> gamma;
+};
+
+Shares shares_of(const Chains& c) {
+  const std::size_t n = c.lower.size();
+  Shares sh{std::vector<std::uint32_t>(n), std::vector<double>(n)};
+  for (std::size_t s = 0; s < n; ++s) {
+    const std::uint32_t degree = c.offsets[s + 1] - c.offsets[s], lower = c.lower[s];
+    sh.chains[s] = std::max<std::uint32_t>({lower, degree - lower, 1});
+    sh.gamma[s] = 1.0 / sh.chains[s];
+  }
+  return sh;
+}
+
+struct Pass {
+  long double forward_bound = 0.0L, backward_bound = 0.0L;
+  long double energy = 0.0L;  // U of the labels decoded in the forward pass, from its pair terms
+};
+
+// One iteration: the forward pass (messages to higher neighbours and the
+// labels x) and the backward pass (messages to lower neighbours). K = C when
+// fixed at compile time (the loops over labels unrolled), else 0.
+template <int K>
+Pass iterate(const Energy& energy, const Chains& c, const Shares& sh, std::vector<double>& message, Labelling& x) {
+  const int C = K > 0 ? K : energy.labels();
+  const std::size_t Cz = static_cast<std::size_t>(C), n = x.size();
+  double a[max_labels], d[max_labels], h[max_labels];
+  Pass p;
+  for (SiteIndex s = 0; s < n; ++s) {
+    const std::uint32_t begin = c.offsets[s], split = begin + c.lower[s], end = c.offsets[s + 1];
+    const double* u = energy.unary_row(s);
+    for (int l = 0; l < C; ++l) a[l] = u[l];
+    for (std::uint32_t k = split; k < end; ++k) {
+      const double* m = message.data() + c.edge[k] * Cz;  // M_{t→s}, t > s: of the last backward pass
+      for (int l = 0; l < C; ++l) a[l] += m[l];
+    }
+    for (int l = 0; l < C; ++l) d[l] = a[l];
+    for (std::uint32_t k = begin; k < split; ++k) {
+      const double* m = message.data() + c.edge[k] * Cz;  // M_{t→s}, t < s: of this pass
+      for (int l = 0; l < C; ++l) d[l] += m[l];
+    }
+    // The label, given those of the lower neighbours: the true pair terms for them.
+    for (std::uint32_t k = begin; k < split; ++k) a[x[c.site[k]]] -= c.weight[c.edge[k]];
+    int best = 0;
+    double amin = a[0], dmin = d[0];
+    for (int l = 1; l < C; ++l) {
+      const bool lower = a[l] < amin;
+      best = lower ? l : best;
+      amin = lower ? a[l] : amin;
+      dmin = std::min(dmin, d[l]);
+    }
+    x[s] = static_cast<Label>(best);
+    p.energy += u[best];
+    for (std::uint32_t k = begin; k < split; ++k)
+      if (x[c.site[k]] == best) p.energy -= c.weight[c.edge[k]];
+
+    const std::uint32_t chains = sh.chains[s], higher = end - split;
+    const double gamma = sh.gamma[s];
+    p.forward_bound += static_cast<long double>(chains - higher) * gamma * dmin;
+    for (std::uint32_t k = split; k < end; ++k) {
+      double* m = message.data() + c.edge[k] * Cz;
+      for (int l = 0; l < C; ++l) h[l] = gamma * d[l] - m[l];
+      p.forward_bound += potts_message<K>(h, c.weight[c.edge[k]], C, m);  // now M_{s→t}
     }
   }
-  double shift = infinity;
-  for (int b = 0; b < C; ++b) {
-    out[b] = std::min(h[b] - w, b == arg ? second : first);
-    shift = std::min(shift, out[b]);
+  for (SiteIndex s = static_cast<SiteIndex>(n); s-- > 0;) {
+    const std::uint32_t begin = c.offsets[s], split = begin + c.lower[s], end = c.offsets[s + 1];
+    const double* u = energy.unary_row(s);
+    for (int l = 0; l < C; ++l) d[l] = u[l];
+    for (std::uint32_t k = begin; k < end; ++k) {
+      const double* m = message.data() + c.edge[k] * Cz;
+      for (int l = 0; l < C; ++l) d[l] += m[l];
+    }
+    double dmin = d[0];
+    for (int l = 1; l < C; ++l) dmin = std::min(dmin, d[l]);
+    const std::uint32_t chains = sh.chains[s], lower = split - begin;
+    const double gamma = sh.gamma[s];
+    p.backward_bound += static_cast<long double>(chains - lower) * gamma * dmin;
+    for (std::uint32_t k = begin; k < split; ++k) {
+      double* m = message.data() + c.edge[k] * Cz;
+      for (int l = 0; l < C; ++l) h[l] = gamma * d[l] - m[l];
+      p.backward_bound += potts_message<K>(h, c.weight[c.edge[k]], C, m);  // now M_{s→t}, t < s
+    }
   }
-  for (int b = 0; b < C; ++b) out[b] -= shift;
-  return shift;
+  return p;
+}
+
+Pass iterate_any(const Energy& energy, const Chains& c, const Shares& sh, std::vector<double>& message, Labelling& x) {
+  switch (energy.labels()) {
+    case 2: return iterate<2>(energy, c, sh, message, x);
+    case 3: return iterate<3>(energy, c, sh, message, x);
+    case 4: return iterate<4>(energy, c, sh, message, x);
+    case 5: return iterate<5>(energy, c, sh, message, x);
+    case 6: return iterate<6>(energy, c, sh, message, x);
+    case 7: return iterate<7>(energy, c, sh, message, x);
+    case 8: return iterate<8>(energy, c, sh, message, x);
+    default: return iterate<0>(energy, c, sh, message, x);
+  }
 }
 
 // Each site its lowest unary label: the minimum when there is no pair term.
@@ -105,7 +208,7 @@ Labelling unary_minimum(const Energy& energy) {
 
 TrwsResult trws(const Energy& energy, const TrwsOptions& o) {
   if (o.max_iterations < 0) throw Error("trws iterations must be >= 0");
-  if (!(o.tolerance >= 0.0) || !(o.stall_tolerance >= 0.0)) throw Error("trws tolerances must be >= 0");
+  if (!(o.tolerance >= 0.0) || !(o.stall_fraction >= 0.0)) throw Error("trws tolerances must be >= 0");
   if (o.stall_iterations < 1) throw Error("trws stall iterations must be >= 1");
   const std::size_t n = energy.graph().size();
   const int C = energy.labels();
@@ -119,69 +222,16 @@ TrwsResult trws(const Energy& energy, const TrwsOptions& o) {
     return result;
   }
 
-  const std::size_t Cz = static_cast<std::size_t>(C);
-  std::vector<double> message(chains.weight.size() * Cz, 0.0);
-  std::vector<double> a(Cz), d(Cz), h(Cz);
+  const Shares shares = shares_of(chains);
+  std::vector<double> message(chains.weight.size() * static_cast<std::size_t>(C), 0.0);
   Labelling x(n, 0), previous(n, 0);
   double best_energy = infinity;
   std::vector<double> best_bounds;  // the highest bound after each iteration
   double best_bound = -infinity;
-  auto chain_count = [&](SiteIndex s) {
-    const std::uint32_t degree = chains.offsets[s + 1] - chains.offsets[s], lower = chains.lower[s];
-    return std::max<std::uint32_t>({lower, degree - lower, 1});
-  };
-
   for (int iteration = 1; iteration <= o.max_iterations; ++iteration) {
-    // Forward pass: messages to higher neighbours, and the labels.
-    long double forward_bound = 0.0L;
-    for (SiteIndex s = 0; s < n; ++s) {
-      const std::uint32_t begin = chains.offsets[s], split = begin + chains.lower[s], end = chains.offsets[s + 1];
-      const double* u = energy.unary_row(s);
-      std::copy(u, u + C, a.begin());
-      for (std::uint32_t k = split; k < end; ++k) {
-        const double* m = message.data() + chains.edge[k] * Cz;  // M_{t→s}, t > s: of the last backward pass
-        for (std::size_t l = 0; l < Cz; ++l) a[l] += m[l];
-      }
-      d = a;
-      for (std::uint32_t k = begin; k < split; ++k) {
-        const double* m = message.data() + chains.edge[k] * Cz;  // M_{t→s}, t < s: of this pass
-        for (std::size_t l = 0; l < Cz; ++l) d[l] += m[l];
-      }
-      // The label, given those of the lower neighbours: the true pair terms for them.
-      for (std::uint32_t k = begin; k < split; ++k) a[x[chains.site[k]]] -= chains.weight[chains.edge[k]];
-      x[s] = static_cast<Label>(std::min_element(a.begin(), a.end()) - a.begin());
-
-      const std::uint32_t n_s = chain_count(s), higher = end - split;
-      const double gamma = 1.0 / n_s;
-      forward_bound += static_cast<long double>(n_s - higher) / n_s * *std::min_element(d.begin(), d.end());
-      for (std::uint32_t k = split; k < end; ++k) {
-        double* m = message.data() + chains.edge[k] * Cz;
-        for (std::size_t l = 0; l < Cz; ++l) h[l] = gamma * d[l] - m[l];
-        forward_bound += potts_message(h.data(), chains.weight[chains.edge[k]], C, m);  // now M_{s→t}
-      }
-    }
-    // Backward pass: messages to lower neighbours.
-    long double backward_bound = 0.0L;
-    for (SiteIndex s = static_cast<SiteIndex>(n); s-- > 0;) {
-      const std::uint32_t begin = chains.offsets[s], split = begin + chains.lower[s], end = chains.offsets[s + 1];
-      const double* u = energy.unary_row(s);
-      std::copy(u, u + C, d.begin());
-      for (std::uint32_t k = begin; k < end; ++k) {
-        const double* m = message.data() + chains.edge[k] * Cz;
-        for (std::size_t l = 0; l < Cz; ++l) d[l] += m[l];
-      }
-      const std::uint32_t n_s = chain_count(s), lower = split - begin;
-      const double gamma = 1.0 / n_s;
-      backward_bound += static_cast<long double>(n_s - lower) / n_s * *std::min_element(d.begin(), d.end());
-      for (std::uint32_t k = begin; k < split; ++k) {
-        double* m = message.data() + chains.edge[k] * Cz;
-        for (std::size_t l = 0; l < Cz; ++l) h[l] = gamma * d[l] - m[l];
-        backward_bound += potts_message(h.data(), chains.weight[chains.edge[k]], C, m);
-      }
-    }
-
-    const double e = energy.total(x);
-    const double bound = static_cast<double>(std::max(forward_bound, backward_bound));
+    const Pass pass = iterate_any(energy, chains, shares, message, x);
+    const double e = static_cast<double>(pass.energy);
+    const double bound = static_cast<double>(std::max(pass.forward_bound, pass.backward_bound));
     std::size_t changes = 0;
     for (std::size_t s = 0; s < n; ++s) changes += x[s] != previous[s];
     previous = x;
@@ -196,11 +246,11 @@ TrwsResult trws(const Energy& energy, const TrwsOptions& o) {
       break;
     }
     const double upper = std::min(best_energy, o.upper_bound.value_or(infinity));
-    const double scale = std::max(std::abs(upper), static_cast<double>(n));
-    if (upper - best_bound <= o.tolerance * scale) break;
+    const double gap = upper - best_bound;
+    if (gap <= o.tolerance * std::max(std::abs(upper), static_cast<double>(n))) break;
     if (iteration > o.stall_iterations &&
         best_bound - best_bounds[static_cast<std::size_t>(iteration - 1 - o.stall_iterations)] <=
-            o.stall_tolerance * scale)
+            o.stall_fraction * gap)
       break;
   }
   if (result.labels.empty()) result.labels = unary_minimum(energy);  // no iteration ran

@@ -198,9 +198,9 @@ TEST(Trws, OptionsAndStopping) {
   EXPECT_EQ(none.lower_bound, -INFINITY);
   // The callback sees every iteration and can stop the run.
   int calls = 0;
-  const TrwsResult stopped = trws(e, {.tolerance = 0.0, .stall_tolerance = 0.0, .on_sweep = [&](const SweepInfo& i) {
+  const TrwsResult stopped = trws(e, {.tolerance = 0.0, .stall_fraction = 0.0, .on_sweep = [&](const SweepInfo& i) {
                                         EXPECT_EQ(i.sweep, ++calls);
-                                        EXPECT_DOUBLE_EQ(i.energy, e.total(*i.labels));
+                                        EXPECT_NEAR(i.energy, e.total(*i.labels), 1e-9 * std::abs(i.energy));
                                         return i.sweep < 2;
                                       }});
   EXPECT_TRUE(stopped.stopped);
@@ -249,7 +249,10 @@ TEST(Trws, LabelCertifiesAnyC) {
     EXPECT_LE(*r.lower_bound, r.final_energy);
     EXPECT_DOUBLE_EQ(*r.gap, (r.final_energy - *r.lower_bound) / std::abs(r.final_energy));
     EXPECT_DOUBLE_EQ(*r.gap_per_site, (r.final_energy - *r.lower_bound) / static_cast<double>(g.size()));
-    EXPECT_LT(*r.gap, 0.01) << "C " << C;  // a certificate worth the name on a clean planted case
+    // A certificate to the tolerance on a clean planted case: 0.1 % of |U|, or 10⁻³ per site where |U| < n.
+    EXPECT_LE(r.final_energy - *r.lower_bound,
+              o.certify_tolerance * std::max(std::abs(r.final_energy), static_cast<double>(g.size())))
+        << "C " << C << ", gap " << *r.gap;
     // The bound is one of the model kept: no labelling of it goes below.
     const Energy e(g, r.model, y);
     EXPECT_LE(*r.lower_bound, e.total(truth));

@@ -74,6 +74,10 @@ struct LabelOptions {
   /// TRW-S (optimizer.trws's settings; the optimizer's own bound when it was
   /// trws). The labelling is the same with and without it.
   bool certify = false;
+  /// The gap at which certify's TRW-S run stops: (U_final − bound) ≤
+  /// certify_tolerance · max(|U_final|, n), 0.1 % or 10⁻³ per site
+  /// (docs/benchmarks.md §12); its other settings are optimizer.trws's.
+  double certify_tolerance = 1e-3;
   /// Called when a stage starts: "kmeans", "mixture" (em only), "filter", "estimate", then the name of the
   /// optimizer that runs (to_string of the resolved method: "exact", "expansion", "anneal", "gibbs", "icm",
   /// "trws"), "certify".

@@ -51,16 +51,18 @@ struct TrwsOptions {
   /// Stops once the lowest energy found (or upper_bound, if lower) is within
   /// tolerance × max(|U|, n) of the bound: a relative gap, or where |U| < n a
   /// gap per site, below tolerance.
-  double tolerance = 1e-5;
-  /// Stops once the bound has risen by less than stall_tolerance × max(|U|, n)
-  /// over the last stall_iterations iterations (the LP relaxation is not tight,
-  /// or is as tight as it gets).
-  double stall_tolerance = 1e-6;
+  double tolerance = 1e-4;
+  /// Stops once the last stall_iterations iterations raised the bound by at
+  /// most stall_fraction of the gap left: the bound has converged to the LP
+  /// relaxation's, or creeps so slowly that the gap would not close in 50 times
+  /// as many iterations.
+  double stall_fraction = 0.02;
   int stall_iterations = 10;
   /// The energy of a labelling known beforehand (one to certify), or unset: it
   /// counts as found for the tolerance.
   std::optional<double> upper_bound;
-  /// Called after every iteration (sweep = iteration, energy = U of its decoded labels).
+  /// Called after every iteration (sweep = iteration, energy = U of its decoded
+  /// labels, summed over the pair terms as they are decoded: U up to rounding).
   SweepCallback on_sweep;
 };
 
@@ -74,7 +76,8 @@ struct TrwsResult {
   double lower_bound = 0.0;
   /// Iterations done.
   int iterations = 0;
-  /// Per iteration: U of its decoded labelling, and its bound (the higher of its two passes').
+  /// Per iteration: U of its decoded labelling (as on_sweep sees it), and its
+  /// bound (the higher of its two passes').
   std::vector<double> energy_trace, bound_trace;
   /// True if the callback stopped the run.
   bool stopped = false;
