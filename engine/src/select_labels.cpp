@@ -175,9 +175,17 @@ SelectLabelsResult select_labels(const SiteGraph& graph, const Eigen::MatrixXd& 
   bool chosen_complete = false;
   std::vector<std::string> empty;  // per scored C: its empty labels, if any
   std::exception_ptr first_error;
+  // The candidates are MAP labellings, scored as such; certify and the
+  // posterior marginals run once, for the chosen C (a rerun of label with the
+  // same options and seed, which makes the same MAP labelling).
+  const bool finish = options.certify || options.confidence || options.decision != Decision::map;
   for (int C = sel.min_labels; C <= top; ++C) {
     LabelOptions o = options;
     o.labels = C;
+    if (finish) {
+      o.certify = o.confidence = false;
+      o.decision = Decision::map;
+    }
     LabelResult r;
     try {
       r = label(graph, y, o);
@@ -202,6 +210,11 @@ SelectLabelsResult select_labels(const SiteGraph& graph, const Eigen::MatrixXd& 
     }
   }
   if (out.scores.empty()) std::rethrow_exception(first_error);  // no C of the range could be labelled
+  if (finish) {
+    LabelOptions o = options;
+    o.labels = out.chosen;
+    out.result = label(graph, y, o);
+  }
   if (chosen_complete) {
     for (std::size_t i = 0; i < out.scores.size(); ++i) out.scores[i].excluded = empty[i];
   } else {

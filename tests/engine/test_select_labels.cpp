@@ -70,6 +70,33 @@ TEST_P(AutoLabels, FindsTheTrueNumberOfBandsOnAnEasyCase) {
 
 INSTANTIATE_TEST_SUITE_P(Bands, AutoLabels, ::testing::Values(2, 3, 4));
 
+TEST(AutoLabels, CertifiesAndSamplesOnlyTheChosenC) {
+  const int w = 40;
+  const Labelling truth = bands(w, {0.5, 0.5});
+  const Eigen::MatrixXd y = test::planted_observations(truth, {0.0, 2.0}, 1.0, 7);
+  const SiteGraph g = test::torus_grid(w, w);
+  LabelOptions o = cut_options();
+  SelectLabelsOptions sel;
+  sel.min_labels = 2;
+  sel.max_labels = 4;
+  const SelectLabelsResult plain = select_labels(g, y, o, sel);
+  int certified = 0, sampled = 0;
+  o.certify = o.confidence = true;
+  o.on_stage = [&](std::string_view stage) {
+    certified += stage == "certify";
+    sampled += stage == "marginals";
+  };
+  const SelectLabelsResult r = select_labels(g, y, o, sel);
+  EXPECT_EQ(certified, 1);
+  EXPECT_EQ(sampled, 1);
+  EXPECT_EQ(r.chosen, plain.chosen);
+  EXPECT_EQ(r.result.labels, plain.result.labels);  // the rerun makes the candidate's labelling
+  ASSERT_EQ(r.scores.size(), plain.scores.size());
+  for (std::size_t i = 0; i < r.scores.size(); ++i) EXPECT_EQ(r.scores[i].score, plain.scores[i].score);
+  EXPECT_TRUE(r.result.lower_bound.has_value());
+  EXPECT_EQ(r.result.confidence.size(), g.size());
+}
+
 TEST(AutoLabels, ScoreCountsParametersAndRejectsBadRanges) {
   const int w = 20;
   const SiteGraph g = test::torus_grid(w, w);

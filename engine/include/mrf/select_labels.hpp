@@ -136,7 +136,10 @@ LabelScore score_labelling(const SiteGraph& graph, const Eigen::MatrixXd& observ
 
 /// Runs label(graph, observations, options with labels = C) for every C of the
 /// range, scores each final labelling (score_labelling) and returns the best
-/// (SelectLabelsResult::chosen).
+/// (SelectLabelsResult::chosen). The candidates are the MAP labellings, without
+/// certify or posterior marginals; when options ask for those (certify,
+/// confidence, Decision::mpm), label runs once more for the chosen C with the
+/// options as given.
 /// options.labels is ignored; options.alpha, if set, must be empty (it depends on C).
 /// \throws mrf::Error on a bad range, a given alpha, or when no C of the range can
 ///         be labelled (the error of the first C tried)
