@@ -28,16 +28,7 @@ struct Tiny {
   }
 };
 
-double brute_force_minimum(const Energy& e) {
-  Labelling x(8);
-  double best = INFINITY;
-  for (int code = 0; code < 6561; ++code) {
-    int c = code;
-    for (int i = 0; i < 8; ++i) x[i] = static_cast<Label>(c % 3), c /= 3;
-    best = std::min(best, e.total(x));
-  }
-  return best;
-}
+using test::brute_force_minimum;
 
 // C labels, label l with mean l and variance 0.8, α_l = 1 + 0.1·l, and n
 // observations planted in C stripes across a grid w sites wide.

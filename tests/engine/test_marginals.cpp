@@ -78,20 +78,7 @@ std::vector<double> exact_marginals(const Energy& e) {
   return p;
 }
 
-Labelling brute_force_minimum(const Energy& e) {
-  const std::size_t n = e.graph().size();
-  const int C = e.labels();
-  std::size_t states = 1;
-  for (std::size_t s = 0; s < n; ++s) states *= static_cast<std::size_t>(C);
-  Labelling x(n), best;
-  double lowest = INFINITY;
-  for (std::size_t code = 0; code < states; ++code) {
-    std::size_t c = code;
-    for (std::size_t s = 0; s < n; ++s) x[s] = static_cast<Label>(c % C), c /= C;
-    if (const double u = e.total(x); u < lowest) lowest = u, best = x;
-  }
-  return best;
-}
+Labelling brute_force_minimum(const Energy& e) { return test::brute_force(e).labels; }
 
 double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
   double d = 0.0;

@@ -15,57 +15,9 @@ using namespace mrf;
 
 namespace {
 
-struct RandomModel {
-  SiteGraph graph;
-  Model model;
-  Eigen::MatrixXd y;
-};
-
-// n ≤ 10 sites, random triangles and pairs, random Gaussians, β, β₂ ≥ 0;
-// weighted: clique weights in [0, 3), a fifth of them 0.
-RandomModel random_model(std::uint64_t seed, int n, int C, bool weighted = false) {
-  SplitMix64 rng(seed);
-  auto pick = [&](int m) { return static_cast<SiteIndex>(rng.next() % static_cast<std::uint64_t>(m)); };
-  std::vector<Triple> triples;
-  std::vector<Pair> pairs;
-  for (int i = 0; i < n; ++i) {
-    SiteIndex a = pick(n), b = pick(n), c = pick(n);
-    if (a != b && b != c && a != c) triples.push_back({a, b, c});
-    if (a != b && rng.uniform() < 0.5) pairs.push_back({a, b});
-  }
-  RandomModel r{SiteGraph(static_cast<std::size_t>(n), pairs, triples), {}, Eigen::MatrixXd(n, 1)};
-  r.model.beta = 1.5 * rng.uniform();
-  r.model.beta2 = rng.uniform();
-  for (int l = 0; l < C; ++l) {
-    r.model.alpha.push_back(rng.uniform() - 0.5);
-    r.model.gaussians.push_back(
-        {Eigen::VectorXd::Constant(1, l + 0.3 * rng.uniform()), Eigen::MatrixXd::Constant(1, 1, 0.2 + rng.uniform())});
-  }
-  for (int s = 0; s < n; ++s) r.y(s, 0) = C * rng.uniform();
-  if (weighted) {
-    auto weight = [&] { return rng.uniform() < 0.2 ? 0.0 : 3.0 * rng.uniform(); };
-    std::vector<double> w2(pairs.size()), w3(triples.size());
-    for (double& w : w2) w = weight();
-    for (double& w : w3) w = weight();
-    r.graph = r.graph.with_weights(w2, w3);
-  }
-  return r;
-}
-
-double brute_force_minimum(const Energy& e) {
-  const std::size_t n = e.graph().size();
-  const int C = e.labels();
-  std::size_t total = 1;
-  for (std::size_t i = 0; i < n; ++i) total *= static_cast<std::size_t>(C);
-  Labelling x(n);
-  double best = INFINITY;
-  for (std::size_t code = 0; code < total; ++code) {
-    std::size_t c = code;
-    for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<Label>(c % C), c /= C;
-    best = std::min(best, e.total(x));
-  }
-  return best;
-}
+using test::brute_force_minimum;
+using test::random_model;
+using test::RandomModel;
 
 // E minus a constant, made non-negative: Σ (u_s − min u_s) + Σ w [x_s ≠ x_t].
 double shifted(const Energy& e, double value) {

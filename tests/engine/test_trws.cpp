@@ -22,58 +22,11 @@ using namespace mrf;
 
 namespace {
 
-struct TinyModel {
-  SiteGraph graph;
-  Model model;
-  Eigen::MatrixXd y;
-};
+using test::brute_force_minimum;
+using TinyModel = test::RandomModel;
 
-// n sites, random 3- and 2-site cliques (some sites repeat in several), C
-// Gaussians, β, β₂ of magnitude up to 1.5 and 1 with the sign `sign`;
-// weighted: clique weights in [0, 3), a fifth of them 0.
 TinyModel tiny_model(std::uint64_t seed, int n, int C, double sign, bool weighted) {
-  SplitMix64 rng(seed);
-  auto pick = [&] { return static_cast<SiteIndex>(rng.next() % static_cast<std::uint64_t>(n)); };
-  std::vector<Triple> triples;
-  std::vector<Pair> pairs;
-  for (int i = 0; i < n + 2; ++i) {
-    const SiteIndex a = pick(), b = pick(), c = pick();
-    if (a != b && b != c && a != c) triples.push_back({a, b, c});
-    if (a != b && rng.uniform() < 0.6) pairs.push_back({a, b});
-  }
-  TinyModel m{SiteGraph(static_cast<std::size_t>(n), pairs, triples), {}, Eigen::MatrixXd(n, 1)};
-  m.model.beta = sign * 1.5 * rng.uniform();
-  m.model.beta2 = sign * rng.uniform();
-  for (int l = 0; l < C; ++l) {
-    m.model.alpha.push_back(rng.uniform() - 0.5);
-    m.model.gaussians.push_back(
-        {Eigen::VectorXd::Constant(1, l + 0.3 * rng.uniform()), Eigen::MatrixXd::Constant(1, 1, 0.2 + rng.uniform())});
-  }
-  for (int s = 0; s < n; ++s) m.y(s, 0) = C * rng.uniform();
-  if (weighted) {
-    auto weight = [&] { return rng.uniform() < 0.2 ? 0.0 : 3.0 * rng.uniform(); };
-    std::vector<double> w2(pairs.size()), w3(triples.size());
-    for (double& w : w2) w = weight();
-    for (double& w : w3) w = weight();
-    m.graph = m.graph.with_weights(w2, w3);
-  }
-  return m;
-}
-
-// min U over all C^n labellings, from U's clique sums (Energy::total).
-double brute_force_minimum(const Energy& e) {
-  const std::size_t n = e.graph().size();
-  const int C = e.labels();
-  std::size_t total = 1;
-  for (std::size_t i = 0; i < n; ++i) total *= static_cast<std::size_t>(C);
-  Labelling x(n);
-  double best = INFINITY;
-  for (std::size_t code = 0; code < total; ++code) {
-    std::size_t c = code;
-    for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<Label>(c % C), c /= C;
-    best = std::min(best, e.total(x));
-  }
-  return best;
+  return test::random_model(seed, n, C, weighted, sign);
 }
 
 // The bound of the unreparametrised energy: every term at its own minimum,

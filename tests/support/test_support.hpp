@@ -113,4 +113,64 @@ inline Eigen::MatrixXd planted_observations(const Labelling& truth, const std::v
   return y;
 }
 
+// The lowest-energy labelling of a tiny model, by enumerating all C^n
+// labellings with U's clique sums (Energy::total); ties: the first in the
+// enumeration (site 0 the fastest digit).
+struct BruteForce {
+  Labelling labels;
+  double energy = INFINITY;
+};
+inline BruteForce brute_force(const Energy& e) {
+  const std::size_t n = e.graph().size();
+  const int C = e.labels();
+  std::size_t states = 1;
+  for (std::size_t s = 0; s < n; ++s) states *= static_cast<std::size_t>(C);
+  Labelling x(n);
+  BruteForce best;
+  for (std::size_t code = 0; code < states; ++code) {
+    std::size_t c = code;
+    for (std::size_t s = 0; s < n; ++s) x[s] = static_cast<Label>(c % C), c /= C;
+    if (const double u = e.total(x); u < best.energy) best = {x, u};
+  }
+  return best;
+}
+inline double brute_force_minimum(const Energy& e) { return brute_force(e).energy; }
+
+// A tiny random model: n sites, random triangles and pairs, C Gaussians on a
+// 1-d observation, β, β₂ of magnitude up to 1.5 and 1 with the sign of `sign`;
+// weighted: clique weights in [0, 3), a fifth of them 0.
+struct RandomModel {
+  SiteGraph graph;
+  Model model;
+  Eigen::MatrixXd y;
+};
+inline RandomModel random_model(std::uint64_t seed, int n, int C, bool weighted = false, double sign = 1.0) {
+  SplitMix64 rng(seed);
+  auto pick = [&] { return static_cast<SiteIndex>(rng.next() % static_cast<std::uint64_t>(n)); };
+  std::vector<Triple> triples;
+  std::vector<Pair> pairs;
+  for (int i = 0; i < n; ++i) {
+    const SiteIndex a = pick(), b = pick(), c = pick();
+    if (a != b && b != c && a != c) triples.push_back({a, b, c});
+    if (a != b && rng.uniform() < 0.5) pairs.push_back({a, b});
+  }
+  RandomModel r{SiteGraph(static_cast<std::size_t>(n), pairs, triples), {}, Eigen::MatrixXd(n, 1)};
+  r.model.beta = sign * 1.5 * rng.uniform();
+  r.model.beta2 = sign * rng.uniform();
+  for (int l = 0; l < C; ++l) {
+    r.model.alpha.push_back(rng.uniform() - 0.5);
+    r.model.gaussians.push_back(
+        {Eigen::VectorXd::Constant(1, l + 0.3 * rng.uniform()), Eigen::MatrixXd::Constant(1, 1, 0.2 + rng.uniform())});
+  }
+  for (int s = 0; s < n; ++s) r.y(s, 0) = C * rng.uniform();
+  if (weighted) {
+    auto weight = [&] { return rng.uniform() < 0.2 ? 0.0 : 3.0 * rng.uniform(); };
+    std::vector<double> w2(pairs.size()), w3(triples.size());
+    for (double& w : w2) w = weight();
+    for (double& w : w3) w = weight();
+    r.graph = r.graph.with_weights(w2, w3);
+  }
+  return r;
+}
+
 }  // namespace mrf::test
