@@ -21,6 +21,8 @@ class Result:
     def regions(self) -> npt.NDArray[np.int32] | None: ...
     @property
     def report(self) -> dict[str, Any]: ...
+    @property
+    def confidence(self) -> npt.NDArray[np.float64] | None: ...
 
 def read_mesh(path: str | PathLike[str]) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]: ...
 def attribute(
@@ -40,6 +42,7 @@ def label(
     *,
     sites: Literal["vertex", "face", "edge"] = "vertex",
     seed: int = 1,
+    confidence: bool = False,
     progress: ProgressCallback | None = None,
     **options: Option,
 ) -> Result: ...
@@ -50,6 +53,7 @@ def label_graph(
     *,
     seed: int = 1,
     weights: str | npt.ArrayLike | Sequence[npt.ArrayLike] | None = None,
+    confidence: bool = False,
     progress: ProgressCallback | None = None,
     **options: Option,
 ) -> Result: ...

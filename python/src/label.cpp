@@ -28,8 +28,12 @@ const std::vector<std::string> refused_label_options = {
     "labels", "confidence", "report", "quiet", "ascii", "attribute", "sites", "seed", "output_dir", "jobs"};
 
 struct Result {
-  py::object labels, regions, report;
+  py::object labels, regions, report, confidence;
 };
+
+// The module returns the confidence rather than writing it: a non-empty file
+// name is what switches the tool's sampler on (make_label_options).
+constexpr const char* returned_confidence = "(returned as Result.confidence)";
 
 std::string result_repr(const Result& r) {
   const py::dict report = r.report.cast<py::dict>();
@@ -51,12 +55,23 @@ py::array_t<std::int32_t> per_element(const std::vector<mrf::SiteIndex>& sites, 
   return out;
 }
 
+// Per input element: the confidence of its site, -1 for an element without one;
+// None when the marginals were not sampled.
+py::object confidence_per_element(const std::vector<mrf::SiteIndex>& sites, const std::vector<double>& confidence) {
+  if (confidence.empty()) return py::none();
+  py::array_t<double> out(static_cast<py::ssize_t>(sites.size()));
+  double* p = out.mutable_data();
+  for (std::size_t j = 0; j < sites.size(); ++j) p[j] = sites[j] == mrf::mesh::no_site ? -1.0 : confidence[sites[j]];
+  return std::move(out);
+}
+
 std::string element_noun(mrf::mesh::SiteKind kind) {
   return kind == mrf::mesh::SiteKind::vertex ? "vertex" : kind == mrf::mesh::SiteKind::face ? "face" : "edge";
 }
 
 Result label(const py::handle& V, const py::handle& F, const py::object& attribute, const py::object& k,
-             const std::string& sites, const py::object& seed, const py::object& progress, const py::kwargs& options) {
+             const std::string& sites, const py::object& seed, bool confidence, const py::object& progress,
+             const py::kwargs& options) {
   const auto start = std::chrono::steady_clock::now();
   meshmrf_cli::LabelArgs a;
   CLI::App cmd("meshmrf.label");
@@ -66,6 +81,7 @@ Result label(const py::handle& V, const py::handle& F, const py::object& attribu
   if (spec) args.push_back("--attribute=" + attribute.cast<std::string>());
   append_options(args, options, cmd, refused_label_options);
   parse_options(cmd, args);
+  if (confidence) a.model.confidence_file = returned_confidence;
   a.mesh = "mesh";
   const MeshArrays arrays = mesh_arrays(V, F);
   const mrf::mesh::SiteKind kind = mrf::mesh::parse_site_kind(a.sites);
@@ -108,7 +124,7 @@ Result label(const py::handle& V, const py::handle& F, const py::object& attribu
     report = meshmrf_cli::make_report(r);
   }
   return {per_element(element_sites, m->run.result.labels), per_element(element_sites, m->regions.region),
-          to_python(report)};
+          to_python(report), confidence_per_element(element_sites, m->run.result.confidence)};
 }
 
 // One clique array (m, 2) or (m, 3) into pairs or triples, checked against n sites.
@@ -147,7 +163,7 @@ void add_cliques(const py::handle& obj, const std::string& what, std::size_t n, 
 }
 
 Result label_graph(const py::handle& cliques, const py::handle& observations, const py::object& k,
-                   const py::object& seed, const py::object& weights, const py::object& progress,
+                   const py::object& seed, const py::object& weights, bool confidence, const py::object& progress,
                    const py::kwargs& options) {
   const auto start = std::chrono::steady_clock::now();
   meshmrf_cli::ModelArgs model;
@@ -160,6 +176,7 @@ Result label_graph(const py::handle& cliques, const py::handle& observations, co
   if (!weights.is_none() && !weight_arrays) args.push_back("--weights=" + weights.cast<std::string>());
   append_options(args, options, cmd, {"labels", "confidence", "report", "quiet", "weights", "seed"});
   parse_options(cmd, args);
+  if (confidence) model.confidence_file = returned_confidence;
 
   const auto y_rows = float_rows(observations, "observations", std::nullopt, "site");
   const std::size_t n = static_cast<std::size_t>(y_rows.shape(0));
@@ -243,7 +260,9 @@ Result label_graph(const py::handle& cliques, const py::handle& observations, co
     r.seconds = {{"read", read_s}, {"attribute", 0.0}, {"write", 0.0}, {"total", seconds_since(start)}};
     report = meshmrf_cli::make_report(r);
   }
-  return {to_array<std::int32_t>(run->result.labels), py::none(), to_python(report)};
+  py::object sure = py::none();
+  if (!run->result.confidence.empty()) sure = to_array<double>(run->result.confidence);
+  return {to_array<std::int32_t>(run->result.labels), py::none(), to_python(report), sure};
 }
 
 }  // namespace
@@ -256,9 +275,12 @@ void add_label_functions(py::module_& m) {
       .def_readonly("regions", &Result::regions,
                     "int32 array, the connected region of each input element (-1 as in labels); None for a graph")
       .def_readonly("report", &Result::report, "dict with the keys of meshmrf's JSON report (docs/cli.md)")
+      .def_readonly("confidence", &Result::confidence,
+                    "float64 array, the posterior marginal of each input element's label in [0, 1] (-1 as in "
+                    "labels), when asked for with confidence=True or decision=\"mpm\"; else None")
       .def("__repr__", &result_repr);
   m.def("label", &label, py::arg("V"), py::arg("F"), py::arg("attribute"), py::arg("k"), py::kw_only(),
-        py::arg("sites") = "vertex", py::arg("seed") = 1, py::arg("progress") = py::none(),
+        py::arg("sites") = "vertex", py::arg("seed") = 1, py::arg("confidence") = false, py::arg("progress") = py::none(),
         R"(Labels the vertices, faces or edges of a mesh as meshmrf label does.
 
 V: #V by 3 vertex positions; F: #F by k 0-based vertex indices (k >= 3).
@@ -268,6 +290,8 @@ order), or a spec string as meshmrf label --attribute takes it
 ("curvature:max:0.06", "mean-curvature", "sdf", "vertex:SPEC", ...).
 k: the number of labels C (1 to 255) or "auto" (see k_range, k_criterion).
 sites: "vertex", "face" or "edge"; seed: the random seed.
+confidence: sample the posterior marginals and return each element's
+confidence (Result.confidence), as meshmrf label --confidence writes it.
 progress: None, or a callable progress(stage, sweep, sweeps, energy) called
 once per stage (sweep = 0) and once per sweep or cycle.
 options: meshmrf label's options in snake_case (optimizer="icm",
@@ -276,14 +300,15 @@ k_range="2:6", k_criterion="bic", beta=0.5, polish=True, min_region=10, ...).
 Returns a Result. Raises meshmrf.Error with the tool's message for a bad
 array, option or value; KeyboardInterrupt (Ctrl-C) ends the run.)");
   m.def("label_graph", &label_graph, py::arg("cliques"), py::arg("observations"), py::arg("k"), py::kw_only(),
-        py::arg("seed") = 1, py::arg("weights") = py::none(), py::arg("progress") = py::none(),
+        py::arg("seed") = 1, py::arg("weights") = py::none(), py::arg("confidence") = false,
+        py::arg("progress") = py::none(),
         R"(Labels the sites of any graph as meshmrf graph does.
 
 cliques: an #P by 2 or #T by 3 integer array of site indices in [0, n), or a
 list of such arrays (their rows in list order). observations: an n or n by
 d array, one row per site. k: C or "auto". weights: None (uniform),
 "uniform", "contrast", a clique weight file, or one float array per clique
-array (one weight >= 0 per row). progress and options as for label.
+array (one weight >= 0 per row). confidence, progress and options as for label.
 Returns a Result (regions None).)");
 }
 

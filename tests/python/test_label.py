@@ -102,6 +102,25 @@ def write_graph(tmp_path, pairs, triples, y, pair_w=None):
     return cliques, obs
 
 
+def test_confidence_matches_the_tools_confidence_file(cli, data_dir, tmp_path):
+    path = os.path.join(data_dir, "elephant.off")
+    V, F = meshmrf.read_mesh(path)
+    assert meshmrf.label(V, F, "mean-curvature", 3).confidence is None
+    r = meshmrf.label(V, F, "mean-curvature", 3, confidence=True, sample_sweeps=50, seed=5)
+    out = tmp_path / "confidence.txt"
+    labels, report = cli_label(tmp_path, "label", path, "-k", 3, "-a", "mean-curvature", "--confidence", out,
+                               "--sample-sweeps", 50, "--seed", 5)
+    np.testing.assert_array_equal(r.labels, labels)
+    assert r.confidence.dtype == np.float64 and r.confidence.shape == (len(V),)
+    np.testing.assert_allclose(r.confidence, np.loadtxt(out), rtol=1e-5, atol=0)  # the file has 6 digits
+    assert ((r.confidence >= 0) & (r.confidence <= 1)).all()
+    assert r.report["decision"] == report["decision"]
+    # A graph, and the MPM decision, which samples the marginals too.
+    pairs, y = grid_graph(20, 10)
+    g = meshmrf.label_graph(pairs, y, 2, decision="mpm", seed=2)
+    assert g.confidence.shape == (len(y),) and g.report["decision"]["method"] == "mpm"
+
+
 def test_label_graph_matches_the_graph_command(cli, tmp_path):
     pairs, y = grid_graph(30, 20)
     triples = np.array([[0, 1, 31], [40, 41, 71]])
