@@ -46,23 +46,13 @@ std::string result_repr(const Result& r) {
 }
 
 // Per input element: the value of its site, -1 for an element without one.
-template <class T>
-py::array_t<std::int32_t> per_element(const std::vector<mrf::SiteIndex>& sites, const std::vector<T>& values) {
-  py::array_t<std::int32_t> out(static_cast<py::ssize_t>(sites.size()));
-  std::int32_t* p = out.mutable_data();
+template <class Out, class T>
+py::array_t<Out> per_element(const std::vector<mrf::SiteIndex>& sites, const std::vector<T>& values) {
+  py::array_t<Out> out(static_cast<py::ssize_t>(sites.size()));
+  Out* p = out.mutable_data();
   for (std::size_t j = 0; j < sites.size(); ++j)
-    p[j] = sites[j] == mrf::mesh::no_site ? -1 : static_cast<std::int32_t>(values[sites[j]]);
+    p[j] = sites[j] == mrf::mesh::no_site ? Out(-1) : static_cast<Out>(values[sites[j]]);
   return out;
-}
-
-// Per input element: the confidence of its site, -1 for an element without one;
-// None when the marginals were not sampled.
-py::object confidence_per_element(const std::vector<mrf::SiteIndex>& sites, const std::vector<double>& confidence) {
-  if (confidence.empty()) return py::none();
-  py::array_t<double> out(static_cast<py::ssize_t>(sites.size()));
-  double* p = out.mutable_data();
-  for (std::size_t j = 0; j < sites.size(); ++j) p[j] = sites[j] == mrf::mesh::no_site ? -1.0 : confidence[sites[j]];
-  return std::move(out);
 }
 
 std::string element_noun(mrf::mesh::SiteKind kind) {
@@ -123,8 +113,10 @@ Result label(const py::handle& V, const py::handle& F, const py::object& attribu
     r.seconds = {{"read", read_s}, {"attribute", m->attribute_seconds}, {"write", 0.0}, {"total", seconds_since(start)}};
     report = meshmrf_cli::make_report(r);
   }
-  return {per_element(element_sites, m->run.result.labels), per_element(element_sites, m->regions.region),
-          to_python(report), confidence_per_element(element_sites, m->run.result.confidence)};
+  const std::vector<double>& sure = m->run.result.confidence;  // empty unless sampled
+  return {per_element<std::int32_t>(element_sites, m->run.result.labels),
+          per_element<std::int32_t>(element_sites, m->regions.region), to_python(report),
+          sure.empty() ? py::none() : py::object(per_element<double>(element_sites, sure))};
 }
 
 // One clique array (m, 2) or (m, 3) into pairs or triples, checked against n sites.
