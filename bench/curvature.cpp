@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Benchmark of the normal-cycle curvature (issue #3 speed targets):
+// Benchmark of the normal-cycle curvature's speed:
 //   bench_curvature [mesh.off] [repeats]
 // default mesh MESHMRF_DATA_DIR/bunny00.off. Prints the best-of-N wall time
 // of p = 1 % and p = 5 % on one thread, p = 5 % on two threads, and the ratio.

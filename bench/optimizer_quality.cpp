@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Planted-partition energy quality of every optimizer (GitHub issue #5).
+// Planted-partition energy quality of every optimizer.
 //
 //   bench_optimizer_quality [SEEDS] [MESH...]     (default: 10 seeds, elephant.off bunny00.off)
 //

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Planted-partition accuracy suite (GitHub issue #6).
+// Planted-partition accuracy suite.
 //
 //   bench_planted_suite [--cases] [--only SUBSTRING] [--no-auto] [--oracle] [--subdivide L] [--mpm]
 //     --cases  also prints one line per case
@@ -19,7 +19,9 @@
 //                settings (mpm: label()'s; /1000: 1000 counted sweeps;
 //                /raised: the β the island bound raised, which the MAP
 //                labelling uses), and the calibration of the confidence:
-//                sites by bin of confidence against the fraction labelled right
+//                sites by bin of confidence against the fraction labelled right;
+//                with --oracle also the MAP and the MPM labelling of the true
+//                Gaussians (equal α) at the best β of a grid for each case
 //
 // Cases: meshes elephant.off, dino.off, lion-head.off (vertex sites) ×
 // C ∈ {2, 3, 4, 5} × region sizes {balanced, unbalanced 4:1} × Δμ/σ ∈ {0.8, 1,
@@ -38,14 +40,14 @@
 // anneal + ICM polish, exact (C = 2) / expansion (C > 2) by Optimizer::automatic},
 // plus auto/cut (Estimation::automatic = spatial: the command line's default),
 // spatial/cut, spatial/anneal, spatial3/cut (spatial_iterations = 3),
-// old-auto/cut (the previous default: em for C <= 2, paper above), iceG/cut
+// old-auto/cut (em for C <= 2, paper above), iceG/cut
 // (ICE re-estimating the Gaussians only) and
 // s2/paper/cut (k-means on twice neighbour-averaged observations); default model
 // options otherwise (nll observation, one filter pass), one thread, seed =
 // case. Per run: accuracy under the best one-to-one label matching (all C!
 // permutations), regions (mrf::find_regions) over the true region count, and
 // for C = 2 the energy gap to the exact minimum (certify). The summary gives
-// medians of these by factor, the goals of issue #6 for the command line's
+// medians of these by factor, the accuracy goals for the command line's
 // default strategy, and the time of each strategy.
 //
 // Automatic C: for every case, the default strategy labels with C = 2 … 8 and
@@ -119,7 +121,7 @@ struct Strategy {
   int smoothing = 0;  // LabelOptions::smoothing_passes
   bool ice_prior = true;  // LabelOptions::ice_reestimate_prior
   int spatial_iterations = 1;  // LabelOptions::spatial_iterations
-  bool old_auto = false;  // the previous default: em for C <= 2, paper above
+  bool old_auto = false;  // em for C <= 2, paper above
 };
 
 struct Outcome {
@@ -199,7 +201,7 @@ void print_calibration(const char* title, const Calibration& c) {
 }
 
 template <class GraphOf, class Plant>
-int mpm_study(const std::vector<Case>& cases, GraphOf graph_of, Plant planted, bool print_cases) {
+int mpm_study(const std::vector<Case>& cases, GraphOf graph_of, Plant planted, bool print_cases, bool oracle) {
   const std::vector<SamplerVariant> variants = {
       {"mpm", mrf::MarginalOptions{}.samples, true},  // what label() samples
       {"mpm/1000", 1000, true},
@@ -210,6 +212,9 @@ int mpm_study(const std::vector<Case>& cases, GraphOf graph_of, Plant planted, b
     std::size_t k;
     double map_acc;
     std::vector<double> acc;
+    // With --oracle: the accuracy of the MAP and of the MPM labelling of the
+    // true model at its best β.
+    double oracle_map = 0.0, oracle_mpm = 0.0;
   };
   std::vector<Row> rows;
   std::vector<Calibration> mpm_cal(V), map_cal(V);
@@ -265,10 +270,36 @@ int mpm_study(const std::vector<Case>& cases, GraphOf graph_of, Plant planted, b
       }
       row.acc.push_back(static_cast<double>(right) / static_cast<double>(n));
     }
+    if (oracle) {
+      // The true Gaussians and equal α, for each β of a grid: the MAP labelling
+      // (a minimum started from the truth) and the MPM labelling of its
+      // marginals; each keeps its best β for the case, as the main table's
+      // oracle does, so both are ceilings no estimate of β can pass.
+      mrf::Model model;
+      for (int l = 0; l < cs.C; ++l) {
+        model.alpha.push_back(1.0);
+        model.gaussians.push_back({plant.mu.row(l).transpose(), Eigen::MatrixXd::Identity(cs.d, cs.d)});
+      }
+      for (const double beta : {0.1, 0.15, 0.2, 0.3, 0.5, 0.8}) {
+        model.beta = beta;
+        const mrf::Energy e(graph, model, plant.y);
+        mrf::OptimizeOptions oo;
+        oo.method = mrf::Optimizer::automatic;
+        oo.schedule.threads = 1;
+        const mrf::OptimizeResult map = mrf::optimize(e, plant.truth, mrf::resolve_optimizer(e, oo));
+        row.oracle_map = std::max(row.oracle_map, best_matching_accuracy(map.labels, plant.truth, cs.C));
+        mrf::MarginalOptions mo = o.marginals;
+        mo.seed = mrf::mix64(k ^ 0x6f7261636c65ULL);
+        mo.threads = 1;
+        const mrf::Labelling mpm = mrf::mpm_labels(mrf::estimate_marginals(e, map.labels, mo));
+        row.oracle_mpm = std::max(row.oracle_mpm, best_matching_accuracy(mpm, plant.truth, cs.C));
+      }
+    }
     if (print_cases) {
       std::printf("%-14s %2d %2d %-5s %4.1f %7.4f", cs.mesh.c_str(), cs.C, cs.d, cs.unbalanced ? "4:1" : "equal", cs.snr,
                   row.map_acc);
       for (double a : row.acc) std::printf(" %13.4f", a);
+      if (oracle) std::printf(" oracle %7.4f %7.4f", row.oracle_map, row.oracle_mpm);
       std::printf("\n");
     }
     rows.push_back(std::move(row));
@@ -280,16 +311,19 @@ int mpm_study(const std::vector<Case>& cases, GraphOf graph_of, Plant planted, b
     for (const Row& row : rows) groups[key_of(cases[row.k])].push_back(&row);
     std::printf("\nmedian accuracy by %s\n%-16s %5s %8s", title, title, "cases", "MAP");
     for (const SamplerVariant& v : variants) std::printf(" %13s", v.name);
+    if (oracle) std::printf(" %10s %10s", "oracle MAP", "oracle MPM");
     std::printf("\n");
     for (const auto& [key, members] : groups) {
-      std::vector<double> map;
+      std::vector<double> map, oracle_map, oracle_mpm;
       std::vector<std::vector<double>> acc(V);
       for (const Row* row : members) {
         map.push_back(row->map_acc);
+        oracle_map.push_back(row->oracle_map), oracle_mpm.push_back(row->oracle_mpm);
         for (std::size_t vi = 0; vi < V; ++vi) acc[vi].push_back(row->acc[vi]);
       }
       std::printf("%-16s %5zu %8.4f", key.c_str(), members.size(), median(map));
       for (std::size_t vi = 0; vi < V; ++vi) std::printf(" %13.4f", median(acc[vi]));
+      if (oracle) std::printf(" %10.4f %10.4f", median(oracle_map), median(oracle_mpm));
       std::printf("\n");
     }
   };
@@ -446,7 +480,7 @@ int main(int argc, char** argv) {
   if (mpm)
     return mpm_study(
         cases, [&](std::size_t k) -> const mrf::SiteGraph& { return loaded.at(cases[k].mesh).graph; }, planted,
-        print_cases);
+        print_cases, oracle);
 
   std::vector<std::vector<Outcome>> results(cases.size(), std::vector<Outcome>(S));
   // Oracle: the cut with the true Gaussians and equal alpha, per beta (minimum
@@ -609,7 +643,7 @@ int main(int argc, char** argv) {
                 failed, strategy_seconds[si]);
   }
 
-  // The goal groups of issue #6 (Δμ/σ × region sizes), in print order, and
+  // The goal groups (Δμ/σ × region sizes), in print order, and
   // the accuracies and region ratios of a group's cases; outcome(k) gives
   // case k's Outcome, or nothing to leave the case out.
   struct GoalGroup {
@@ -635,7 +669,7 @@ int main(int argc, char** argv) {
     std::printf("\n");
   };
 
-  // Goals of issue #6 for the default strategy.
+  // The accuracy goals of the default strategy.
   std::printf("\ngoals for the default strategy %s: median accuracy >= 0.98 for dmu/sigma >= 1, >= 0.95 at 0.8; "
               "median regions/true <= 2\n%-10s %-6s %5s %9s %9s %13s  %s\n",
               default_strategy, "dmu/sigma", "sizes", "cases", "accuracy", "acc p10", "regions/true", "goal");

@@ -150,7 +150,7 @@ TEST(AttributeCli, RoughnessLocalisesNoisedHalf) {
   const double noisy_share = static_cast<double>(noisy_1) / noisy_n, clean_share = static_cast<double>(clean_0) / clean_n;
   std::printf("roughness localisation: %.4f of noised vertices in the rough label, %.4f of clean ones in the smooth label\n",
               noisy_share, clean_share);
-  // Issue #3: >= 95 % of the noised vertices in one label and >= 95 % of the
+  // The goal: >= 95 % of the noised vertices in one label and >= 95 % of the
   // clean ones in the other (measured 0.9849 / 0.9864; the misplaced vertices
   // are those adjacent to the other half).
   EXPECT_GE(noisy_share, 0.95);

@@ -151,7 +151,7 @@ TEST(AutoLabelsCli, BadLabelRangesFailWithOneLine) {
   expect_one_line_failure(dir, "label '" + mesh + "' -k 256", "-k");
 }
 
-// Issue #6: two regions of 3 : 1 at Δμ/σ = 1, where the paper's estimation lets
+// Two regions of 3 : 1 at Δμ/σ = 1, where the paper's estimation lets
 // α outweigh the data. The plain default command must keep both labels.
 TEST(AutoLabelsCli, DefaultsKeepBothLabelsOfAnUnbalancedPair) {
   test::TempDir dir;

@@ -207,10 +207,10 @@ TEST(AutoLabels, PiecewiseSmoothBandsGetTheirNumber) {
   chosen_by(LabelCriterion::icl, g, y, 2, 6);
 }
 
-// The collapse of issue #6: two regions of about 3 : 1 at Δμ/σ = 1. The
+// A collapse to one label: two regions of about 3 : 1 at Δμ/σ = 1. The
 // default strategy of the command line (automatic estimation = spatial,
 // automatic optimizer = exact cut) must keep both labels and find the boundary;
-// so must em (the previous default for C = 2).
+// so must em.
 TEST(Collapse, UnbalancedTwoRegionsKeepBothLabels) {
   const int w = 100;
   const Labelling truth = bands(w, {0.75, 0.25});

@@ -115,7 +115,7 @@ TEST(ReadMeshData, OffErrorsNameTheRecord) {
             "b.off: not a valid OFF file (cannot read face 0 of 1: 1000000 vertices, past the end of the file)");
 }
 
-// Issue #7, limits: counts that cannot fit in memory fail before anything is
+// Limits: counts that cannot fit in memory fail before anything is
 // allocated, with the count in the message.
 TEST(ReadMeshLimits, HeaderClaimingTrillionVerticesFailsBeforeAllocating) {
   TempDir dir;
