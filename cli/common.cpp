@@ -188,6 +188,8 @@ void add_model_options(CLI::App* cmd, ModelArgs& a, const std::string& sites, co
   a.observation_option =
       add_enum_option(cmd, "--observation", a.observation, mrf::observation_energy_names, "Observation energy: ");
   a.optimizer_option = add_enum_option(cmd, "--optimizer", a.optimizer, mrf::optimizer_names, "MAP optimizer: ");
+  add_enum_option(cmd, "--site-order", a.site_order, mrf::site_order_names,
+                  "The order the stages keep the sites in (results are in the input's order either way): ");
   a.estimation_option =
       add_enum_option(cmd, "--estimation", a.estimation, mrf::estimation_names, "Parameter estimation: ");
   a.polish_option =
@@ -235,6 +237,7 @@ mrf::LabelOptions make_label_options(const ModelArgs& a, Progress& progress) {
   o.optimizer.schedule.threads = a.threads;  // batch mode sets it for each job
   if (given(a.certify_option)) o.certify = a.certify;
   if (given(a.decision_option)) o.decision = mrf::parse_decision(a.decision);
+  o.site_order = mrf::parse_site_order(a.site_order);
   o.confidence = !a.confidence_file.empty();
   if (given(a.burn_in_option)) o.marginals.burn_in = a.burn_in;
   if (given(a.sample_sweeps_option)) o.marginals.samples = a.sample_sweeps;

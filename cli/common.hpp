@@ -51,6 +51,7 @@ struct ModelArgs {
   CLI::Option *iterations_option = nullptr, *t1_option = nullptr, *cooling_option = nullptr;
   // --decision, --confidence FILE and the sampler of the marginals (refused
   // unless the marginals are sampled: decision mpm or a confidence file).
+  std::string site_order{mrf::to_string(mrf::LabelOptions{}.site_order)};  // --site-order
   std::string decision{mrf::to_string(mrf::LabelOptions{}.decision)};
   std::string confidence_file;
   int burn_in = mrf::LabelOptions{}.marginals.burn_in, sample_sweeps = mrf::LabelOptions{}.marginals.samples;

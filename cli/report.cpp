@@ -58,6 +58,7 @@ nlohmann::json make_report(const ReportInput& in) {
                   {"estimate", r.seconds.estimate},
                   {"anneal", r.seconds.anneal}};
   if (o.certify) seconds["certify"] = r.seconds.certify;
+  if (r.site_order != mrf::SiteOrder::input) seconds["order"] = r.seconds.order;
   if (!r.confidence.empty()) seconds["marginals"] = r.seconds.marginals;
   if (r.estimation == mrf::Estimation::em) seconds["mixture"] = r.seconds.mixture;
   json selection = nullptr;
@@ -126,6 +127,7 @@ nlohmann::json make_report(const ReportInput& in) {
       {"label_selection", selection},
       {"optimizer", std::string(mrf::to_string(r.optimizer))},
       {"optimizer_requested", std::string(mrf::to_string(o.optimizer.method))},
+      {"site_order", std::string(mrf::to_string(r.site_order))},
       {"polish", r.polished},
       {"preset", in.preset},
       {"anneal",

@@ -14,6 +14,8 @@
 #include <mrf/random.hpp>
 #include <mrf/smooth_observations.hpp>
 
+#include "renumbered_run.hpp"
+
 namespace mrf {
 
 LabelOptions LabelOptions::paper() {
@@ -344,10 +346,38 @@ void certify(const Energy& energy, const OptimizeResult& result, const LabelOpti
 
 }  // namespace
 
+namespace detail {
+
+std::optional<std::vector<SiteIndex>> run_order(const SiteGraph& graph, SiteOrder order) {
+  if (order == SiteOrder::input || (order == SiteOrder::automatic && !has_poor_locality(graph))) return {};
+  return breadth_first_order(graph);
+}
+
+void restore_input_order(std::span<const SiteIndex> order, LabelResult& r) {
+  auto restore = [&](auto& values, std::size_t width) {
+    if (values.empty()) return;
+    auto renumbered = values;
+    for (std::size_t i = 0; i < order.size(); ++i)
+      std::copy_n(renumbered.begin() + i * width, width, values.begin() + order[i] * width);
+  };
+  restore(r.labels, 1);
+  restore(r.kmeans_labels, 1);
+  restore(r.filtered_labels, 1);
+  restore(r.confidence, 1);
+  restore(r.marginals.p, static_cast<std::size_t>(std::max(r.marginals.labels, 1)));
+}
+
+}  // namespace detail
+
 // The steps of docs/algorithm.md, "Algorithm 1", as stages run one after
 // another (each splits its own work between threads).
 LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelOptions& o) {
   check_options(graph, y, o);
+  if (const auto order = detail::run_order(graph, o.site_order))
+    return detail::run_renumbered(
+        graph, y, o, *order, [](const SiteGraph& g, const Eigen::MatrixXd& rows, const LabelOptions& inner) {
+          return label(g, rows, inner);
+        }, [](LabelResult& r) -> LabelResult& { return r; });
   const int C = o.labels, threads = o.optimizer.schedule.threads;
   const std::function<void(std::string_view)> stage = [&o](std::string_view s) {
     if (o.on_stage) o.on_stage(s);

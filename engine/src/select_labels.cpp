@@ -11,6 +11,8 @@
 #include <mrf/kmeans.hpp>
 #include <mrf/mixture.hpp>
 
+#include "renumbered_run.hpp"
+
 namespace mrf {
 
 namespace {
@@ -160,6 +162,16 @@ SelectLabelsResult select_labels(const SiteGraph& graph, const Eigen::MatrixXd& 
     throw Error("label range " + std::to_string(sel.min_labels) + ":" + std::to_string(sel.max_labels) +
                 " must satisfy 1 <= A <= B <= " + std::to_string(max_labels));
   if (options.estimation.alpha) throw Error("a fixed alpha cannot be combined with an automatic number of labels");
+  // Renumbered once for every candidate (rows that do not fit the graph are
+  // left to label()'s message).
+  if (static_cast<std::size_t>(y.rows()) == graph.size())
+    if (const auto order = detail::run_order(graph, options.site_order))
+      return detail::run_renumbered(
+          graph, y, options, *order,
+          [&sel](const SiteGraph& g, const Eigen::MatrixXd& rows, const LabelOptions& inner) {
+            return select_labels(g, rows, inner, sel);
+          },
+          [](SelectLabelsResult& out) -> LabelResult& { return out.result; });
   const std::size_t usable =
       std::min<std::size_t>(graph.size(), count_distinct_rows(y, static_cast<std::size_t>(sel.max_labels)));
   if (static_cast<std::size_t>(sel.min_labels) > usable)

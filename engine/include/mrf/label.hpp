@@ -24,6 +24,7 @@
 #include <mrf/mixture.hpp>
 #include <mrf/model.hpp>
 #include <mrf/site_graph.hpp>
+#include <mrf/site_order.hpp>
 #include <mrf/smooth_observations.hpp>
 
 namespace mrf {
@@ -96,6 +97,14 @@ struct LabelOptions {
   /// TRW-S (optimizer.trws's settings; the optimizer's own bound when it was
   /// trws). The labelling is the same with and without it.
   bool certify = false;
+  /// Where the stages keep the sites (site_order.hpp): automatic renumbers a
+  /// large graph whose neighbours are far apart in the input breadth first, so
+  /// that every sweep reads nearby memory. Every per-site result is given in
+  /// the input's order whatever the choice; the labelling made depends on it
+  /// as on the seed (the random draws of k-means and annealing follow the
+  /// order), except where the optimum does not depend on the order (the exact
+  /// cut of C ≤ 2).
+  SiteOrder site_order = SiteOrder::automatic;
   /// The labelling returned: the MAP labelling, or the MPM one from the
   /// posterior marginals of the final model, sampled from the MAP labelling.
   Decision decision = Decision::map;
@@ -125,6 +134,8 @@ struct LabelOptions {
 struct StageSeconds {
   double kmeans = 0, mixture = 0, filter = 0, estimate = 0, anneal = 0, certify = 0;
   double marginals = 0;
+  /// Renumbering the sites (SiteOrder::breadth_first) and back.
+  double order = 0;
 };
 
 struct LabelResult {
@@ -177,6 +188,8 @@ struct LabelResult {
   /// The optimizer that ran (Optimizer::automatic resolved), and whether polished.
   Optimizer optimizer = Optimizer::anneal;
   bool polished = false;
+  /// The order the stages ran the sites in (SiteOrder::automatic resolved).
+  SiteOrder site_order = SiteOrder::input;
   /// Labellings made (1 for Estimation::paper and em; spatial: up to spatial_iterations).
   int estimation_iterations = 1;
   /// Neighbour-averaging passes before k-means (LabelOptions::smoothing_passes
