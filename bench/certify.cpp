@@ -13,7 +13,7 @@
 //
 // Per case: `mrf::label` with the default options (one thread) and the same
 // with certify = true: the final energy U, the TRW-S bound L, gap = (U − L)/|U|,
-// gap per site = (U − L)/n, the time of the default run and of the certified
+// gap per site = (U − L)/n, the iterations of certify's TRW-S run, the time of the default run and of the certified
 // one (their ratio; the goal is ≤ 3×), whether the labels are the same; and
 // `--optimizer trws` as the optimizer: its energy relative to the default's
 // and its time.
@@ -74,11 +74,11 @@ int main(int argc, char** argv) {
     }
   }
   const std::string dir = MESHMRF_DATA_DIR;
-  std::vector<double> gaps, per_site, ratios, trws_excess, trws_ratios, default_s, certify_s;
+  std::vector<double> iterations, gaps, per_site, ratios, trws_excess, trws_ratios, default_s, certify_s;
   std::size_t cases = 0, met = 0, same_labels = 0, certifier_below = 0;
   if (print_cases)
-    std::printf("%-14s %2s %-5s %4s %14s %14s %9s %9s %8s %8s %6s %10s %6s\n", "mesh", "C", "sizes", "snr", "U_final",
-                "bound", "gap", "gap/site", "t_def", "t_cert", "ratio", "trws-U/|U|", "t_trws");
+    std::printf("%-14s %2s %-5s %4s %14s %14s %9s %9s %4s %8s %8s %6s %10s %6s\n", "mesh", "C", "sizes", "snr",
+                "U_final", "bound", "gap", "gap/site", "iter", "t_def", "t_cert", "ratio", "trws-U/|U|", "t_trws");
   std::uint64_t case_number = 0;
   for (const char* name : {"elephant.off", "dino.off", "lion-head.off"}) {
     const mrf::mesh::MeshInput in = mrf::mesh::read_mesh(dir + "/" + name);
@@ -125,7 +125,14 @@ int main(int argc, char** argv) {
           o.optimizer.schedule.threads = 1;
           const Timed plain = timed_label(graph, y, o, repeat);
           o.certify = true;
+          int certify_iterations = 0;  // of the last certified run (every run does the same)
+          o.optimizer.trws.on_sweep = [&certify_iterations](const mrf::SweepInfo& info) {
+            certify_iterations = info.sweep;
+            return true;
+          };
           const Timed cert = timed_label(graph, y, o, repeat);
+          o.optimizer.trws.on_sweep = nullptr;
+          iterations.push_back(certify_iterations);
           mrf::LabelOptions t = o;
           t.certify = false;
           t.optimizer.method = mrf::Optimizer::trws;
@@ -146,8 +153,8 @@ int main(int argc, char** argv) {
           trws_excess.push_back(excess);
           trws_ratios.push_back(trws_run.seconds / plain.seconds);
           if (print_cases)
-            std::printf("%-14s %2d %-5s %4.1f %14.6f %14.6f %8.4f%% %9.2e %7.3fs %7.3fs %5.2fx %+9.4f%% %5.2fx\n", name,
-                        C, unbalanced ? "4:1" : "equal", snr, U, L, 100 * *r.gap, *r.gap_per_site, plain.seconds,
+            std::printf("%-14s %2d %-5s %4.1f %14.6f %14.6f %8.4f%% %9.2e %4d %7.3fs %7.3fs %5.2fx %+9.4f%% %5.2fx\n", name,
+                        C, unbalanced ? "4:1" : "equal", snr, U, L, 100 * *r.gap, *r.gap_per_site, certify_iterations, plain.seconds,
                         cert.seconds, cert.seconds / plain.seconds, 100 * excess, trws_run.seconds / plain.seconds);
         }
   }
@@ -162,6 +169,8 @@ int main(int argc, char** argv) {
   std::printf("certified / default time: median %.2fx  max %.2fx, within 3x: %zu of %zu (certify stage median %.3f s, "
               "default run median %.3f s)\n",
               median(ratios), max_of(ratios), fast, cases, median(certify_s), median(default_s));
+  std::printf("certify's TRW-S iterations: median %.0f  max %.0f  total %.0f\n", median(iterations),
+              max_of(iterations), std::accumulate(iterations.begin(), iterations.end(), 0.0));
   std::printf("labels with certify = without: %zu of %zu; TRW-S labelling below the result: %zu\n", same_labels, cases,
               certifier_below);
   std::vector<double> sorted = trws_excess;

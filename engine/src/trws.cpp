@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <limits>
-#include <string>
 #include <vector>
 
 #include <mrf/error.hpp>
@@ -17,15 +17,53 @@ namespace {
 
 constexpr double infinity = std::numeric_limits<double>::infinity();
 
-// The relations of non-zero weight, each once (an edge), and every site's
-// edges in increasing order of the other site, lower neighbours first.
+// The sites in the order of the chains, and the relations of non-zero weight,
+// each once (an edge). Everything is in position space: position p holds site
+// site_of[p], and every position's edges are in increasing order of the other
+// position, lower neighbours first.
 struct Chains {
+  std::vector<SiteIndex> site_of;      // n: the site at each position
   std::vector<double> weight;          // w_st of each edge
   std::vector<std::uint32_t> offsets;  // n + 1 into site, edge
-  std::vector<SiteIndex> site;         // the other site of each entry
+  std::vector<SiteIndex> site;         // the other position of each entry
   std::vector<std::uint32_t> edge;     // its edge
-  std::vector<std::uint32_t> lower;    // entries of each row whose site is lower
+  std::vector<std::uint32_t> lower;    // entries of each row whose position is lower
 };
+
+// Breadth-first order of the sites, component by component, neighbours in
+// increasing index, each component from a far site (the last one reached from
+// its lowest site): neighbouring sites get near positions, so the monotonic
+// chains run along the surface, and on a path one chain covers every relation.
+std::vector<SiteIndex> breadth_first_order(const SiteGraph& g) {
+  const std::size_t n = g.size();
+  const auto offsets = g.neighbour_offsets();
+  const auto neighbours = g.neighbour_sites();
+  std::vector<SiteIndex> order;
+  order.reserve(n);
+  std::vector<std::uint32_t> mark(n, 0);  // the last search that reached each site, 0: none
+  std::uint32_t search = 0;
+  // Appends the sites of root's component to order, breadth first; returns the last.
+  const auto visit = [&](SiteIndex root) {
+    const std::size_t first = order.size();
+    ++search;
+    mark[root] = search;
+    order.push_back(root);
+    for (std::size_t head = first; head < order.size(); ++head) {
+      const SiteIndex s = order[head];
+      for (std::uint32_t k = offsets[s]; k < offsets[s + 1]; ++k)
+        if (mark[neighbours[k]] != search) mark[neighbours[k]] = search, order.push_back(neighbours[k]);
+    }
+    return order.back();
+  };
+  for (SiteIndex root = 0; root < n; ++root) {
+    if (mark[root] != 0) continue;
+    const std::size_t first = order.size();
+    const SiteIndex far = visit(root);
+    order.resize(first);
+    visit(far);
+  }
+  return order;
+}
 
 Chains chains_of(const Energy& energy) {
   const SiteGraph& g = energy.graph();
@@ -33,23 +71,28 @@ Chains chains_of(const Energy& energy) {
   const auto offsets = g.neighbour_offsets();
   const auto neighbours = g.neighbour_sites();
   constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
-  // The edge of every entry of the neighbour rows, or none. The weight is read
-  // once, from the lower site's row, so that both ends agree on it exactly.
-  std::vector<std::uint32_t> entry_edge(neighbours.size(), none);
-  std::vector<std::uint32_t> lower_seen(n, 0);
   Chains c;
+  c.site_of = breadth_first_order(g);
+  std::vector<SiteIndex> position(n);
+  for (SiteIndex p = 0; p < n; ++p) position[c.site_of[p]] = p;
+  // The edge of every entry of the neighbour rows, or none. The weight is read
+  // once, from the row of the site at the lower position, so that both ends
+  // agree on it exactly.
+  std::vector<std::uint32_t> entry_edge(neighbours.size(), none);
   detail::with_relations(g, [&](const auto* relations) {
-    for (SiteIndex s = 0; s < n; ++s) {
+    for (SiteIndex p = 0; p < n; ++p) {
+      const SiteIndex s = c.site_of[p];
       for (std::uint32_t k = offsets[s]; k < offsets[s + 1]; ++k) {
         const SiteIndex t = neighbours[k];
-        if (t < s) continue;
-        // Rows are sorted and the graph symmetric: the lower neighbours of t
-        // reach it in increasing order, its row's order.
-        const std::uint32_t r = offsets[t] + lower_seen[t]++;
+        if (position[t] < p) continue;
         const double w = 2.0 * (energy.beta() * static_cast<double>(relations[k].triples) +
                                 energy.beta2() * static_cast<double>(relations[k].pairs));
         if (w == 0.0) continue;
         if (c.weight.size() >= none) throw Error("graph too large for trws");
+        // The entry of s in t's row (rows are sorted, the graph symmetric).
+        const std::uint32_t r = static_cast<std::uint32_t>(
+            std::lower_bound(neighbours.begin() + offsets[t], neighbours.begin() + offsets[t + 1], s) -
+            neighbours.begin());
         entry_edge[k] = entry_edge[r] = static_cast<std::uint32_t>(c.weight.size());
         c.weight.push_back(w);
       }
@@ -57,14 +100,19 @@ Chains chains_of(const Energy& energy) {
   });
   c.offsets.assign(n + 1, 0);
   c.lower.assign(n, 0);
-  for (SiteIndex s = 0; s < n; ++s) {
-    for (std::uint32_t k = offsets[s]; k < offsets[s + 1]; ++k) {
-      if (entry_edge[k] == none) continue;
-      c.site.push_back(neighbours[k]);
-      c.edge.push_back(entry_edge[k]);
-      c.lower[s] += neighbours[k] < s;
+  std::vector<std::pair<SiteIndex, std::uint32_t>> row;
+  for (SiteIndex p = 0; p < n; ++p) {
+    const SiteIndex s = c.site_of[p];
+    row.clear();
+    for (std::uint32_t k = offsets[s]; k < offsets[s + 1]; ++k)
+      if (entry_edge[k] != none) row.emplace_back(position[neighbours[k]], entry_edge[k]);
+    std::sort(row.begin(), row.end());
+    for (const auto& [q, e] : row) {
+      c.site.push_back(q);
+      c.edge.push_back(e);
+      c.lower[p] += q < p;
     }
-    c.offsets[s + 1] = static_cast<std::uint32_t>(c.site.size());
+    c.offsets[p + 1] = static_cast<std::uint32_t>(c.site.size());
   }
   return c;
 }
@@ -112,8 +160,8 @@ struct Pass {
   long double energy = 0.0L;  // U of the labels decoded in the forward pass, from its pair terms
 };
 
-// One iteration: the forward pass (messages to higher neighbours and the
-// labels x) and the backward pass (messages to lower neighbours). K = C when
+// One iteration over the positions s (sites c.site_of[s]): the forward pass
+// (messages to higher neighbours and the labels x, by position) and the backward pass (messages to lower neighbours). K = C when
 // fixed at compile time (the loops over labels unrolled), else 0.
 template <int K>
 Pass iterate(const Energy& energy, const Chains& c, const Shares& sh, std::vector<double>& message, Labelling& x) {
@@ -123,15 +171,15 @@ Pass iterate(const Energy& energy, const Chains& c, const Shares& sh, std::vecto
   Pass p;
   for (SiteIndex s = 0; s < n; ++s) {
     const std::uint32_t begin = c.offsets[s], split = begin + c.lower[s], end = c.offsets[s + 1];
-    const double* u = energy.unary_row(s);
+    const double* u = energy.unary_row(c.site_of[s]);
     for (int l = 0; l < C; ++l) a[l] = u[l];
     for (std::uint32_t k = split; k < end; ++k) {
-      const double* m = message.data() + c.edge[k] * Cz;  // M_{t→s}, t > s: of the last backward pass
+      const double* m = message.data() + c.edge[k] * Cz;  // M_{t→s}, t higher: of the last backward pass
       for (int l = 0; l < C; ++l) a[l] += m[l];
     }
     for (int l = 0; l < C; ++l) d[l] = a[l];
     for (std::uint32_t k = begin; k < split; ++k) {
-      const double* m = message.data() + c.edge[k] * Cz;  // M_{t→s}, t < s: of this pass
+      const double* m = message.data() + c.edge[k] * Cz;  // M_{t→s}, t lower: of this pass
       for (int l = 0; l < C; ++l) d[l] += m[l];
     }
     // The label, given those of the lower neighbours: the true pair terms for them.
@@ -160,7 +208,7 @@ Pass iterate(const Energy& energy, const Chains& c, const Shares& sh, std::vecto
   }
   for (SiteIndex s = static_cast<SiteIndex>(n); s-- > 0;) {
     const std::uint32_t begin = c.offsets[s], split = begin + c.lower[s], end = c.offsets[s + 1];
-    const double* u = energy.unary_row(s);
+    const double* u = energy.unary_row(c.site_of[s]);
     for (int l = 0; l < C; ++l) d[l] = u[l];
     for (std::uint32_t k = begin; k < end; ++k) {
       const double* m = message.data() + c.edge[k] * Cz;
@@ -174,7 +222,7 @@ Pass iterate(const Energy& energy, const Chains& c, const Shares& sh, std::vecto
     for (std::uint32_t k = begin; k < split; ++k) {
       double* m = message.data() + c.edge[k] * Cz;
       for (int l = 0; l < C; ++l) h[l] = gamma * d[l] - m[l];
-      p.backward_bound += potts_message<K>(h, c.weight[c.edge[k]], C, m);  // now M_{s→t}, t < s
+      p.backward_bound += potts_message<K>(h, c.weight[c.edge[k]], C, m);  // now M_{s→t}, t lower
     }
   }
   return p;
@@ -224,7 +272,7 @@ TrwsResult trws(const Energy& energy, const TrwsOptions& o) {
 
   const Shares shares = shares_of(chains);
   std::vector<double> message(chains.weight.size() * static_cast<std::size_t>(C), 0.0);
-  Labelling x(n, 0), previous(n, 0);
+  Labelling x(n, 0), previous(n, 0), labels(n, 0);  // x by position, labels by site
   double best_energy = infinity;
   std::vector<double> best_bounds;  // the highest bound after each iteration
   double best_bound = -infinity;
@@ -235,17 +283,19 @@ TrwsResult trws(const Energy& energy, const TrwsOptions& o) {
     std::size_t changes = 0;
     for (std::size_t s = 0; s < n; ++s) changes += x[s] != previous[s];
     previous = x;
-    if (e < best_energy) best_energy = e, result.labels = x;
+    for (std::size_t p = 0; p < n; ++p) labels[chains.site_of[p]] = x[p];
+    if (e < best_energy) best_energy = e, result.labels = labels;
     best_bound = std::max(best_bound, bound);
     best_bounds.push_back(best_bound);
     result.energy_trace.push_back(e);
     result.bound_trace.push_back(bound);
     result.iterations = iteration;
-    if (o.on_sweep && !o.on_sweep(SweepInfo{iteration, o.max_iterations, 0.0, e, changes, &x})) {
+    if (o.on_sweep && !o.on_sweep(SweepInfo{iteration, o.max_iterations, 0.0, e, changes, &labels})) {
       result.stopped = true;
       break;
     }
-    const double upper = std::min(best_energy, o.upper_bound.value_or(infinity));
+    // The labelling to certify: the one given, else the best found.
+    const double upper = o.upper_bound.value_or(best_energy);
     const double gap = upper - best_bound;
     if (gap <= o.tolerance * std::max(std::abs(upper), static_cast<double>(n))) break;
     if (iteration > o.stall_iterations &&

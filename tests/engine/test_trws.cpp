@@ -126,6 +126,70 @@ TEST(Trws, ExactOnAChain) {
       }
 }
 
+// A path whose sites are numbered out of order along it: the chains follow the
+// path (breadth first from one end), so one chain covers it and the run is exact
+// at once, as on a path numbered in order; chains in index order would cut it
+// into pieces.
+TEST(Trws, ExactOnAPathNumberedOutOfOrder) {
+  constexpr int n = 9;
+  const std::vector<SiteIndex> along = {4, 7, 0, 8, 2, 6, 1, 3, 5};  // the sites from one end to the other
+  for (int C : {3, 4})
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      std::vector<Pair> pairs;
+      for (int k = 0; k + 1 < n; ++k) pairs.push_back({std::min(along[k], along[k + 1]), std::max(along[k], along[k + 1])});
+      SplitMix64 rng(seed * 17 + static_cast<std::uint64_t>(C));
+      std::vector<double> w(pairs.size());
+      for (double& v : w) v = 0.2 + 2.0 * rng.uniform();
+      const SiteGraph g = SiteGraph(n, pairs, {}).with_weights(w, {});
+      Model model;
+      model.beta2 = 0.5 + rng.uniform();
+      Eigen::MatrixXd y(n, 1);
+      for (int l = 0; l < C; ++l) {
+        model.alpha.push_back(rng.uniform());
+        model.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Constant(1, 1, 0.5)});
+      }
+      for (int s = 0; s < n; ++s) y(s, 0) = C * rng.uniform();
+      const Energy e(g, model, y);
+      const double optimum = brute_force_minimum(e);
+      const TrwsResult r = trws(e, {.max_iterations = 1, .tolerance = 0.0});
+      const std::string what = "C " + std::to_string(C) + " seed " + std::to_string(seed);
+      EXPECT_NEAR(r.lower_bound, optimum, tolerance(optimum)) << what;  // one pass is exact DP
+    }
+}
+
+// Given the energy of a labelling to certify, TRW-S's own lower labellings do
+// not stop the run: it goes on (here until the bound stalls) and the bound
+// stays ≤ the optimum.
+TEST(Trws, UpperBoundIsWhatIsCertified) {
+  constexpr int n = 8;
+  std::vector<Pair> pairs;
+  for (SiteIndex s = 0; s + 1 < n; ++s) pairs.push_back({s, s + 1});
+  const SiteGraph g(n, pairs, {});
+  SplitMix64 rng(5);
+  Model model;
+  model.beta2 = 0.7;
+  Eigen::MatrixXd y(n, 1);
+  for (int l = 0; l < 3; ++l) {
+    model.alpha.push_back(rng.uniform());
+    model.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Constant(1, 1, 0.5)});
+  }
+  for (int s = 0; s < n; ++s) y(s, 0) = 3 * rng.uniform();
+  const Energy e(g, model, y);
+  const double optimum = brute_force_minimum(e);
+  // Alone, the run certifies its own (optimal) labelling at once.
+  const TrwsResult own = trws(e);
+  EXPECT_LE(own.iterations, 3);
+  EXPECT_NEAR(own.energy, optimum, tolerance(optimum));
+  // A labelling 1.0 above the optimum can never be certified within 1e-4 · n.
+  TrwsOptions o;
+  o.upper_bound = optimum + 1.0;
+  const TrwsResult given = trws(e, o);
+  EXPECT_GT(given.iterations, o.stall_iterations);
+  EXPECT_LT(given.iterations, o.max_iterations);
+  EXPECT_NEAR(given.lower_bound, optimum, tolerance(optimum));
+  EXPECT_NEAR(given.energy, optimum, tolerance(optimum));
+}
+
 // Without pair terms (β = β₂ = 0) the sites are independent: the minimum at once.
 TEST(Trws, IndependentSitesAndOneLabel) {
   for (int C : {1, 3}) {

@@ -12,10 +12,15 @@
 /// T_st, P_st the (weighted) numbers of 3- and 2-site cliques containing s and t.
 /// TRW-S maximises the bound of the LP relaxation of this energy over its
 /// reparametrisations (messages M_{s→t}, C values per relation), decomposed into
-/// monotonic chains of increasing site index: site s lies on
-/// n_s = max(#lower neighbours, #higher neighbours, 1) chains and takes the
-/// share γ_s = 1/n_s of its reparametrised unary term on each. One iteration
-/// is a forward pass over the sites in index order, sending messages to the
+/// monotonic chains of increasing position in a fixed order of the sites: a
+/// breadth-first order, each connected component from a site far from its
+/// lowest-index one, so that neighbours get near positions and the chains run
+/// along the surface (on the demo meshes this about halves the iterations a
+/// certificate takes against the sites' own order, and on a path one chain
+/// covers every relation). "Lower" and "higher" below refer to positions: site
+/// s lies on n_s = max(#lower neighbours, #higher neighbours, 1) chains and
+/// takes the share γ_s = 1/n_s of its reparametrised unary term on each. One
+/// iteration is a forward pass over the sites in order, sending messages to the
 /// higher neighbours, and a backward pass in the reverse order, sending them to
 /// the lower ones. A Potts message costs O(C):
 ///
@@ -30,8 +35,8 @@
 /// c_{s→t} the shift of the pass's message s→t and k_s the number of neighbours
 /// s sent to (the higher ones in the forward pass, the lower ones in the
 /// backward pass). Labels are decoded in each forward pass as TRW-S does: site s
-/// takes argmin_l θ_s(l) + Σ_{t<s} θ_st(x_t, l) + Σ_{t>s} M_{t→s}(l), its lower
-/// neighbours being labelled already (ties: the lower label). Relations of
+/// takes argmin_l θ_s(l) + Σ_{t lower} θ_st(x_t, l) + Σ_{t higher} M_{t→s}(l),
+/// its lower neighbours being labelled already (ties: the lower label). Relations of
 /// weight w_st = 0 are no part of the model and of no chain.
 ///
 /// Reference: V. Kolmogorov, Convergent tree-reweighted message passing for
@@ -48,9 +53,9 @@ namespace mrf {
 struct TrwsOptions {
   /// Iterations (one forward and one backward pass each) at most.
   int max_iterations = 200;
-  /// Stops once the lowest energy found (or upper_bound, if lower) is within
-  /// tolerance × max(|U|, n) of the bound: a relative gap, or where |U| < n a
-  /// gap per site, below tolerance.
+  /// Stops once the energy to certify (upper_bound if set, else the lowest
+  /// energy found) is within tolerance × max(|U|, n) of the bound: a relative
+  /// gap, or where |U| < n a gap per site, below tolerance.
   double tolerance = 1e-4;
   /// Stops once the last stall_iterations iterations raised the bound by at
   /// most stall_fraction of the gap left: the bound has converged to the LP
@@ -58,8 +63,9 @@ struct TrwsOptions {
   /// as many iterations.
   double stall_fraction = 0.02;
   int stall_iterations = 10;
-  /// The energy of a labelling known beforehand (one to certify), or unset: it
-  /// counts as found for the tolerance.
+  /// The energy of a labelling known beforehand (the one to certify), or unset.
+  /// When set, only it counts for the tolerance: a lower labelling found on the
+  /// way does not stop the run, since the bound certifies the given one.
   std::optional<double> upper_bound;
   /// Called after every iteration (sweep = iteration, energy = U of its decoded
   /// labels, summed over the pair terms as they are decoded: U up to rounding).
