@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "report.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <ostream>
 
 #include <mrf/detail/parallel.hpp>
@@ -16,6 +18,9 @@ nlohmann::json decision_json(const mrf::LabelResult& r, const mrf::LabelOptions&
   const bool sampled = !r.confidence.empty();
   json out{{"method", std::string(mrf::to_string(r.decision))},
            {"map_energy", r.map_energy},
+           // With --certify: the MAP labelling's own gap to the bound (energy.gap is that of the labelling returned).
+           {"map_gap", r.lower_bound ? json((r.map_energy - *r.lower_bound) / std::max(std::abs(r.map_energy), 1e-300))
+                                     : json(nullptr)},
            {"changed_sites", sampled && r.decision == mrf::Decision::mpm ? json(r.mpm_changes) : json(nullptr)},
            {"sampler", nullptr},
            {"confidence", nullptr}};

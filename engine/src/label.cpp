@@ -309,9 +309,10 @@ void keep_lowest(Optimization& opt, int threads, LabelResult& r) {
                          "; they are the result");
 }
 
-// The certificate of the final labelling, of energy result.energy: the exact
-// minimum where one cut gives it, else a TRW-S bound (the optimizer's own when
-// it ran trws), stopped once it certifies result.energy within certify_tolerance.
+// The certificate: a lower bound on min U, the exact minimum where one cut
+// gives it, else a TRW-S bound (the optimizer's own when it ran trws), stopped
+// once it certifies the MAP labelling's result.energy within certify_tolerance.
+// The gaps are set at the end (set_gaps), for the labelling returned.
 // A certificate does not change the result (the same labels with and without
 // --certify); a TRW-S labelling below it is reported instead.
 void certify(const Energy& energy, const OptimizeResult& result, const LabelOptions& o, LabelResult& r) {
@@ -335,11 +336,17 @@ void certify(const Energy& energy, const OptimizeResult& result, const LabelOpti
                            ", below the result's " + format_number(final_energy, 10) +
                            "; the result is kept (--optimizer trws labels with TRW-S)");
   }
+  r.lower_bound = bound;
+}
+
+// The gaps of the labelling returned (the MAP one, or with decision mpm the
+// MPM one), of energy r.final_energy, to the certificate's bound.
+void set_gaps(std::size_t sites, LabelResult& r) {
   // The bound is ≤ min U ≤ final_energy: above it only by rounding.
-  r.lower_bound = std::min(bound, final_energy);
-  const double gap = final_energy - *r.lower_bound;
-  r.gap = gap / std::max(std::abs(final_energy), 1e-300);
-  r.gap_per_site = gap / static_cast<double>(std::max<std::size_t>(energy.graph().size(), 1));
+  r.lower_bound = std::min(*r.lower_bound, r.final_energy);
+  const double gap = r.final_energy - *r.lower_bound;
+  r.gap = gap / std::max(std::abs(r.final_energy), 1e-300);
+  r.gap_per_site = gap / static_cast<double>(std::max<std::size_t>(sites, 1));
 }
 
 }  // namespace
@@ -405,6 +412,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
     apply_decision(graph, y, *opt.energy, o, r);
     r.seconds.marginals = clock.lap();
   }
+  if (r.lower_bound) set_gaps(graph.size(), r);
   r.label_counts = label_counts(r.labels, C);
   if (const std::string empty = empty_labels(r.label_counts); !empty.empty())
     r.warnings.push_back("final labelling: " + empty);

@@ -107,3 +107,26 @@ TEST(CertifyCli, GraphCommandCertifies) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   expect_certificate(nlohmann::json::parse(test::read_text(dir / "r.json")), "graph");
 }
+
+// With --decision mpm the labelling returned is the MPM one: energy.final and
+// the gaps are its own, against the same bound, and decision.map_gap is the
+// MAP labelling's.
+TEST(CertifyCli, DecisionMpmCertifiesTheLabellingReturned) {
+  test::TempDir dir;
+  const std::string mesh = test::sample_mesh("dino.off");
+  const test::Run r = run_cli(dir, "label '" + mesh + "' -k 3 -q --certify --decision mpm --report '" +
+                                       (dir / "r.json") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(test::read_text(dir / "r.json"));
+  expect_certificate(j, "mpm");
+  const nlohmann::json& d = j["decision"];
+  ASSERT_GT(d["changed_sites"].get<int>(), 0);  // else the two labellings and their gaps coincide
+  const double map_u = d["map_energy"], bound = j["energy"]["lower_bound"];
+  EXPECT_NE(j["energy"]["final"].get<double>(), map_u);
+  EXPECT_LE(bound, map_u);
+  EXPECT_NEAR(d["map_gap"].get<double>(), (map_u - bound) / std::abs(map_u), 1e-12);
+  // Without --certify there is no gap of either labelling.
+  const test::Run plain = run_cli(dir, "label '" + mesh + "' -k 3 -q --decision mpm --report '" + (dir / "p.json") + "'");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_TRUE(nlohmann::json::parse(test::read_text(dir / "p.json"))["decision"]["map_gap"].is_null());
+}
