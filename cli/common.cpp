@@ -235,7 +235,7 @@ mrf::LabelOptions make_label_options(const ModelArgs& a, Progress& progress) {
   o.optimizer.schedule.threads = a.threads;  // batch mode sets it for each job
   if (given(a.certify_option)) o.certify = a.certify;
   if (given(a.decision_option)) o.decision = mrf::parse_decision(a.decision);
-  o.confidence = !a.confidence_file.empty();
+  o.confidence = !a.confidence_file.empty() || a.sample_confidence;
   if (given(a.burn_in_option)) o.marginals.burn_in = a.burn_in;
   if (given(a.sample_sweeps_option)) o.marginals.samples = a.sample_sweeps;
   if (o.decision != mrf::Decision::mpm && !o.confidence)

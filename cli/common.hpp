@@ -53,6 +53,7 @@ struct ModelArgs {
   // unless the marginals are sampled: decision mpm or a confidence file).
   std::string decision{mrf::to_string(mrf::LabelOptions{}.decision)};
   std::string confidence_file;
+  bool sample_confidence = false;  // the confidence is needed without --confidence (label --render-confidence)
   int burn_in = mrf::LabelOptions{}.marginals.burn_in, sample_sweeps = mrf::LabelOptions{}.marginals.samples;
   CLI::Option *decision_option = nullptr, *burn_in_option = nullptr, *sample_sweeps_option = nullptr;
 };

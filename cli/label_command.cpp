@@ -81,21 +81,27 @@ int run_label(const LabelArgs& a) {
   Progress progress(a.model.quiet, a.batch ? a.mesh + ": " : std::string());
   const std::string attribute = attribute_spec(a);
   const std::vector<std::string> outputs = {a.out,    a.model.labels_file, a.regions,
-                                            a.render, a.model.report,      a.model.confidence_file};
+                                            a.render, a.model.report,      a.model.confidence_file,
+                                            a.render_confidence};
   const mrf::mesh::MeshFormat format = a.out.empty() ? mrf::mesh::MeshFormat::ply : out_format(a);
   const mrf::mesh::CliqueWeightOptions weight_options = parse_weights(a.weights, true);
   check_outputs(outputs, {a.mesh, attribute, weight_options.file});
   if (!a.render.empty()) picture_format("--render", a.render, {PictureFormat::png});
+  if (!a.render_confidence.empty()) picture_format("--render-confidence", a.render_confidence, {PictureFormat::png});
   const mrf::mesh::RenderOptions picture = render_options(a.picture, "render-");
-  const mrf::LabelOptions o = make_label_options(a.model, progress);
   const mrf::mesh::SiteKind kind = mrf::mesh::parse_site_kind(a.sites);
+  if (!a.render_confidence.empty() && kind == mrf::mesh::SiteKind::edge)
+    throw mrf::Error("--render-confidence draws vertex or face sites; edge sites have no confidence picture");
+  ModelArgs model = a.model;
+  model.sample_confidence = !a.render_confidence.empty();  // the marginals are sampled for it, as for --confidence
+  const mrf::LabelOptions o = make_label_options(model, progress);
 
   auto t = std::chrono::steady_clock::now();
   progress.line("reading " + a.mesh);
   const mrf::mesh::MeshInput input = mrf::mesh::read_mesh(a.mesh);
   mrf::SiteGraph graph = mesh_site_graph(a, input);
-  if (!a.render.empty() && input.mesh.number_of_faces() == 0)
-    throw mrf::Error(a.mesh + ": no faces to draw for --render");
+  if ((!a.render.empty() || !a.render_confidence.empty()) && input.mesh.number_of_faces() == 0)
+    throw mrf::Error(a.mesh + ": no faces to draw for " + (a.render.empty() ? "--render-confidence" : "--render"));
   const double read_s = seconds_since(t);
   progress.line(std::to_string(input.mesh.number_of_vertices()) + " vertices, " +
                 std::to_string(input.mesh.number_of_faces()) + " faces; " + std::to_string(graph.size()) + " " +
@@ -123,13 +129,17 @@ int run_label(const LabelArgs& a) {
   t = std::chrono::steady_clock::now();
   written.write(a.render,
                 [&] { mrf::mesh::write_png(a.render, mrf::mesh::render_labels(input.mesh, kind, result.labels, picture)); });
+  written.write(a.render_confidence, [&] {
+    mrf::mesh::write_png(a.render_confidence,
+                         mrf::mesh::render_confidence(input.mesh, kind, result.confidence, result.labels, picture));
+  });
   const double render_s = seconds_since(t);
 
   if (!a.model.report.empty()) {
     ReportInput r = mesh_report_input(a, input, m);
     // "total" is read to render; the report's own writing is not in it.
     r.seconds = {{"read", read_s}, {"attribute", m.attribute_seconds}, {"write", write_s}, {"total", seconds_since(start)}};
-    if (!a.render.empty()) r.seconds["render"] = render_s;
+    if (!a.render.empty() || !a.render_confidence.empty()) r.seconds["render"] = render_s;
     write_report(a.model.report, make_report(r));
     written.add(a.model.report);
   }
@@ -171,9 +181,9 @@ int run_batch(const LabelArgs& a) {
   if (a.output_dir.empty())
     throw mrf::Error("several meshes (or a folder) need --output-dir, where each mesh's outputs are written");
   if (!a.out.empty() || !a.model.labels_file.empty() || !a.regions.empty() || !a.render.empty() ||
-      !a.model.report.empty())
+      !a.render_confidence.empty() || !a.model.report.empty())
     throw mrf::Error("with --output-dir the outputs are named after each mesh: drop -o, --labels, --regions, "
-                     "--render and --report");
+                     "--render, --render-confidence and --report");
   if (!a.model.confidence_file.empty())
     throw mrf::Error("with --output-dir the outputs are named after each mesh: drop --confidence (each NAME.ply has "
                      "the confidence as its quality property with --decision mpm)");
@@ -359,6 +369,10 @@ void add_mesh_label_options(CLI::App* cmd, LabelArgs& a) {
   cmd->add_option("--render", a.render,
                   "Write a PNG of the labelled mesh as meshmrf render draws it (size, view and up from "
                   "--render-size, --render-view, --render-up)");
+  cmd->add_option("--render-confidence", a.render_confidence,
+                  "Write a PNG of each site's confidence (the posterior marginal of its label, sampled as for "
+                  "--confidence) as meshmrf render --colour confidence draws it, label lines included; vertex or "
+                  "face sites");
   cmd->add_flag("--render-each", a.render_each, "Batch mode: also write each mesh's NAME.png (as --render)");
   add_picture_options(cmd, a.picture, "render-", false);
   cmd->add_option("--regions", a.regions,
@@ -396,9 +410,10 @@ std::function<int()> add_label_command(CLI::App& app) {
                        "on --threads)");
     if (args->render_each && !batch)
       throw mrf::Error("--render-each is for batch mode (--output-dir); for one mesh use --render FILE.png");
-    if (any_picture_option_given(cmd, "render-") && args->render.empty() && !args->render_each)
+    if (any_picture_option_given(cmd, "render-") && args->render.empty() && args->render_confidence.empty() &&
+        !args->render_each)
       throw mrf::Error(std::string("--render-size, --render-view and --render-up need ") +
-                       (batch ? "--render-each" : "--render FILE.png"));
+                       (batch ? "--render-each" : "--render FILE.png or --render-confidence FILE.png"));
     if (!batch) {
       args->mesh = args->inputs[0];
       return run_label(*args);

@@ -33,6 +33,7 @@ struct LabelArgs {
   std::string attribute;  // empty: the kind's default
   std::string weights = "uniform";  // --weights: a scheme or a clique weight file
   std::string out, regions, render;
+  std::string render_confidence;  // --render-confidence: a PNG coloured by each site's confidence
   PictureArgs picture;       // --render-size, --render-view, --render-up
   bool render_each = false;  // batch mode: NAME.png for each mesh
   std::string out_format;  // empty: from the extension of out

@@ -191,3 +191,29 @@ TEST(ConfidenceCli, BadValuesFailInOneLineWithoutOutputs) {
                           "--confidence");
   EXPECT_FALSE(std::filesystem::exists(dir / "c.txt"));
 }
+
+// label --render-confidence draws the confidence of the run as render --colour
+// confidence draws it from the PLY that carries it; it samples the marginals
+// by itself, and edge sites (no confidence picture) are refused in one line.
+TEST(ConfidenceCli, LabelRendersTheConfidence) {
+  test::TempDir dir;
+  const std::string mesh = test::sample_mesh("elephant.off");
+  const std::string common = "label " + q(mesh) + " -k 3 -q --burn-in 5 --sample-sweeps 40 --render-size 160x120 ";
+  const test::Run r = test::run_cli(dir, common + "--confidence " + q(dir / "c.txt") + " -o " + q(dir / "o.ply") +
+                                             " --render " + q(dir / "l.png") + " --render-confidence " + q(dir / "a.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const test::Run v = test::run_cli(dir, "render " + q(dir / "o.ply") + " -q --colour confidence --size 160x120 -o " +
+                                             q(dir / "b.png"));
+  ASSERT_EQ(v.exit_code, 0) << v.err;
+  const std::string a = test::read_text(dir / "a.png");
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a, test::read_text(dir / "b.png"));
+  EXPECT_NE(a, test::read_text(dir / "l.png"));  // not the labels' picture
+  // Without --confidence the marginals are sampled for the picture alone: the same picture.
+  const test::Run alone = test::run_cli(dir, common + "--render-confidence " + q(dir / "alone.png"));
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  EXPECT_EQ(test::read_text(dir / "alone.png"), a);
+  expect_one_line_failure(test::run_cli(dir, "label " + q(mesh) + " --sites edge -k 2 -q --render-confidence " +
+                                                 q(dir / "e.png")),
+                          "--render-confidence draws vertex or face sites");
+}
