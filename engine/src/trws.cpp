@@ -199,12 +199,13 @@ Pass iterate(const Energy& energy, const Chains& c, const Shares& sh, std::vecto
 
     const std::uint32_t chains = sh.chains[s], higher = end - split;
     const double gamma = sh.gamma[s];
-    p.forward_bound += static_cast<long double>(chains - higher) * gamma * dmin;
+    double shifts = 0.0;  // this site's share of the bound, added at once (fewer long double sums)
     for (std::uint32_t k = split; k < end; ++k) {
       double* m = message.data() + c.edge[k] * Cz;
       for (int l = 0; l < C; ++l) h[l] = gamma * d[l] - m[l];
-      p.forward_bound += potts_message<K>(h, c.weight[c.edge[k]], C, m);  // now M_{s→t}
+      shifts += potts_message<K>(h, c.weight[c.edge[k]], C, m);  // now M_{s→t}
     }
+    p.forward_bound += static_cast<long double>(chains - higher) * gamma * dmin + shifts;
   }
   for (SiteIndex s = static_cast<SiteIndex>(n); s-- > 0;) {
     const std::uint32_t begin = c.offsets[s], split = begin + c.lower[s], end = c.offsets[s + 1];
@@ -218,12 +219,13 @@ Pass iterate(const Energy& energy, const Chains& c, const Shares& sh, std::vecto
     for (int l = 1; l < C; ++l) dmin = std::min(dmin, d[l]);
     const std::uint32_t chains = sh.chains[s], lower = split - begin;
     const double gamma = sh.gamma[s];
-    p.backward_bound += static_cast<long double>(chains - lower) * gamma * dmin;
+    double shifts = 0.0;
     for (std::uint32_t k = begin; k < split; ++k) {
       double* m = message.data() + c.edge[k] * Cz;
       for (int l = 0; l < C; ++l) h[l] = gamma * d[l] - m[l];
-      p.backward_bound += potts_message<K>(h, c.weight[c.edge[k]], C, m);  // now M_{s→t}, t lower
+      shifts += potts_message<K>(h, c.weight[c.edge[k]], C, m);  // now M_{s→t}, t lower
     }
+    p.backward_bound += static_cast<long double>(chains - lower) * gamma * dmin + shifts;
   }
   return p;
 }
