@@ -193,9 +193,10 @@ Pass iterate(const Energy& energy, const Chains& c, const Shares& sh, std::vecto
       dmin = std::min(dmin, d[l]);
     }
     x[s] = static_cast<Label>(best);
-    p.energy += u[best];
+    double site_energy = u[best];  // with the pair terms to the lower neighbours
     for (std::uint32_t k = begin; k < split; ++k)
-      if (x[c.site[k]] == best) p.energy -= c.weight[c.edge[k]];
+      if (x[c.site[k]] == best) site_energy -= c.weight[c.edge[k]];
+    p.energy += site_energy;
 
     const std::uint32_t chains = sh.chains[s], higher = end - split;
     const double gamma = sh.gamma[s];
