@@ -238,7 +238,7 @@ mrf::LabelOptions make_label_options(const ModelArgs& a, Progress& progress) {
   if (given(a.certify_option)) o.certify = a.certify;
   if (given(a.decision_option)) o.decision = mrf::parse_decision(a.decision);
   o.site_order = mrf::parse_site_order(a.site_order);
-  o.confidence = !a.confidence_file.empty();
+  o.confidence = !a.confidence_file.empty() || a.sample_confidence;
   if (given(a.burn_in_option)) o.marginals.burn_in = a.burn_in;
   if (given(a.sample_sweeps_option)) o.marginals.samples = a.sample_sweeps;
   if (o.decision != mrf::Decision::mpm && !o.confidence)
