@@ -13,8 +13,8 @@
 // FOLDER the mesh files are written there and kept.
 //
 // --digest prints, per FILE, a hash of what read_mesh makes of it (the bits of
-// every coordinate, the faces, the PLY properties, the skipped faces and the
-// warnings) or its error message: two builds read the same files identically
+// every coordinate, the faces, the halfedge connectivity, the PLY properties,
+// the skipped faces and the warnings) or its error message: two builds read the same files identically
 // when their digests are equal.
 
 #include <algorithm>
@@ -93,6 +93,17 @@ int digest(int argc, char** argv) {
             std::string(mrf::mesh::ply_face_property_prefix) + name);
         for (const auto f : m.faces()) d.add(map.first[f]);
       }
+      // The whole halfedge structure, so that iteration orders (around a
+      // vertex, along a border, over the edges) are compared too.
+      d.add(std::uint64_t(m.number_of_halfedges()));
+      for (const auto h : m.halfedges()) {
+        d.add(std::uint64_t(m.target(h).idx()));
+        d.add(std::uint64_t(m.next(h).idx()));
+        d.add(std::uint64_t(m.prev(h).idx()));
+        d.add(std::uint64_t(m.face(h).idx()));
+      }
+      for (const auto v : m.vertices()) d.add(std::uint64_t(m.halfedge(v).idx()));
+      for (const auto f : m.faces()) d.add(std::uint64_t(m.halfedge(f).idx()));
       for (const auto& s : in.skipped_faces) {
         d.add(std::uint64_t(s.index));
         for (const auto v : s.vertices) d.add(std::uint64_t(v));
