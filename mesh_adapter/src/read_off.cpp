@@ -4,6 +4,7 @@
 #include <bit>
 #include <charconv>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -118,6 +119,60 @@ Soup read_off(const std::string& path, std::string_view bytes) {
     return line.substr(0, line.find('#'));
   };
 
+  // The common ASCII records read in place: plain numbers, each ending in
+  // white space, a comment or the end of the file. Anything else (a '+' sign,
+  // a magnitude out of range, too few numbers, a bad token) returns false
+  // with pos and the output as they were, and the record is read again by the
+  // general code below, which gives the value or the message.
+  const char* const end = bytes.data() + bytes.size();
+  const auto ends_token = [&](const char* q) { return q == end || is_space(*q) || *q == '#'; };
+  // The start of the next number on the current line, or null at its end.
+  const auto next_on_line = [&](const char* q) -> const char* {
+    while (q != end && *q != '\n' && is_space(*q)) ++q;
+    return q == end || *q == '\n' || *q == '#' ? nullptr : q;
+  };
+  // Past the rest of the line (comment, extra numbers), up to its '\n'.
+  const auto line_end = [&](const char* q) {
+    const void* eol = std::memchr(q, '\n', static_cast<std::size_t>(end - q));
+    return eol ? static_cast<const char*>(eol) : end;
+  };
+  const auto fast_vertex = [&](std::array<double, 4>& point, std::size_t count) {
+    skip();
+    const char* q = bytes.data() + pos;
+    for (std::size_t c = 0; c < count; ++c) {
+      q = next_on_line(q);
+      if (!q) return false;
+      const auto [stop, ec] = std::from_chars(q, end, point[c]);
+      if (ec != std::errc() || !ends_token(stop)) return false;
+      q = stop;
+    }
+    pos = static_cast<std::size_t>(line_end(q) - bytes.data());
+    return true;
+  };
+  const auto fast_face = [&](std::vector<std::int64_t>& corners) {
+    skip();
+    const char* q = bytes.data() + pos;
+    if (q == end) return false;
+    std::uint64_t size = 0;
+    const auto [stop, ec] = std::from_chars(q, end, size);
+    if (ec != std::errc() || !ends_token(stop)) return false;
+    q = stop;
+    const std::size_t before = corners.size();
+    for (std::uint64_t j = 0; j < size; ++j) {
+      q = next_on_line(q);
+      std::int64_t index = 0;
+      const auto [at, err] = q ? std::from_chars(q, end, index) : std::from_chars_result{q, std::errc::invalid_argument};
+      if (err != std::errc() || !ends_token(at)) {
+        corners.resize(before);
+        return false;
+      }
+      corners.push_back(index);
+      q = at;
+    }
+    pos = static_cast<std::size_t>(line_end(q) - bytes.data());
+    return true;
+  };
+
   Soup soup;
   std::vector<std::string_view> words;  // of the current ASCII record
   // The header counts are not trusted: a vertex takes at least 6 bytes of the
@@ -139,7 +194,7 @@ Soup read_off(const std::string& path, std::string_view bytes) {
         if (entries > 4) throw invalid(where() + ": " + std::to_string(entries) + " colour entries, at most 4");
         for (std::uint32_t c = 0; c < entries; ++c) binary_float();
       }
-    } else {
+    } else if (!fast_vertex(p, coordinates)) {
       split_words(record(), words);
       if (words.size() < coordinates)
         throw invalid("cannot read " + where() + ": " + std::to_string(words.size()) + " numbers, expected " +
@@ -163,7 +218,7 @@ Soup read_off(const std::string& path, std::string_view bytes) {
       const std::uint32_t entries = word();
       if (entries > 4) throw invalid(where() + ": " + std::to_string(entries) + " colour entries, at most 4");
       for (std::uint32_t c = 0; c < entries; ++c) word();
-    } else {
+    } else if (!fast_face(soup.corners)) {
       split_words(record(), words);
       std::uint64_t size = 0;
       const auto [stop, ec] = std::from_chars(words[0].data(), words[0].data() + words[0].size(), size);
