@@ -43,10 +43,14 @@ std::vector<std::uint32_t> breadth_first_order(const SurfaceMesh& mesh) {
 }
 
 // Permutation sorting items by key (ties by original index): new -> old.
-std::vector<std::uint32_t> order_by_key(const std::vector<std::uint32_t>& key) {
+// The keys are vertex indices, below `keys`, so a counting sort, stable by
+// construction, does it in linear time.
+std::vector<std::uint32_t> order_by_key(const std::vector<std::uint32_t>& key, std::size_t keys) {
+  std::vector<std::uint32_t> start(keys + 1, 0);
+  for (const std::uint32_t k : key) ++start[k + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
   std::vector<std::uint32_t> order(key.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  for (std::uint32_t i = 0; i < key.size(); ++i) order[start[key[i]]++] = i;
   return order;
 }
 
@@ -77,13 +81,13 @@ MeshArrays build_mesh_arrays(const SurfaceMesh& mesh, bool edge_geometry) {
     for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) k = std::min(k, iv[v.idx()]);
     key[f.idx()] = k;
   }
-  const std::vector<std::uint32_t> face_old = order_by_key(key);
+  const std::vector<std::uint32_t> face_old = order_by_key(key, m.nv);
   std::vector<std::uint32_t> face_new(m.nf);
   for (std::uint32_t i = 0; i < m.nf; ++i) face_new[face_old[i]] = i;
   key.assign(m.ne, 0);
   for (auto e : mesh.edges())
     key[e.idx()] = std::min(iv[mesh.vertex(e, 0).idx()], iv[mesh.vertex(e, 1).idx()]);
-  const std::vector<std::uint32_t> edge_old = order_by_key(key);
+  const std::vector<std::uint32_t> edge_old = order_by_key(key, m.nv);
   std::vector<std::uint32_t> edge_new(m.ne);
   for (std::uint32_t i = 0; i < m.ne; ++i) edge_new[edge_old[i]] = i;
 
