@@ -80,6 +80,19 @@ class PlyCursor {
   double read_ascii(PlyType type) {
     while (pos_ < data_.size() && is_space(data_[pos_])) ++pos_;
     if (pos_ == data_.size()) fail("unexpected end of file");
+    // A plain number ending in white space or the end of the data is read in
+    // place; anything else again as a whole token below, for its message.
+    {
+      const char* const first = data_.data() + pos_;
+      const char* const last = data_.data() + data_.size();
+      double value = 0;
+      const auto [stop, ec] = std::from_chars(first, last, value);
+      if (ec == std::errc() && (stop == last || is_space(*stop)) &&
+          (type == PlyType::Float32 || type == PlyType::Float64 || value == std::floor(value))) {
+        pos_ += static_cast<std::size_t>(stop - first);
+        return value;
+      }
+    }
     const std::size_t start = pos_;
     while (pos_ < data_.size() && !is_space(data_[pos_])) ++pos_;
     const std::string_view token = data_.substr(start, pos_ - start);
