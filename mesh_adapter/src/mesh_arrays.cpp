@@ -125,17 +125,16 @@ MeshArrays build_mesh_arrays(const SurfaceMesh& mesh, bool edge_geometry) {
   m.face_begin[m.nf] = static_cast<std::uint32_t>(m.corners.size());
 
   // Edges.
-  m.edges.assign(m.ne, EdgeRecord{{0, 0}, 0.0, {0, 0, 0, 0, 0, 0}});
+  // Each record written once, while its cache line is at hand, rather than
+  // zeroed for the whole array first.
+  m.edges.reserve(m.ne);
   double total_length = 0.0;
   for (std::uint32_t ei = 0; ei < m.ne; ++ei) {
     const auto h = mesh.halfedge(EI(edge_old[ei]));
     const std::uint32_t a = iv[mesh.source(h).idx()], b = iv[mesh.target(h).idx()];
-    EdgeRecord& rec = m.edges[ei];
-    rec.vertex[0] = a;
-    rec.vertex[1] = b;
     const Eigen::Vector3d d = m.pos[b] - m.pos[a];
     const double len = d.norm();
-    rec.length = len;
+    EdgeRecord& rec = m.edges.emplace_back(EdgeRecord{{a, b}, len, {0, 0, 0, 0, 0, 0}});
     total_length += len;
     if (!edge_geometry || len <= 0.0) continue;
     const auto f1 = mesh.face(h), f2 = mesh.face(mesh.opposite(h));
