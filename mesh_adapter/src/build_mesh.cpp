@@ -19,8 +19,8 @@ using Vertex = SurfaceMesh::Vertex_index;
 using Halfedge = SurfaceMesh::Halfedge_index;
 using Face = SurfaceMesh::Face_index;
 
-// Room in the mesh's arrays for `vertices` vertices (capped below the index
-// limit), `edges` edges and `faces` faces.
+// The most edges or faces the arrays are sized for: a halfedge index is twice
+// its edge's, and both are 32-bit.
 constexpr std::size_t most_elements = std::numeric_limits<std::uint32_t>::max() / 2;
 
 // The vertices of point(i), i < n, checked finite.
@@ -43,14 +43,15 @@ void add_vertices(MeshInput& input, const std::string& path, std::size_t n, Poin
 // same faces are refused, and the kept ones get the same edge, halfedge and
 // face indices, next and previous halfedges and vertex halfedges, so that
 // every traversal of the mesh visits its elements in the same order. It
-// differs in cost only: the edge and face arrays grow in blocks rather than
-// one element at a time, and the per-face scratch vectors are kept between
-// faces instead of allocated for each.
+// differs in cost only: the edge and face arrays are sized up front and grow
+// in blocks rather than one element at a time, and the per-face scratch
+// vectors are kept between faces instead of allocated for each.
 class FaceBuilder {
  public:
   // `edges` and `faces` are the expected counts, reserved up front.
-  FaceBuilder(SurfaceMesh& mesh, std::size_t edges, std::size_t faces)
+  FaceBuilder(SurfaceMesh& mesh, const std::string& path, std::size_t edges, std::size_t faces)
       : mesh_(mesh),
+        path_(path),
         edge_capacity_(std::clamp<std::size_t>(edges, 1, most_elements)),
         face_capacity_(std::clamp<std::size_t>(faces, 1, most_elements)) {
     resize_mesh(edge_capacity_, face_capacity_);
@@ -177,8 +178,10 @@ class FaceBuilder {
   // A new edge from a to b; returns its halfedge into b.
   Halfedge new_edge(Vertex a, Vertex b) {
     if (edges_ == edge_capacity_) {
-      if (edge_capacity_ >= most_elements) throw Error("too many edges");
-      edge_capacity_ = std::min(2 * edge_capacity_, most_elements);
+      if (edge_capacity_ >= most_elements) throw Error(path_ + ": too many edges");
+      // Small steps: resizing writes every new slot, and the vector's storage
+      // grows geometrically anyway, so the slots past those used stay few.
+      edge_capacity_ = std::min(edge_capacity_ + edge_capacity_ / 8 + 1024, most_elements);
       resize_mesh(edge_capacity_, face_capacity_);
     }
     const Halfedge h(static_cast<SurfaceMesh::size_type>(2 * edges_++));
@@ -190,8 +193,8 @@ class FaceBuilder {
 
   Face new_face() {
     if (faces_ == face_capacity_) {
-      if (face_capacity_ >= most_elements) throw Error("too many faces");
-      face_capacity_ = std::min(2 * face_capacity_, most_elements);
+      if (face_capacity_ >= most_elements) throw Error(path_ + ": too many faces");
+      face_capacity_ = std::min(face_capacity_ + face_capacity_ / 8 + 1024, most_elements);
       resize_mesh(edge_capacity_, face_capacity_);
     }
     return Face(static_cast<SurfaceMesh::size_type>(faces_++));
@@ -215,6 +218,7 @@ class FaceBuilder {
   }
 
   SurfaceMesh& mesh_;
+  const std::string& path_;  // for messages
   std::size_t edges_ = 0, faces_ = 0;  // in use
   std::size_t edge_capacity_, face_capacity_;
   std::vector<Halfedge> halfedges_;  // of the face being added, side i from corner i to corner i + 1
@@ -232,7 +236,7 @@ std::vector<std::size_t> add_faces(MeshInput& input, const std::string& path, st
   const std::size_t n = mesh.number_of_vertices();
   // A closed mesh has one edge per two face corners; an open one more, for
   // which the edge arrays grow.
-  FaceBuilder builder(mesh, corner_count / 2 + 1, count);
+  FaceBuilder builder(mesh, path, corner_count / 2 + 1, count);
   std::size_t degenerate = 0, rejected = 0, first_degenerate = 0, first_rejected = 0;
   std::vector<Vertex> corners, distinct;
   std::vector<std::size_t> kept;  // file index of each face of the mesh
