@@ -122,8 +122,9 @@ Soup read_off(const std::string& path, std::string_view bytes) {
   // The common ASCII records read in place: plain numbers, each ending in
   // white space, a comment or the end of the file. Anything else (a '+' sign,
   // a magnitude out of range, too few numbers, a bad token) returns false
-  // with pos and the output as they were, and the record is read again by the
-  // general code below, which gives the value or the message.
+  // with the output as it was and pos past white space and comments only, and
+  // the record is read again by the general code below, which gives the value
+  // or the message.
   const char* const end = bytes.data() + bytes.size();
   const auto ends_token = [&](const char* q) { return q == end || is_space(*q) || *q == '#'; };
   // The start of the next number on the current line, or null at its end.
