@@ -4,7 +4,8 @@
 // skipping faces with a repeated vertex or refused by add_face) on inputs that
 // reach every branch of the face insertion: faces refused at non-manifold
 // vertices and edges, holes closed in any order, patches relinked around a
-// vertex with several fans, polygons, duplicates and flipped faces.
+// vertex with several fans, polygons, duplicates and flipped faces. Then the
+// number forms the text readers take.
 
 #include <mrf/mesh/read_mesh.hpp>
 
@@ -16,6 +17,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "temp_dir.hpp"
 
 using namespace mrf::mesh;
 
@@ -141,4 +144,61 @@ TEST(ReadMeshBuilder, PolygonsAndFansAtOneVertex) {
   for (std::uint32_t k : {0u, 4u, 2u, 6u, 1u, 5u, 3u, 7u}) fan.push_back({0, 1 + k, 1 + (k + 1) % ring});
   fan.push_back({0, 2, 1});  // reversed copy of a face
   expect_same_build(1 + ring, fan, "fan");
+}
+
+// The text readers take plain numbers in place and hand anything else to the
+// token reader: both give the same points and faces, and the token reader the
+// messages.
+TEST(ReadMeshText, NumbersInEveryFormReadAlike) {
+  const auto expect_tetra_faces = [](const MeshInput& in, const std::string& what) {
+    ASSERT_EQ(in.mesh.number_of_vertices(), 4u) << what;
+    const double expected[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    for (std::uint32_t i = 0; i < 4; ++i)
+      for (int c = 0; c < 3; ++c)
+        EXPECT_EQ(in.mesh.point(SurfaceMesh::Vertex_index(i))[c], expected[i][c]) << what << ", vertex " << i;
+    ASSERT_EQ(in.mesh.number_of_faces(), 2u) << what;
+    std::vector<std::uint32_t> corners;
+    for (const auto f : in.mesh.faces())
+      for (const auto v : in.mesh.vertices_around_face(in.mesh.halfedge(f))) corners.push_back(v.idx());
+    // Each face from its first corner: its halfedge runs from the last corner to the first.
+    EXPECT_EQ(corners, (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3})) << what;
+  };
+  // Signs, exponents, tabs, CR LF, comments right after a number, extra numbers.
+  expect_tetra_faces(read_mesh_data("OFF\n4 2 0\n0 0 0\n+1 -0e5 0.0e0\n0 1.0e0 0#c\n0\t0\t1 9 9\r\n"
+                                    "3 0 1 2\n3\t0 2 3 # c\r\n",
+                                    "off", "a.off"),
+                     "OFF");
+  expect_tetra_faces(read_mesh_data("v 0 0 0\nv +1 0 0\nv 0 1e0 0 1\r\nv\t0 0 1\nf 1/1/1 2//2 3\nf -4 3/3 4\r\n",
+                                    "obj", "a.obj"),
+                     "OBJ");
+  expect_tetra_faces(read_mesh_data("ply\nformat ascii 1.0\nelement vertex 4\nproperty double x\nproperty double y\n"
+                                    "property double z\nelement face 2\nproperty list uchar int vertex_indices\n"
+                                    "end_header\n0 0 0\n+1 0 0\n0 1e0 0\r\n0\t0 1\n3 0 1 +2\n3 0 2 3",
+                                    "ply", "a.ply"),
+                     "PLY");
+  // Tokens that are not plain numbers.
+  EXPECT_EQ(mrf::test::error_of([] { read_mesh_data("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1.5.3 0\n3 0 1 2\n", "off", "b.off"); }),
+            "b.off: not a valid OFF file (vertex 2 of 3: not a number: '1.5.3')");
+  EXPECT_EQ(mrf::test::error_of([] { read_mesh_data("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 # 0\n3 0 1 2\n", "off", "c.off"); }),
+            "c.off: not a valid OFF file (cannot read vertex 2 of 3: 2 numbers, expected 3)");
+  EXPECT_EQ(mrf::test::error_of([] { read_mesh_data("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n", "off", "d.off"); }),
+            "d.off: not a valid OFF file (cannot read face 0 of 1: 3 vertices, 2 numbers on its line)");
+  EXPECT_EQ(mrf::test::error_of([] { read_mesh_data("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1x 2\n", "off", "e.off"); }),
+            "e.off: not a valid OFF file (face 0 of 1: '1x' is not a vertex index)");
+  EXPECT_EQ(mrf::test::error_of([] { read_mesh_data("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2x/1 3\n", "obj", "f.obj"); }),
+            "f.obj:4: bad face vertex '2x/1'");
+  EXPECT_EQ(mrf::test::error_of([] {
+              read_mesh_data("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                             "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                             "0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n",
+                             "ply", "g.ply");
+            }),
+            "g.ply: not a valid PLY file (face 0: not an integer: '1.5')");
+  // Out of range: infinite coordinates (refused as such), indices out of range.
+  EXPECT_EQ(mrf::test::error_of([] { read_mesh_data("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1e999 0\n3 0 1 2\n", "off", "h.off"); }),
+            "h.off: vertex 2 has a non-finite coordinate");
+  EXPECT_EQ(mrf::test::error_of([] {
+              read_mesh_data("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 99999999999999999999\n", "off", "i.off");
+            }),
+            "i.off: face 0 has vertex index 9223372036854775807, out of range [0, 3)");
 }
