@@ -58,18 +58,25 @@ std::vector<SiteIndex> breadth_first_order(const SiteGraph& graph) {
   const std::size_t n = graph.size();
   std::vector<SiteIndex> order;
   order.reserve(n);
-  std::vector<bool> seen(n, false);
-  for (SiteIndex root = 0; root < n; ++root) {
-    if (seen[root]) continue;
-    seen[root] = true;
+  std::vector<std::uint32_t> mark(n, 0);  // the last search that reached each site, 0: none
+  std::uint32_t search = 0;
+  // Appends the sites of root's component to order, breadth first (order is
+  // the queue); returns the last site reached.
+  const auto visit = [&](SiteIndex root) {
+    const std::size_t first = order.size();
+    mark[root] = ++search;
     order.push_back(root);
-    // order itself is the queue: [head, end) is the frontier.
-    for (std::size_t head = order.size() - 1; head < order.size(); ++head)
+    for (std::size_t head = first; head < order.size(); ++head)
       for (const SiteIndex t : graph.neighbours(order[head]))
-        if (!seen[t]) {
-          seen[t] = true;
-          order.push_back(t);
-        }
+        if (mark[t] != search) mark[t] = search, order.push_back(t);
+    return order.back();
+  };
+  for (SiteIndex root = 0; root < n; ++root) {
+    if (mark[root] != 0) continue;
+    const std::size_t first = order.size();
+    const SiteIndex far = visit(root);
+    order.resize(first);
+    visit(far);
   }
   return order;
 }

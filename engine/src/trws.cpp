@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <mrf/error.hpp>
+#include <mrf/site_order.hpp>
 
 #include "clique_relations.hpp"
 
@@ -30,41 +31,6 @@ struct Chains {
   std::vector<std::uint32_t> lower;    // entries of each row whose position is lower
 };
 
-// Breadth-first order of the sites, component by component, neighbours in
-// increasing index, each component from a far site (the last one reached from
-// its lowest site): neighbouring sites get near positions, so the monotonic
-// chains run along the surface, and on a path one chain covers every relation.
-std::vector<SiteIndex> breadth_first_order(const SiteGraph& g) {
-  const std::size_t n = g.size();
-  const auto offsets = g.neighbour_offsets();
-  const auto neighbours = g.neighbour_sites();
-  std::vector<SiteIndex> order;
-  order.reserve(n);
-  std::vector<std::uint32_t> mark(n, 0);  // the last search that reached each site, 0: none
-  std::uint32_t search = 0;
-  // Appends the sites of root's component to order, breadth first; returns the last.
-  const auto visit = [&](SiteIndex root) {
-    const std::size_t first = order.size();
-    ++search;
-    mark[root] = search;
-    order.push_back(root);
-    for (std::size_t head = first; head < order.size(); ++head) {
-      const SiteIndex s = order[head];
-      for (std::uint32_t k = offsets[s]; k < offsets[s + 1]; ++k)
-        if (mark[neighbours[k]] != search) mark[neighbours[k]] = search, order.push_back(neighbours[k]);
-    }
-    return order.back();
-  };
-  for (SiteIndex root = 0; root < n; ++root) {
-    if (mark[root] != 0) continue;
-    const std::size_t first = order.size();
-    const SiteIndex far = visit(root);
-    order.resize(first);
-    visit(far);
-  }
-  return order;
-}
-
 Chains chains_of(const Energy& energy) {
   const SiteGraph& g = energy.graph();
   const std::size_t n = g.size();
@@ -72,6 +38,9 @@ Chains chains_of(const Energy& energy) {
   const auto neighbours = g.neighbour_sites();
   constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
   Chains c;
+  // Chains along a breadth-first order: neighbouring sites get near
+  // positions, so the monotonic chains run along the surface, and on a path
+  // one chain covers every relation.
   c.site_of = breadth_first_order(g);
   std::vector<SiteIndex> position(n);
   for (SiteIndex p = 0; p < n; ++p) position[c.site_of[p]] = p;

@@ -54,7 +54,6 @@ TEST(SiteOrder, BreadthFirstOrderIsAPermutationWithNeighboursNearby) {
   std::vector<SiteIndex> all(g.size());
   std::iota(all.begin(), all.end(), SiteIndex{0});
   EXPECT_EQ(sorted, all);
-  EXPECT_EQ(order.front(), 0u);
   // Renumbered, a site's neighbours lie within a few breadth-first levels (a
   // level of this torus has at most 4·64 sites); shuffled, they do not.
   const SiteGraph r = permute_sites(g, order);
@@ -68,10 +67,13 @@ TEST(SiteOrder, BreadthFirstOrderIsAPermutationWithNeighboursNearby) {
 }
 
 TEST(SiteOrder, BreadthFirstOrderCoversEveryComponent) {
-  // Two triangles and an isolated site, listed out of order.
+  // A triangle, two isolated sites and a pair, listed out of order: each
+  // component from the last site a search from its lowest site reaches.
   const SiteGraph g(7, {{5, 6}}, {{4, 2, 0}});
-  const std::vector<SiteIndex> order = breadth_first_order(g);
-  EXPECT_EQ(order, (std::vector<SiteIndex>{0, 2, 4, 1, 3, 5, 6}));
+  EXPECT_EQ(breadth_first_order(g), (std::vector<SiteIndex>{4, 0, 2, 1, 3, 6, 5}));
+  // A path 0 - 1 - 2 - 3 - 4 is run from its end 4.
+  const SiteGraph path(5, {{0, 1}, {1, 2}, {2, 3}, {3, 4}}, {});
+  EXPECT_EQ(breadth_first_order(path), (std::vector<SiteIndex>{4, 3, 2, 1, 0}));
 }
 
 TEST(SiteOrder, PermuteSitesKeepsEveryCliqueAndWeight) {

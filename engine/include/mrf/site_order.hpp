@@ -41,11 +41,13 @@ inline SiteOrder parse_site_order(std::string_view name) { return parse_enum(sit
 /// together are then far apart in memory. O(#neighbour entries).
 bool has_poor_locality(const SiteGraph& graph);
 
-/// A breadth-first order of the sites: from the lowest-indexed site not yet
-/// visited, its neighbours in increasing index, level by level, component
-/// after component. order[i] is the input index of the site placed i-th.
-/// Neighbours are then at most about one breadth-first level apart, which on a
-/// surface mesh of n sites is O(√n) indices. Linear time, deterministic.
+/// A breadth-first order of the sites, component by component (in order of
+/// their lowest-indexed site), each from a far site: the last one a first
+/// breadth-first search from the component's lowest site reaches; within a
+/// level, each site's neighbours in increasing index. order[i] is the input
+/// index of the site placed i-th. Neighbours are then at most about one level
+/// apart, which on a surface mesh of n sites is O(√n) indices, and starting
+/// far keeps the levels narrow. Linear time, deterministic.
 std::vector<SiteIndex> breadth_first_order(const SiteGraph& graph);
 
 /// The graph with its sites renumbered: site order[i] of `graph` becomes site
