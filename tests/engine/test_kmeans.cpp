@@ -149,3 +149,35 @@ TEST(KMeans, SameResultOnAnyNumberOfThreads) {
     EXPECT_NEAR(one.centres(c, 0), sum / static_cast<double>(count), 1e-9) << c;
   }
 }
+
+// The Lloyd passes over large scalar fields take two chunks of 65,536 values
+// at a time: an odd number of chunks, a short last chunk and every C with a
+// kernel of its own (1 to 8) or without (9) give the labels of the generic
+// path, on one thread and on three.
+TEST(KMeans, LloydPassesMatchGenericLloydOnAnyChunkLayout) {
+  const Eigen::Index chunk = Eigen::Index{1} << 16;
+  for (const Eigen::Index n : {2 * chunk + 5, 3 * chunk + 1234, 4 * chunk}) {
+    Eigen::MatrixXd y(n, 1);
+    SplitMix64 rng(static_cast<std::uint64_t>(n));
+    for (Eigen::Index i = 0; i < n; ++i) y(i, 0) = static_cast<double>(i % 9) + 2.5 * (rng.uniform() - 0.5);
+    Eigen::MatrixXd y2 = Eigen::MatrixXd::Zero(n, 2);
+    y2.col(0) = y.col(0);
+    for (const int C : {1, 3, 8, 9}) {
+      KMeansOptions o;
+      o.seed = 5;
+      o.restarts = 1;
+      o.max_iterations = 12;  // passes only: the sorted iterations start later at this size
+      const KMeansResult generic = kmeans(y2, C, o);
+      for (const int threads : {1, 3}) {
+        o.threads = threads;
+        const KMeansResult r = kmeans(y, C, o);
+        Eigen::Index differ = 0;
+        for (Eigen::Index i = 0; i < n; ++i) differ += r.labels[i] != generic.labels[i];
+        EXPECT_EQ(differ, 0) << "n " << n << " C " << C << " threads " << threads;
+        EXPECT_EQ(r.iterations, generic.iterations) << "n " << n << " C " << C;
+        for (int c = 0; c < C; ++c)
+          EXPECT_NEAR(r.centres(c, 0), generic.centres(c, 0), 1e-9 * (1.0 + std::abs(generic.centres(c, 0))));
+      }
+    }
+  }
+}
