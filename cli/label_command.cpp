@@ -113,7 +113,8 @@ int run_label(const LabelArgs& a) {
   const std::vector<mrf::SiteIndex> sites = mrf::mesh::input_sites(input, kind);
   OutputSet written;
   written.write(a.out, [&] {
-    mrf::mesh::write_labelled_mesh(a.out, input, kind, result.labels, format, !a.ascii, result.confidence);
+    mrf::mesh::write_labelled_mesh(a.out, input, kind, result.labels, format, !a.ascii, result.confidence,
+                                   a.model.threads);
   });
   written.write(a.model.labels_file, [&] { write_per_input_element(a.model.labels_file, sites, result.labels); });
   written.write(a.model.confidence_file,

@@ -13,6 +13,8 @@
 #include <mrf/mesh/palette.hpp>
 #include <mrf/text_io.hpp>
 
+#include "threads.hpp"
+
 namespace mrf::mesh {
 namespace {
 
@@ -31,7 +33,7 @@ std::array<std::uint8_t, 3> colour_of(int label) {
 // header order; each record ends with end_record().
 class PlyBody {
  public:
-  explicit PlyBody(bool binary) : binary_(binary) {}
+  PlyBody(bool binary, std::string& text) : binary_(binary), text_(text) {}
 
   template <typename T>
   void put(T value) {
@@ -55,13 +57,12 @@ class PlyBody {
     if (!binary_) text_ += '\n';
     at_line_start_ = true;
   }
-  const std::string& str() const { return text_; }
   void reserve(std::size_t bytes) { text_.reserve(bytes); }
 
  private:
   bool binary_;
   bool at_line_start_ = true;
-  std::string text_;
+  std::string& text_;
 };
 
 constexpr const char* colour_label_properties =
@@ -76,22 +77,59 @@ void check_faces(const std::string& path, const SurfaceMesh& mesh) {
 // An element's label as written: -1 for no site.
 int label_of(SiteIndex site, std::span<const std::uint8_t> labels) { return site == no_site ? -1 : labels[site]; }
 
-// Calls fn(corners, site) for every face of the file in file order: the mesh's
-// faces (site = face index) with the skipped ones (site = no_site) between them.
-template <typename Fn>
-void for_each_input_face(const SurfaceMesh& mesh, std::span<const SkippedFace> skipped, Fn&& fn) {
-  std::vector<std::uint32_t> corners;
-  std::size_t next_skipped = 0, file_index = 0;
-  for (const auto f : mesh.faces()) {
-    for (; next_skipped < skipped.size() && skipped[next_skipped].index == file_index; ++next_skipped, ++file_index)
-      fn(std::span<const std::uint32_t>(skipped[next_skipped].vertices), no_site);
-    corners.clear();
-    for (const auto v : mesh.vertices_around_face(mesh.halfedge(f))) corners.push_back(v.idx());
-    fn(std::span<const std::uint32_t>(corners), static_cast<SiteIndex>(f.idx()));
-    ++file_index;
+// Faces per task of the writers: enough to amortise a task, few enough to
+// share the faces between threads.
+constexpr std::size_t face_chunk = std::size_t{1} << 16;
+
+// Where each skipped face goes in file order: before[k] is the mesh face that
+// skipped face k precedes, the number of faces for those after the last one.
+std::vector<std::size_t> skipped_positions(std::size_t faces, std::span<const SkippedFace> skipped) {
+  std::vector<std::size_t> before(skipped.size(), faces);
+  std::size_t face = 0, file_index = 0;  // file_index: the file index of mesh face `face`
+  for (std::size_t k = 0; k < skipped.size(); ++k) {
+    const std::size_t index = skipped[k].index;
+    if (index < file_index || face + (index - file_index) >= faces) break;  // these go after the last face
+    face += index - file_index;
+    before[k] = face;
+    file_index = index + 1;
   }
-  for (; next_skipped < skipped.size(); ++next_skipped)
-    fn(std::span<const std::uint32_t>(skipped[next_skipped].vertices), no_site);
+  return before;
+}
+
+// Calls fn(corners, site) for the faces of the file in file order from mesh
+// face `first` to mesh face `last` (excluded): each mesh face (site = face
+// index) after the skipped ones just before it (site = no_site), and after
+// the last mesh face the skipped faces after it when `last` is the end.
+// before: skipped_positions.
+template <typename Fn>
+void for_each_input_face(const SurfaceMesh& mesh, std::span<const SkippedFace> skipped,
+                         const std::vector<std::size_t>& before, std::size_t first, std::size_t last, Fn&& fn) {
+  std::vector<std::uint32_t> corners;
+  std::size_t next = static_cast<std::size_t>(std::lower_bound(before.begin(), before.end(), first) - before.begin());
+  for (std::size_t j = first; j < last; ++j) {
+    for (; next < skipped.size() && before[next] == j; ++next)
+      fn(std::span<const std::uint32_t>(skipped[next].vertices), no_site);
+    corners.clear();
+    const auto f = SurfaceMesh::Face_index(static_cast<SurfaceMesh::size_type>(j));
+    for (const auto v : mesh.vertices_around_face(mesh.halfedge(f))) corners.push_back(v.idx());
+    fn(std::span<const std::uint32_t>(corners), static_cast<SiteIndex>(j));
+  }
+  if (last == mesh.number_of_faces())
+    for (; next < skipped.size(); ++next) fn(std::span<const std::uint32_t>(skipped[next].vertices), no_site);
+}
+
+// The text of a file section written in fixed chunks of its elements on up
+// to `threads` threads: part(text, first, last) appends elements [first,
+// last) to text. The chunks do not depend on the thread count, nor the text.
+template <typename Part>
+std::vector<std::string> chunked(std::size_t elements, int threads, Part&& part) {
+  const std::size_t chunks = std::max<std::size_t>(1, mrf::detail::chunk_count(elements, face_chunk));
+  std::vector<std::string> texts(chunks);
+  mrf::detail::run_tasks(mrf::detail::worker_count(threads, chunks), chunks, [&](std::size_t task, std::size_t) {
+    const std::size_t first = task * face_chunk;
+    part(texts[task], std::min(first, elements), std::min(elements, first + face_chunk));
+  });
+  return texts;
 }
 
 // What every format writes: the mesh, its skipped faces, the labels, and for
@@ -107,39 +145,26 @@ struct Labelled {
   std::size_t face_count = 0;                          // faces of the file
   std::span<const double> quality;                     // empty, or one per site (PLY only)
   std::vector<double> vertex_quality;                  // with quality, vertex and edge kinds: one per vertex
+  std::vector<std::size_t> skipped_before;             // skipped_positions
+  int threads = 1;
 };
+
+// The text of a whole file: its pieces in order.
+using Pieces = std::vector<std::string>;
+
+void append(Pieces& out, std::vector<std::string>&& pieces) {
+  for (std::string& p : pieces) out.push_back(std::move(p));
+}
 
 // The quality of an element: 0 for no site.
 float quality_of(SiteIndex site, std::span<const double> quality) {
   return site == no_site ? 0.0f : static_cast<float>(quality[site]);
 }
 
-std::string ply_file(const Labelled& in, bool binary) {
+Pieces ply_file(const Labelled& in, bool binary) {
   const SurfaceMesh& mesh = in.mesh;
   const bool vertex_colours = in.kind != SiteKind::face, face_colours = in.kind == SiteKind::face;
   const bool quality = !in.quality.empty();
-  PlyBody body(binary);
-  body.reserve(mesh.number_of_vertices() * 36 + in.face_count * 20 + in.edge_sites.size() * 16);
-  for (const auto v : mesh.vertices()) {
-    const Point& p = mesh.point(v);
-    body.put(p.x()), body.put(p.y()), body.put(p.z());
-    if (vertex_colours) body.colour_and_label(in.vertex_labels[v.idx()]);
-    if (vertex_colours && quality) body.put(static_cast<float>(in.vertex_quality[v.idx()]));
-    body.end_record();
-  }
-  for_each_input_face(mesh, in.skipped, [&](std::span<const std::uint32_t> corners, SiteIndex site) {
-    body.put(static_cast<std::uint8_t>(corners.size()));
-    for (const std::uint32_t c : corners) body.put(static_cast<std::int32_t>(c));
-    if (face_colours) body.colour_and_label(label_of(site, in.labels));
-    if (face_colours && quality) body.put(quality_of(site, in.quality));
-    body.end_record();
-  });
-  for (std::size_t i = 0; i < in.edge_sites.size(); ++i) {
-    body.put(static_cast<std::int32_t>(in.edge_vertices[i][0])), body.put(static_cast<std::int32_t>(in.edge_vertices[i][1]));
-    body.colour_and_label(label_of(in.edge_sites[i], in.labels));
-    if (quality) body.put(quality_of(in.edge_sites[i], in.quality));
-    body.end_record();
-  }
   const char* comment = in.kind == SiteKind::vertex ? "meshmrf vertex labels"
                         : in.kind == SiteKind::face ? "meshmrf face labels"
                                                     : "meshmrf edge labels (vertices: majority of incident edges)";
@@ -154,35 +179,78 @@ std::string ply_file(const Labelled& in, bool binary) {
     header += "element edge " + std::to_string(in.edge_sites.size()) +
               "\nproperty int vertex1\nproperty int vertex2\n" + colour_label_properties + quality_property;
   header += "end_header\n";
-  return header + body.str();
-}
-
-std::string off_file(const Labelled& in) {
-  const SurfaceMesh& mesh = in.mesh;
-  const bool face_colours = in.kind == SiteKind::face;
-  std::string out = face_colours ? "OFF\n" : "COFF\n";
-  out.reserve(mesh.number_of_vertices() * 64 + in.face_count * 32);
-  out += std::to_string(mesh.number_of_vertices()) + ' ' + std::to_string(in.face_count) + " 0\n";
-  for (const auto v : mesh.vertices()) {
-    const Point& p = mesh.point(v);
-    put_number(out, p.x()), out += ' ', put_number(out, p.y()), out += ' ', put_number(out, p.z());
-    if (!face_colours) {
-      for (const unsigned c : label_colour(in.vertex_labels[v.idx()])) out += ' ', put_number(out, c);
-      out += " 255";
+  Pieces out;
+  out.push_back(std::move(header));
+  append(out, chunked(mesh.number_of_vertices(), in.threads, [&](std::string& text, std::size_t first, std::size_t last) {
+    PlyBody body(binary, text);
+    body.reserve((last - first) * 36);
+    for (std::size_t i = first; i < last; ++i) {
+      const Point& p = mesh.point(SurfaceMesh::Vertex_index(static_cast<SurfaceMesh::size_type>(i)));
+      body.put(p.x()), body.put(p.y()), body.put(p.z());
+      if (vertex_colours) body.colour_and_label(in.vertex_labels[i]);
+      if (vertex_colours && quality) body.put(static_cast<float>(in.vertex_quality[i]));
+      body.end_record();
     }
-    out += '\n';
-  }
-  for_each_input_face(mesh, in.skipped, [&](std::span<const std::uint32_t> corners, SiteIndex site) {
-    put_number(out, corners.size());
-    for (const std::uint32_t c : corners) out += ' ', put_number(out, c);
-    if (face_colours)
-      for (const unsigned c : colour_of(label_of(site, in.labels))) out += ' ', put_number(out, c);
-    out += '\n';
-  });
+  }));
+  append(out, chunked(mesh.number_of_faces(), in.threads, [&](std::string& text, std::size_t first, std::size_t last) {
+    PlyBody body(binary, text);
+    body.reserve((last - first) * 20);
+    for_each_input_face(mesh, in.skipped, in.skipped_before, first, last,
+                        [&](std::span<const std::uint32_t> corners, SiteIndex site) {
+                          body.put(static_cast<std::uint8_t>(corners.size()));
+                          for (const std::uint32_t c : corners) body.put(static_cast<std::int32_t>(c));
+                          if (face_colours) body.colour_and_label(label_of(site, in.labels));
+                          if (face_colours && quality) body.put(quality_of(site, in.quality));
+                          body.end_record();
+                        });
+  }));
+  append(out, chunked(in.edge_sites.size(), in.threads, [&](std::string& text, std::size_t first, std::size_t last) {
+    PlyBody body(binary, text);
+    body.reserve((last - first) * 16);
+    for (std::size_t i = first; i < last; ++i) {
+      body.put(static_cast<std::int32_t>(in.edge_vertices[i][0])),
+          body.put(static_cast<std::int32_t>(in.edge_vertices[i][1]));
+      body.colour_and_label(label_of(in.edge_sites[i], in.labels));
+      if (quality) body.put(quality_of(in.edge_sites[i], in.quality));
+      body.end_record();
+    }
+  }));
   return out;
 }
 
-std::string obj_file(const Labelled& in) {
+Pieces off_file(const Labelled& in) {
+  const SurfaceMesh& mesh = in.mesh;
+  const bool face_colours = in.kind == SiteKind::face;
+  Pieces out;
+  out.push_back(std::string(face_colours ? "OFF\n" : "COFF\n") + std::to_string(mesh.number_of_vertices()) + ' ' +
+                std::to_string(in.face_count) + " 0\n");
+  append(out, chunked(mesh.number_of_vertices(), in.threads, [&](std::string& text, std::size_t first, std::size_t last) {
+    text.reserve((last - first) * 64);
+    for (std::size_t i = first; i < last; ++i) {
+      const Point& p = mesh.point(SurfaceMesh::Vertex_index(static_cast<SurfaceMesh::size_type>(i)));
+      put_number(text, p.x()), text += ' ', put_number(text, p.y()), text += ' ', put_number(text, p.z());
+      if (!face_colours) {
+        for (const unsigned c : label_colour(in.vertex_labels[i])) text += ' ', put_number(text, c);
+        text += " 255";
+      }
+      text += '\n';
+    }
+  }));
+  append(out, chunked(mesh.number_of_faces(), in.threads, [&](std::string& text, std::size_t first, std::size_t last) {
+    text.reserve((last - first) * 32);
+    for_each_input_face(mesh, in.skipped, in.skipped_before, first, last,
+                        [&](std::span<const std::uint32_t> corners, SiteIndex site) {
+                          put_number(text, corners.size());
+                          for (const std::uint32_t c : corners) text += ' ', put_number(text, c);
+                          if (face_colours)
+                            for (const unsigned c : colour_of(label_of(site, in.labels))) text += ' ', put_number(text, c);
+                          text += '\n';
+                        });
+  }));
+  return out;
+}
+
+Pieces obj_file(const Labelled& in) {
   const SurfaceMesh& mesh = in.mesh;
   const bool face_labels = in.kind == SiteKind::face;
   std::string out = std::string("# meshmrf ") + std::string(to_string(in.kind)) + " labels" +
@@ -196,7 +264,8 @@ std::string obj_file(const Labelled& in) {
     out += '\n';
   }
   int run = -2;  // label of the current run of faces
-  for_each_input_face(mesh, in.skipped, [&](std::span<const std::uint32_t> corners, SiteIndex site) {
+  for_each_input_face(mesh, in.skipped, in.skipped_before, 0, mesh.number_of_faces(),
+                      [&](std::span<const std::uint32_t> corners, SiteIndex site) {
     if (face_labels) {
       const int label = label_of(site, in.labels);
       if (label != run) {
@@ -209,12 +278,12 @@ std::string obj_file(const Labelled& in) {
     for (const std::uint32_t c : corners) out += ' ', put_number(out, std::uint64_t{c} + 1);
     out += '\n';
   });
-  return out;
+  return {std::move(out)};
 }
 
 void write_labelled(const std::string& path, const SurfaceMesh& mesh, const MeshInput* input, SiteKind kind,
                     std::span<const std::uint8_t> labels, MeshFormat format, bool binary,
-                    std::span<const double> quality) {
+                    std::span<const double> quality, int threads) {
   if (mesh.has_garbage()) throw Error(path + ": cannot write a mesh with removed elements");
   const std::size_t n = site_count(mesh, kind);
   if (labels.size() != n)
@@ -231,7 +300,8 @@ void write_labelled(const std::string& path, const SurfaceMesh& mesh, const Mesh
         throw Error(path + ": face " + std::to_string(f.index) + " has more than 255 vertices");
   }
   Labelled in{mesh, skipped, kind, labels, {}, {}, {}, mesh.number_of_faces() + skipped.size(),
-               format == MeshFormat::ply ? quality : std::span<const double>(), {}};
+               format == MeshFormat::ply ? quality : std::span<const double>(), {},
+               skipped_positions(mesh.number_of_faces(), skipped), threads};
   if (kind == SiteKind::vertex) in.vertex_labels.assign(labels.begin(), labels.end());
   if (kind == SiteKind::edge) {
     in.vertex_labels = vertex_labels_from_edges(mesh, labels);
@@ -254,11 +324,14 @@ void write_labelled(const std::string& path, const SurfaceMesh& mesh, const Mesh
     for (std::size_t v = 0; v < count.size(); ++v)
       if (count[v] > 0) in.vertex_quality[v] /= count[v];
   }
-  const std::string file = format == MeshFormat::ply ? ply_file(in, binary)
-                           : format == MeshFormat::off ? off_file(in)
-                                                       : obj_file(in);
+  const Pieces file = format == MeshFormat::ply ? ply_file(in, binary)
+                      : format == MeshFormat::off ? off_file(in)
+                                                  : obj_file(in);
   write_file_atomically(
-      path, [&](std::ostream& os) { os.write(file.data(), static_cast<std::streamsize>(file.size())); },
+      path,
+      [&](std::ostream& os) {
+        for (const std::string& piece : file) os.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+      },
       format == MeshFormat::ply);
 }
 
@@ -300,13 +373,13 @@ std::optional<MeshFormat> mesh_format_of(std::string_view path) {
 
 void write_labelled_mesh(const std::string& path, const MeshInput& input, SiteKind kind,
                         std::span<const std::uint8_t> labels, MeshFormat format, bool binary,
-                        std::span<const double> quality) {
-  write_labelled(path, input.mesh, &input, kind, labels, format, binary, quality);
+                        std::span<const double> quality, int threads) {
+  write_labelled(path, input.mesh, &input, kind, labels, format, binary, quality, threads);
 }
 
 void write_labelled_mesh(const std::string& path, const SurfaceMesh& mesh, SiteKind kind,
                         std::span<const std::uint8_t> labels, bool binary) {
-  write_labelled(path, mesh, nullptr, kind, labels, MeshFormat::ply, binary, {});
+  write_labelled(path, mesh, nullptr, kind, labels, MeshFormat::ply, binary, {}, 1);
 }
 
 }  // namespace mrf::mesh

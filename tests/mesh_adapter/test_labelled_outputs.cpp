@@ -278,3 +278,43 @@ TEST(LabelledOutputs, MeshioReadsTheLabelledPly) {
   write_labelled_mesh(dir.file("f.ply"), in, SiteKind::face, face_labels, MeshFormat::ply, false);
   EXPECT_EQ(meshio(dir.file("f.ply"), "cell_data"), counts + join(face_labels) + "\n");
 }
+
+// Large files are written in chunks of 65,536 vertices and faces on several
+// threads: skipped faces at the start, at chunk borders and at the end keep
+// their place, and the bytes do not depend on the thread count.
+TEST(LabelledOutputs, ChunkedWritingKeepsFileOrderOnAnyThreadCount) {
+  const int w = 300, h = 250;  // 150,000 triangles: three face chunks
+  std::vector<std::string> faces;
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const int a = j * (w + 1) + i, b = a + 1, c = a + w + 2, d = a + w + 1;
+      faces.push_back("3 " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c));
+      faces.push_back("3 " + std::to_string(a) + " " + std::to_string(c) + " " + std::to_string(d));
+    }
+  for (const std::size_t at : {std::size_t{0}, std::size_t{65536}, std::size_t{65537}, std::size_t{131073},
+                               faces.size()})
+    faces.insert(faces.begin() + static_cast<std::ptrdiff_t>(at), "3 5 5 6");  // a repeated vertex: skipped
+  std::string off = "OFF\n" + std::to_string((w + 1) * (h + 1)) + " " + std::to_string(faces.size()) + " 0\n";
+  for (int j = 0; j <= h; ++j)
+    for (int i = 0; i <= w; ++i) off += std::to_string(i) + " " + std::to_string(0.5 * j) + " 0\n";
+  for (const std::string& f : faces) off += f + "\n";
+  const MeshInput in = read_mesh_data(off, "off", "grid.off");
+  ASSERT_EQ(in.skipped_faces.size(), 5u);
+  std::vector<std::uint8_t> labels(in.mesh.number_of_faces());
+  for (std::size_t f = 0; f < labels.size(); ++f) labels[f] = static_cast<std::uint8_t>(f % 3);
+  TempDir dir;
+  for (const MeshFormat format : {MeshFormat::ply, MeshFormat::off, MeshFormat::obj})
+    for (const bool binary : {true, false}) {
+      const std::string name = std::string(to_string(format)) + (binary ? "-binary" : "-ascii");
+      const std::string one = dir.file("one-" + name + "." + std::string(to_string(format)));
+      const std::string three = dir.file("three-" + name + "." + std::string(to_string(format)));
+      write_labelled_mesh(one, in, SiteKind::face, labels, format, binary, {}, 1);
+      write_labelled_mesh(three, in, SiteKind::face, labels, format, binary, {}, 3);
+      EXPECT_EQ(slurp(one), slurp(three)) << name;
+      const MeshInput back = read_mesh(three);
+      EXPECT_EQ(file_faces(back), file_faces(in)) << name;
+      ASSERT_EQ(back.skipped_faces.size(), in.skipped_faces.size()) << name;
+      for (std::size_t k = 0; k < in.skipped_faces.size(); ++k)
+        EXPECT_EQ(back.skipped_faces[k].index, in.skipped_faces[k].index) << name;
+    }
+}

@@ -102,13 +102,15 @@ inline constexpr std::array<std::uint8_t, 3> unlabelled_colour{0x80, 0x80, 0x80}
 /// \param binary  PLY only: binary_little_endian if true, ascii otherwise
 /// \param quality PLY only: empty, or site_count(mesh, kind) values written as "quality"
 ///                (OFF and OBJ have no such property and ignore it)
+/// \param threads threads building the PLY and OFF text in fixed chunks of
+///                elements (0 = all cores); the file does not depend on it
 /// \throws mrf::Error if the label count is not site_count(mesh, kind) (naming
 ///         both counts and the kind), or the quality count is neither 0 nor
 ///         that, the mesh has garbage or a face is too large, or naming path
 ///         if it cannot be written
 void write_labelled_mesh(const std::string& path, const MeshInput& input, SiteKind kind,
                         std::span<const std::uint8_t> labels, MeshFormat format = MeshFormat::ply,
-                        bool binary = true, std::span<const double> quality = {});
+                        bool binary = true, std::span<const double> quality = {}, int threads = 1);
 
 /// As above for a mesh without skipped faces, as PLY.
 void write_labelled_mesh(const std::string& path, const SurfaceMesh& mesh, SiteKind kind,
