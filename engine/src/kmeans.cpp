@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <mutex>
 #include <numeric>
 #include <optional>
 #include <set>
@@ -351,6 +352,20 @@ int lloyd_1d(const SortedValues& sorted, std::size_t n, int C, double* centre, i
   return iterations;
 }
 
+// The sorted values of a scalar field, made by the first restart that needs
+// them and kept for the others (restarts may run on several threads).
+class SharedSort {
+ public:
+  const SortedValues& get(const double* y, std::size_t n) {
+    std::call_once(once_, [&] { sorted_.emplace(y, n); });
+    return *sorted_;
+  }
+
+ private:
+  std::once_flag once_;
+  std::optional<SortedValues> sorted_;
+};
+
 // One k-means++ seeding from `seed` and Lloyd's iterations from it. sorted:
 // the sorted values of a scalar field, made on first use and kept for the
 // other restarts.
@@ -361,7 +376,7 @@ struct Run {
 };
 
 Run kmeans_run(const Eigen::MatrixXd& y, int C, const KMeansOptions& options, std::uint64_t seed,
-               std::optional<SortedValues>& sorted) {
+               SharedSort& sorted) {
   const Eigen::Index n = y.rows(), d = y.cols();
   SplitMix64 rng(seed);
   Eigen::MatrixXd centres(C, d);
@@ -436,8 +451,7 @@ Run kmeans_run(const Eigen::MatrixXd& y, int C, const KMeansOptions& options, st
       }
     }
     if (changed && result.iterations < options.max_iterations) {
-      if (!sorted) sorted.emplace(y1, static_cast<std::size_t>(n));
-      result.iterations += lloyd_1d(*sorted, static_cast<std::size_t>(n), C, centre.data(),
+      result.iterations += lloyd_1d(sorted.get(y1, static_cast<std::size_t>(n)), static_cast<std::size_t>(n), C, centre.data(),
                                     options.max_iterations - result.iterations, assign);
     }
     for (int c = 0; c < C; ++c) centres(c, 0) = centre[c];
@@ -556,21 +570,41 @@ KMeansResult kmeans(const Eigen::MatrixXd& y, int C, const KMeansOptions& option
   // Restart r seeds from `seed` for r = 0 (so one restart is the plain
   // k-means++ run), from mix64(seed + r) after; the lowest within-cluster sum
   // of squares wins, ties to the earlier restart.
-  std::optional<SortedValues> sorted;
-  Run best;
-  KMeansResult result;
-  result.restarts = options.restarts;
-  for (int restart = 0; restart < options.restarts; ++restart) {
+  // The restarts run on up to `threads` threads, each with its share of the
+  // threads for its passes; each thread keeps its best run, and the best of
+  // those is the same whatever ran where.
+  SharedSort sorted;
+  const std::size_t restarts = static_cast<std::size_t>(options.restarts);
+  const std::size_t threads = detail::worker_count(options.threads, std::numeric_limits<std::size_t>::max());
+  const std::size_t workers = std::min(threads, restarts);
+  KMeansOptions per_run = options;
+  per_run.threads = static_cast<int>(std::max<std::size_t>(1, threads / workers));
+  struct Kept {
+    Run run;
+    double sum_of_squares = 0.0;
+    std::size_t restart = 0;
+    bool any = false;
+    bool before(double wss, std::size_t r) const {
+      return any && (sum_of_squares < wss || (sum_of_squares == wss && restart < r));
+    }
+  };
+  std::vector<Kept> kept(workers);
+  detail::run_tasks(workers, restarts, [&](std::size_t restart, std::size_t worker) {
     const std::uint64_t seed = restart == 0 ? options.seed : mix64(options.seed + static_cast<std::uint64_t>(restart));
-    Run run = kmeans_run(y, C, options, seed, sorted);
+    Run run = kmeans_run(y, C, per_run, seed, sorted);
     fill_empty_clusters(y, C, run);
     const double wss = within_sum_of_squares(y, C, run.assign);
-    if (restart == 0 || wss < result.sum_of_squares) {
-      result.sum_of_squares = wss;
-      result.restart = restart;
-      best = std::move(run);
-    }
-  }
+    Kept& k = kept[worker];
+    if (!k.before(wss, restart)) k = Kept{std::move(run), wss, restart, true};
+  });
+  std::size_t winner = 0;
+  for (std::size_t w = 1; w < workers; ++w)
+    if (kept[w].any && !kept[winner].before(kept[w].sum_of_squares, kept[w].restart)) winner = w;
+  KMeansResult result;
+  result.restarts = options.restarts;
+  result.restart = static_cast<int>(kept[winner].restart);
+  result.sum_of_squares = kept[winner].sum_of_squares;
+  const Run best = std::move(kept[winner].run);
   const Eigen::MatrixXd& centres = best.centres;
   const std::vector<Cluster>& assign = best.assign;
   result.iterations = best.iterations;

@@ -138,6 +138,8 @@ TEST(KMeans, SameResultOnAnyNumberOfThreads) {
     EXPECT_EQ(many.labels, one.labels) << threads;
     EXPECT_EQ(many.centres, one.centres) << threads;
     EXPECT_EQ(many.iterations, one.iterations) << threads;
+    EXPECT_EQ(many.restart, one.restart) << threads;  // restarts run on the threads: the same one is kept
+    EXPECT_EQ(many.sum_of_squares, one.sum_of_squares) << threads;
   }
   // The centres are the means of their clusters (one more Lloyd step would not move them).
   for (int c = 0; c < 4; ++c) {
