@@ -151,9 +151,9 @@ bool lloyd_step_chunk(const double* y, Eigen::Index n, int C, const double* cent
   return changed;
 }
 
-// One Lloyd step over values y[begin, end) of one chunk (sum, count: its
+// One Lloyd step over the m0 values y[0, m0) of one chunk (sum0, count0: its
 // partial sums, zero on entry) and, where y1 is not null, at once over the
-// m1 <= end - begin values y1[0, m1) of the next chunk (sum1, count1).
+// m1 <= m0 values y1[0, m1) of the next chunk (sum1, count1).
 bool lloyd_step_chunks(const double* y, std::size_t m0, const double* y1, std::size_t m1, int C,
                        const double* centre, Cluster* a0, Cluster* a1, double* sum0, std::size_t* count0, double* sum1,
                        std::size_t* count1) {
