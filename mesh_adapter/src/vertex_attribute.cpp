@@ -41,7 +41,7 @@ Eigen::MatrixXd vertex_attribute(const MeshInput& input, const std::string& spec
     return values;
   }
 
-  if (spec == "mean-curvature") return dihedral_mean_curvature(mesh, options.threads);
+  if (spec == "mean-curvature") return dihedral_mean_curvature(mesh);
   if (spec == "x" || spec == "y" || spec == "z" || spec == "xyz") {
     Eigen::MatrixXd xyz(n, 3);
     for (Eigen::Index i = 0; i < n; ++i) {

@@ -21,12 +21,9 @@ namespace mrf::mesh {
 /// on regular meshes only: on a subdivided icosahedron it is within 1-2% of 1/R
 /// at valence-6 vertices but 15% high at the valence-5 ones.
 ///
-/// \param mesh     mesh without removed elements
-/// \param threads  threads of the per-face and per-edge terms (0 = all
-///                 cores); the sums run in face and edge order, so the values
-///                 do not depend on it
+/// \param mesh  mesh without removed elements
 /// \returns #V vector, entry i for Vertex_index(i)
 /// \throws mrf::Error if the mesh has garbage
-Eigen::VectorXd dihedral_mean_curvature(const SurfaceMesh& mesh, unsigned threads = 1);
+Eigen::VectorXd dihedral_mean_curvature(const SurfaceMesh& mesh);
 
 }  // namespace mrf::mesh
