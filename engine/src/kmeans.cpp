@@ -14,10 +14,6 @@
 #include <string>
 #include <vector>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include <mrf/detail/parallel.hpp>
 #include <mrf/error.hpp>
 #include <mrf/random.hpp>
@@ -29,191 +25,6 @@ namespace {
 // 255 marks a value not assigned yet): a byte, for less memory traffic
 // in the passes over all values.
 using Cluster = std::uint8_t;
-
-// One Lloyd step on scalar observations: assignment and per-cluster sums in
-// one pass, with the comparisons and summation order of the generic path,
-// the sums and counts continuing from sum[0..C) and count[0..C).
-// The sums live in registers for small C: accumulating into sum[best] in
-// memory chains every point through a store-to-load forward. Adding 0.0 to
-// the other clusters' sums leaves them unchanged.
-template <int K>
-bool lloyd_step_fixed(const double* y, Eigen::Index n, const double* centre, Cluster* assign, double* sum,
-                      std::size_t* count) {
-  std::array<double, K> cen{}, acc{};
-  std::array<std::size_t, K> cnt{};
-  for (int c = 0; c < K; ++c) cen[c] = centre[c], acc[c] = sum[c], cnt[c] = count[c];
-  bool changed = false;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    int best = 0;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (int c = 0; c < K; ++c) {  // selects, not branches: the winner is unpredictable
-      const double r = y[i] - cen[c];
-      const double dd = r * r;
-      const bool closer = dd < best_d;
-      best_d = closer ? dd : best_d;
-      best = closer ? c : best;
-    }
-    changed |= assign[i] != best;
-    assign[i] = static_cast<Cluster>(best);
-    for (int c = 0; c < K; ++c) {
-      acc[c] += best == c ? y[i] : 0.0;
-      cnt[c] += best == c;
-    }
-  }
-  for (int c = 0; c < K; ++c) sum[c] = acc[c], count[c] = cnt[c];
-  return changed;
-}
-
-#if defined(__SSE2__)
-// lloyd_step_fixed on two chunks at once, one per SSE2 lane, for their first
-// m values: the same comparisons and, per chunk, the same additions in the
-// same order (a masked-out value adds +0.0), so the same sums and counts, but
-// without branches, which the compiler makes of the scalar selects and which
-// mispredict about once a value.
-template <int K>
-bool lloyd_pair_fixed(const double* y0, const double* y1, std::size_t m, const double* centre, Cluster* a0, Cluster* a1,
-                      double* sum0, double* sum1, std::size_t* count0, std::size_t* count1) {
-  __m128d cen[K], acc[K];
-  __m128i cnt[K], index[K];
-  for (int c = 0; c < K; ++c) {
-    cen[c] = _mm_set1_pd(centre[c]);
-    acc[c] = _mm_set_pd(sum1[c], sum0[c]);
-    cnt[c] = _mm_set_epi64x(static_cast<long long>(count1[c]), static_cast<long long>(count0[c]));
-    index[c] = _mm_set1_epi64x(c);
-  }
-  const __m128d infinity = _mm_set1_pd(std::numeric_limits<double>::infinity());
-  int changed = 0;
-  for (std::size_t i = 0; i < m; ++i) {
-    const __m128d v = _mm_set_pd(y1[i], y0[i]);
-    __m128d best_d = infinity, closer[K];
-    for (int c = 0; c < K; ++c) {
-      const __m128d r = _mm_sub_pd(v, cen[c]);
-      const __m128d dd = _mm_mul_pd(r, r);
-      closer[c] = _mm_cmplt_pd(dd, best_d);
-      best_d = _mm_min_pd(dd, best_d);  // dd < best_d ? dd : best_d
-    }
-    closer[0] = _mm_castsi128_pd(_mm_set1_epi32(-1));  // cluster 0 wins when no other is closer
-    // c wins where it was closer than all before it and no later one was.
-    __m128d later = _mm_setzero_pd();
-    __m128i best = _mm_setzero_si128();
-    for (int c = K - 1; c >= 0; --c) {
-      const __m128d wins = _mm_andnot_pd(later, closer[c]);
-      later = _mm_or_pd(later, closer[c]);
-      const __m128i w = _mm_castpd_si128(wins);
-      best = _mm_or_si128(best, _mm_and_si128(w, index[c]));
-      acc[c] = _mm_add_pd(acc[c], _mm_and_pd(wins, v));
-      cnt[c] = _mm_sub_epi64(cnt[c], w);
-    }
-    const int b0 = _mm_cvtsi128_si32(best), b1 = _mm_cvtsi128_si32(_mm_srli_si128(best, 8));
-    changed |= (a0[i] != b0) | (a1[i] != b1);
-    a0[i] = static_cast<Cluster>(b0);
-    a1[i] = static_cast<Cluster>(b1);
-  }
-  for (int c = 0; c < K; ++c) {
-    _mm_storel_pd(&sum0[c], acc[c]);
-    _mm_storeh_pd(&sum1[c], acc[c]);
-    alignas(16) long long n[2];
-    _mm_store_si128(reinterpret_cast<__m128i*>(n), cnt[c]);
-    count0[c] = static_cast<std::size_t>(n[0]);
-    count1[c] = static_cast<std::size_t>(n[1]);
-  }
-  return changed != 0;
-}
-#endif
-
-bool lloyd_step_chunk(const double* y, Eigen::Index n, int C, const double* centre, Cluster* assign, double* sum,
-                      std::size_t* count) {
-  switch (C) {
-    case 1: return lloyd_step_fixed<1>(y, n, centre, assign, sum, count);
-    case 2: return lloyd_step_fixed<2>(y, n, centre, assign, sum, count);
-    case 3: return lloyd_step_fixed<3>(y, n, centre, assign, sum, count);
-    case 4: return lloyd_step_fixed<4>(y, n, centre, assign, sum, count);
-    case 5: return lloyd_step_fixed<5>(y, n, centre, assign, sum, count);
-    case 6: return lloyd_step_fixed<6>(y, n, centre, assign, sum, count);
-    case 7: return lloyd_step_fixed<7>(y, n, centre, assign, sum, count);
-    case 8: return lloyd_step_fixed<8>(y, n, centre, assign, sum, count);
-    default: break;
-  }
-  bool changed = false;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    int best = 0;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (int c = 0; c < C; ++c) {
-      const double r = y[i] - centre[c];
-      const double dd = r * r;
-      if (dd < best_d) best_d = dd, best = c;
-    }
-    changed |= assign[i] != best;
-    assign[i] = static_cast<Cluster>(best);
-    sum[best] += y[i];
-    ++count[best];
-  }
-  return changed;
-}
-
-// One Lloyd step over the m0 values y[0, m0) of one chunk (sum0, count0: its
-// partial sums, zero on entry) and, where y1 is not null, at once over the
-// m1 <= m0 values y1[0, m1) of the next chunk (sum1, count1).
-bool lloyd_step_chunks(const double* y, std::size_t m0, const double* y1, std::size_t m1, int C,
-                       const double* centre, Cluster* a0, Cluster* a1, double* sum0, std::size_t* count0, double* sum1,
-                       std::size_t* count1) {
-#if defined(__SSE2__)
-  if (C <= 8) {
-    const auto pair = [&](const double* p, const double* q, std::size_t m, Cluster* ap, Cluster* aq, double* sp, double* sq,
-                          std::size_t* cp, std::size_t* cq) {
-      switch (C) {
-        case 1: return lloyd_pair_fixed<1>(p, q, m, centre, ap, aq, sp, sq, cp, cq);
-        case 2: return lloyd_pair_fixed<2>(p, q, m, centre, ap, aq, sp, sq, cp, cq);
-        case 3: return lloyd_pair_fixed<3>(p, q, m, centre, ap, aq, sp, sq, cp, cq);
-        case 4: return lloyd_pair_fixed<4>(p, q, m, centre, ap, aq, sp, sq, cp, cq);
-        case 5: return lloyd_pair_fixed<5>(p, q, m, centre, ap, aq, sp, sq, cp, cq);
-        case 6: return lloyd_pair_fixed<6>(p, q, m, centre, ap, aq, sp, sq, cp, cq);
-        case 7: return lloyd_pair_fixed<7>(p, q, m, centre, ap, aq, sp, sq, cp, cq);
-        default: return lloyd_pair_fixed<8>(p, q, m, centre, ap, aq, sp, sq, cp, cq);
-      }
-    };
-    // Values of the first chunk without a partner run in both lanes, the
-    // second lane's sums discarded (its assignments are the same values).
-    std::array<double, 8> spare_sum{};
-    std::array<std::size_t, 8> spare_count{};
-    const std::size_t m = y1 ? m1 : 0;
-    bool changed = m > 0 && pair(y, y1, m, a0, a1, sum0, sum1, count0, count1);
-    if (m0 > m)
-      changed |= pair(y + m, y + m, m0 - m, a0 + m, a0 + m, sum0, spare_sum.data(), count0, spare_count.data());
-    return changed;
-  }
-#endif
-  bool changed = lloyd_step_chunk(y, static_cast<Eigen::Index>(m0), C, centre, a0, sum0, count0);
-  if (y1) changed |= lloyd_step_chunk(y1, static_cast<Eigen::Index>(m1), C, centre, a1, sum1, count1);
-  return changed;
-}
-
-// One Lloyd step over all n values, in fixed chunks of sites whose sums are
-// added in chunk order: the same centres for any number of threads (the
-// passes run only above 2^17 values, see kmeans). A task takes two
-// consecutive chunks.
-bool lloyd_step_1d(const double* y, Eigen::Index n, int C, const double* centre, Cluster* assign, double* sum,
-                   std::size_t* count, int threads) {
-  constexpr std::size_t chunk = std::size_t{1} << 16;
-  const std::size_t values = static_cast<std::size_t>(n), chunks = detail::chunk_count(values, chunk);
-  const std::size_t K = static_cast<std::size_t>(C);
-  std::vector<double> sums(chunks * K, 0.0);
-  std::vector<std::size_t> counts(chunks * K, 0);
-  const std::size_t tasks = detail::chunk_count(values, 2 * chunk);
-  std::vector<char> changed(tasks, 0);
-  detail::for_chunks(values, 2 * chunk, detail::worker_count(threads, tasks),
-                     [&](std::size_t begin, std::size_t end, std::size_t task, std::size_t) {
-                       const std::size_t mid = std::min(end, begin + chunk), c0 = 2 * task;
-                       const bool second = mid < end;
-                       changed[task] = lloyd_step_chunks(
-                           y + begin, mid - begin, second ? y + mid : nullptr, end - mid, C, centre, assign + begin,
-                           assign + mid, &sums[c0 * K], &counts[c0 * K], second ? &sums[(c0 + 1) * K] : nullptr,
-                           second ? &counts[(c0 + 1) * K] : nullptr);
-                     });
-  for (std::size_t c = 0; c < chunks; ++c)
-    for (std::size_t l = 0; l < K; ++l) sum[l] += sums[c * K + l], count[l] += counts[c * K + l];
-  return std::find(changed.begin(), changed.end(), 1) != changed.end();
-}
 
 using ValueRow = std::pair<double, std::uint32_t>;
 
@@ -416,44 +227,13 @@ Run kmeans_run(const Eigen::MatrixXd& y, int C, const KMeansOptions& options, st
   std::vector<Cluster>& assign = result.assign;
   assign.assign(static_cast<std::size_t>(n), Cluster{255});
   if (y1) {
-    // Sorted iterations from the start while the bucket sort's 24 n bytes of
-    // work arrays stay in cache (n <= 2^17): measured on one core, values in
-    // mesh order, it then costs about two passes over all values (a pass
-    // mispredicts the nearest centre), and fields need ten or more
-    // iterations. Above, page faults and cache misses make the sort cost
-    // about 9 log2(n) / C passes: passes run first, and a run still going
-    // then switches, so it costs at most about twice the cheaper of the two
-    // (ski rental).
-    const int switch_at = n <= (Eigen::Index{1} << 17)
-                              ? 0
-                              : static_cast<int>(9.0 * std::log2(static_cast<double>(n) + 2.0) / C) + 1;
+    // Scalar values: Lloyd's iterations on the sorted values (lloyd_1d),
+    // sorted once for every restart, so an iteration costs C binary
+    // searches instead of a pass over all n values.
     std::vector<double> centre(static_cast<std::size_t>(C));
     for (int c = 0; c < C; ++c) centre[c] = centres(c, 0);
-    bool changed = true;
-    for (int it = 0; changed && it < std::min(switch_at, options.max_iterations); ++it) {
-      std::vector<double> sum(static_cast<std::size_t>(C), 0.0);
-      std::vector<std::size_t> count(static_cast<std::size_t>(C), 0);
-      changed = lloyd_step_1d(y1, n, C, centre.data(), assign.data(), sum.data(), count.data(), options.threads);
-      result.iterations = it + 1;
-      for (int c = 0; c < C; ++c) {
-        if (count[c] > 0) {
-          centre[c] = sum[c] / static_cast<double>(count[c]);
-          continue;
-        }
-        Eigen::Index far = 0;  // empty cluster: restart at the value farthest from its centre
-        double far_d = -1.0;
-        for (Eigen::Index i = 0; i < n; ++i) {
-          const double r = y1[i] - centre[assign[i]];
-          if (r * r > far_d) far_d = r * r, far = i;
-        }
-        centre[c] = y1[far];
-        changed = true;
-      }
-    }
-    if (changed && result.iterations < options.max_iterations) {
-      result.iterations += lloyd_1d(sorted.get(y1, static_cast<std::size_t>(n)), static_cast<std::size_t>(n), C, centre.data(),
-                                    options.max_iterations - result.iterations, assign);
-    }
+    result.iterations = lloyd_1d(sorted.get(y1, static_cast<std::size_t>(n)), static_cast<std::size_t>(n), C,
+                                 centre.data(), options.max_iterations, assign);
     for (int c = 0; c < C; ++c) centres(c, 0) = centre[c];
   }
   for (int it = 0; !y1 && it < options.max_iterations; ++it) {
@@ -570,15 +350,12 @@ KMeansResult kmeans(const Eigen::MatrixXd& y, int C, const KMeansOptions& option
   // Restart r seeds from `seed` for r = 0 (so one restart is the plain
   // k-means++ run), from mix64(seed + r) after; the lowest within-cluster sum
   // of squares wins, ties to the earlier restart.
-  // The restarts run on up to `threads` threads, each with its share of the
-  // threads for its passes; each thread keeps its best run, and the best of
-  // those is the same whatever ran where.
+  // The restarts run on up to `threads` threads; each thread keeps its best
+  // run, and the best of those is the same whatever ran where.
   SharedSort sorted;
   const std::size_t restarts = static_cast<std::size_t>(options.restarts);
   const std::size_t threads = detail::worker_count(options.threads, std::numeric_limits<std::size_t>::max());
   const std::size_t workers = std::min(threads, restarts);
-  KMeansOptions per_run = options;
-  per_run.threads = static_cast<int>(std::max<std::size_t>(1, threads / workers));
   struct Kept {
     Run run;
     double sum_of_squares = 0.0;
@@ -591,7 +368,7 @@ KMeansResult kmeans(const Eigen::MatrixXd& y, int C, const KMeansOptions& option
   std::vector<Kept> kept(workers);
   detail::run_tasks(workers, restarts, [&](std::size_t restart, std::size_t worker) {
     const std::uint64_t seed = restart == 0 ? options.seed : mix64(options.seed + static_cast<std::uint64_t>(restart));
-    Run run = kmeans_run(y, C, per_run, seed, sorted);
+    Run run = kmeans_run(y, C, options, seed, sorted);
     fill_empty_clusters(y, C, run);
     const double wss = within_sum_of_squares(y, C, run.assign);
     Kept& k = kept[worker];

@@ -121,8 +121,8 @@ TEST(KMeans, ScalarResultIsLloydFixedPoint) {
 }
 
 TEST(KMeans, SameResultOnAnyNumberOfThreads) {
-  // Above 2^17 values the Lloyd passes run (in chunks of 65,536 values) before
-  // the sorted iterations take over.
+  // The restarts run on the threads; the one kept must not depend on which
+  // thread ran it.
   const Eigen::Index n = 200000;
   Eigen::MatrixXd y(n, 1);
   SplitMix64 rng(17);
@@ -152,11 +152,10 @@ TEST(KMeans, SameResultOnAnyNumberOfThreads) {
   }
 }
 
-// The Lloyd passes over large scalar fields take two chunks of 65,536 values
-// at a time: an odd number of chunks, a short last chunk and every C with a
-// kernel of its own (1 to 8) or without (9) give the labels of the generic
-// path, on one thread and on three.
-TEST(KMeans, LloydPassesMatchGenericLloydOnAnyChunkLayout) {
+// The sorted iterations of a large scalar field stopped early (12 iterations)
+// give the labels of the generic path stopped there, for C from 1 to 9, on
+// one thread and on three.
+TEST(KMeans, ScalarPathMatchesGenericLloydWhenStoppedEarly) {
   const Eigen::Index chunk = Eigen::Index{1} << 16;
   for (const Eigen::Index n : {2 * chunk + 5, 3 * chunk + 1234, 4 * chunk}) {
     Eigen::MatrixXd y(n, 1);
@@ -168,7 +167,7 @@ TEST(KMeans, LloydPassesMatchGenericLloydOnAnyChunkLayout) {
       KMeansOptions o;
       o.seed = 5;
       o.restarts = 1;
-      o.max_iterations = 12;  // passes only: the sorted iterations start later at this size
+      o.max_iterations = 12;
       const KMeansResult generic = kmeans(y2, C, o);
       for (const int threads : {1, 3}) {
         o.threads = threads;

@@ -16,8 +16,7 @@ struct KMeansOptions {
   int max_iterations = 100;
   /// Seed of the k-means++ initialisation; same seed, same result.
   std::uint64_t seed = 0;
-  /// Threads for the Lloyd passes over large scalar fields (0 = all cores);
-  /// the result does not depend on it.
+  /// Threads the restarts run on (0 = all cores); the result does not depend on it.
   int threads = 1;
   /// k-means++ runs (≥ 1), each from its own seed derived from `seed`; the one
   /// of lowest within-cluster sum of squares is kept. One run can converge to a
