@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "report.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <ostream>
 
 #include <mrf/detail/parallel.hpp>
@@ -16,6 +18,9 @@ nlohmann::json decision_json(const mrf::LabelResult& r, const mrf::LabelOptions&
   const bool sampled = !r.confidence.empty();
   json out{{"method", std::string(mrf::to_string(r.decision))},
            {"map_energy", r.map_energy},
+           // With --certify: the MAP labelling's own gap to the bound (energy.gap is that of the labelling returned).
+           {"map_gap", r.lower_bound ? json((r.map_energy - *r.lower_bound) / std::max(std::abs(r.map_energy), 1e-300))
+                                     : json(nullptr)},
            {"changed_sites", sampled && r.decision == mrf::Decision::mpm ? json(r.mpm_changes) : json(nullptr)},
            {"sampler", nullptr},
            {"confidence", nullptr}};
@@ -58,6 +63,7 @@ nlohmann::json make_report(const ReportInput& in) {
                   {"estimate", r.seconds.estimate},
                   {"anneal", r.seconds.anneal}};
   if (o.certify) seconds["certify"] = r.seconds.certify;
+  if (r.site_order != mrf::SiteOrder::input) seconds["order"] = r.seconds.order;
   if (!r.confidence.empty()) seconds["marginals"] = r.seconds.marginals;
   if (r.estimation == mrf::Estimation::em) seconds["mixture"] = r.seconds.mixture;
   json selection = nullptr;
@@ -126,6 +132,7 @@ nlohmann::json make_report(const ReportInput& in) {
       {"label_selection", selection},
       {"optimizer", std::string(mrf::to_string(r.optimizer))},
       {"optimizer_requested", std::string(mrf::to_string(o.optimizer.method))},
+      {"site_order", std::string(mrf::to_string(r.site_order))},
       {"polish", r.polished},
       {"preset", in.preset},
       {"anneal",

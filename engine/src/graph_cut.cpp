@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -17,15 +18,26 @@
 #include <maxflow/graph.cpp>
 
 #include <mrf/error.hpp>
+#include <mrf/site_order.hpp>
 
 #include "clique_relations.hpp"
 #include "huge_pages.hpp"
-#include "site_order.hpp"
 
 namespace mrf {
 namespace {
 
 using FlowGraph = maxflow::Graph<double, double, double>;
+
+detail::HugeVector<SiteIndex> cut_order(const SiteGraph& g) {
+  detail::HugeVector<SiteIndex> order(g.size());
+  if (has_poor_locality(g)) {
+    const std::vector<SiteIndex> bfs = breadth_first_order(g);
+    std::copy(bfs.begin(), bfs.end(), order.begin());
+  } else {
+    std::iota(order.begin(), order.end(), SiteIndex{0});
+  }
+  return order;
+}
 
 [[noreturn]] void flow_failed(const char* message) { throw Error(std::string("minimum cut: ") + message); }
 
@@ -34,16 +46,17 @@ using FlowGraph = maxflow::Graph<double, double, double>;
 // w_st = 2 (β T_st + β₂ P_st) ≥ 0, T_st, P_st the (weighted) multiplicities of
 // the relation (see Energy).
 //
-// The sites are renumbered in breadth-first order (site_order.hpp): the
-// max-flow walks the network through neighbour links, and on a mesh whose
-// numbering has no locality (subdivided, merged or shuffled meshes) every step
-// of that walk would otherwise be a cache miss. The unary table and the
-// relations (each once, in the row of its earlier endpoint, w_st > 0 only)
-// are stored in that order.
+// The max-flow walks the network through neighbour links; on a graph whose
+// numbering has no locality (has_poor_locality: subdivided, merged or
+// shuffled meshes) every step of that walk would be a cache miss, so such a
+// graph's sites are renumbered breadth first (site_order.hpp; label() has
+// usually done so already, and then the input order is kept). The unary table
+// and the relations (each once, in the row of its earlier endpoint, w_st > 0
+// only) are stored in the internal order.
 class ExpansionCut {
  public:
   explicit ExpansionCut(const Energy& energy)
-      : n_(energy.graph().size()), labels_(energy.labels()), order_(detail::breadth_first_order(energy.graph())) {
+      : n_(energy.graph().size()), labels_(energy.labels()), order_(cut_order(energy.graph())) {
     const SiteGraph& g = energy.graph();
     if (n_ >= static_cast<std::size_t>(std::numeric_limits<int>::max()) ||
         g.neighbour_sites().size() / 2 >= static_cast<std::size_t>(std::numeric_limits<int>::max() / 2))

@@ -14,6 +14,8 @@
 #include <mrf/random.hpp>
 #include <mrf/smooth_observations.hpp>
 
+#include "renumbered_run.hpp"
+
 namespace mrf {
 
 LabelOptions LabelOptions::paper() {
@@ -309,9 +311,10 @@ void keep_lowest(Optimization& opt, int threads, LabelResult& r) {
                          "; they are the result");
 }
 
-// The certificate of the final labelling, of energy result.energy: the exact
-// minimum where one cut gives it, else a TRW-S bound (the optimizer's own when
-// it ran trws), stopped once it certifies result.energy within certify_tolerance.
+// The certificate: a lower bound on min U, the exact minimum where one cut
+// gives it, else a TRW-S bound (the optimizer's own when it ran trws), stopped
+// once it certifies the MAP labelling's result.energy within certify_tolerance.
+// The gaps are set at the end (set_gaps), for the labelling returned.
 // A certificate does not change the result (the same labels with and without
 // --certify); a TRW-S labelling below it is reported instead.
 void certify(const Energy& energy, const OptimizeResult& result, const LabelOptions& o, LabelResult& r) {
@@ -335,19 +338,53 @@ void certify(const Energy& energy, const OptimizeResult& result, const LabelOpti
                            ", below the result's " + format_number(final_energy, 10) +
                            "; the result is kept (--optimizer trws labels with TRW-S)");
   }
+  r.lower_bound = bound;
+}
+
+// The gaps of the labelling returned (the MAP one, or with decision mpm the
+// MPM one), of energy r.final_energy, to the certificate's bound.
+void set_gaps(std::size_t sites, LabelResult& r) {
   // The bound is ≤ min U ≤ final_energy: above it only by rounding.
-  r.lower_bound = std::min(bound, final_energy);
-  const double gap = final_energy - *r.lower_bound;
-  r.gap = gap / std::max(std::abs(final_energy), 1e-300);
-  r.gap_per_site = gap / static_cast<double>(std::max<std::size_t>(energy.graph().size(), 1));
+  r.lower_bound = std::min(*r.lower_bound, r.final_energy);
+  const double gap = r.final_energy - *r.lower_bound;
+  r.gap = gap / std::max(std::abs(r.final_energy), 1e-300);
+  r.gap_per_site = gap / static_cast<double>(std::max<std::size_t>(sites, 1));
 }
 
 }  // namespace
+
+namespace detail {
+
+std::optional<std::vector<SiteIndex>> run_order(const SiteGraph& graph, SiteOrder order) {
+  if (order == SiteOrder::input || (order == SiteOrder::automatic && !has_poor_locality(graph))) return {};
+  return breadth_first_order(graph);
+}
+
+void restore_input_order(std::span<const SiteIndex> order, LabelResult& r) {
+  auto restore = [&](auto& values, std::size_t width) {
+    if (values.empty()) return;
+    auto renumbered = values;
+    for (std::size_t i = 0; i < order.size(); ++i)
+      std::copy_n(renumbered.begin() + i * width, width, values.begin() + order[i] * width);
+  };
+  restore(r.labels, 1);
+  restore(r.kmeans_labels, 1);
+  restore(r.filtered_labels, 1);
+  restore(r.confidence, 1);
+  restore(r.marginals.p, static_cast<std::size_t>(std::max(r.marginals.labels, 1)));
+}
+
+}  // namespace detail
 
 // The steps of docs/algorithm.md, "Algorithm 1", as stages run one after
 // another (each splits its own work between threads).
 LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelOptions& o) {
   check_options(graph, y, o);
+  if (const auto order = detail::run_order(graph, o.site_order))
+    return detail::run_renumbered(
+        graph, y, o, *order, [](const SiteGraph& g, const Eigen::MatrixXd& rows, const LabelOptions& inner) {
+          return label(g, rows, inner);
+        }, [](LabelResult& r) -> LabelResult& { return r; });
   const int C = o.labels, threads = o.optimizer.schedule.threads;
   const std::function<void(std::string_view)> stage = [&o](std::string_view s) {
     if (o.on_stage) o.on_stage(s);
@@ -405,6 +442,7 @@ LabelResult label(const SiteGraph& graph, const Eigen::MatrixXd& y, const LabelO
     apply_decision(graph, y, *opt.energy, o, r);
     r.seconds.marginals = clock.lap();
   }
+  if (r.lower_bound) set_gaps(graph.size(), r);
   r.label_counts = label_counts(r.labels, C);
   if (const std::string empty = empty_labels(r.label_counts); !empty.empty())
     r.warnings.push_back("final labelling: " + empty);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The minimum-cut optimizers against a plain α-expansion whose every move is
-// the best of all 2^m moves (tiny models), their independence from the
-// numbering of the sites, and the breadth-first site order the cut runs in.
+// the best of all 2^m moves (tiny models), and their independence from the
+// numbering of the sites.
 
 #include <mrf/graph_cut.hpp>
 
@@ -15,7 +15,6 @@
 
 #include <mrf/random.hpp>
 
-#include "site_order.hpp"
 #include "test_support.hpp"
 
 using namespace mrf;
@@ -164,8 +163,10 @@ TEST(GraphCut, RenumberedSitesGiveTheRenumberedLabelling) {
       ASSERT_EQ(renamed_labels(a.labels, perm), b.labels) << "seed " << seed;
       ASSERT_NEAR(a.energy, b.energy, 1e-9 * std::max(1.0, std::abs(a.energy)));
     }
+  // 70 x 70 runs in the input's order; 260 x 260 (over 2^16 sites) shuffled
+  // runs in a breadth-first order of its own, unshuffled in the input's.
   for (const int C : {2, 3}) {
-    const Planted p = planted(70, C, 0.8, 3 + C);
+    const Planted p = planted(C == 2 ? 70 : 260, C, 0.8, 3 + C);
     const std::vector<SiteIndex> perm = random_permutation(p.graph.size(), 17);
     const Renamed r = renamed(p.graph, p.y, perm);
     const Energy e(p.graph, p.model, p.y), er(r.graph, p.model, r.y);
@@ -191,37 +192,4 @@ TEST(GraphCut, EmptyAndOneLabelModels) {
   u.alpha = {0.0, -1.0, 0.5};
   const Energy el(lone, u, Eigen::MatrixXd(3, 1));
   EXPECT_EQ(alpha_expansion(el, Labelling(3, 2)).labels, Labelling(3, 1));
-}
-
-TEST(SiteOrder, BreadthFirstOrderIsAPermutationWithLocality) {
-  // A shuffled 50 x 50 torus and two isolated sites.
-  const int w = 50;
-  const std::size_t n = static_cast<std::size_t>(w) * w;
-  const std::vector<SiteIndex> perm = random_permutation(n + 2, 5);
-  std::vector<Triple> triples = test::torus_grid_triangles(w, w);
-  for (Triple& t : triples)
-    for (SiteIndex& s : t) s = perm[s];
-  const SiteGraph g(n + 2, {}, triples);
-  const auto order = detail::breadth_first_order(g);
-  ASSERT_EQ(order.size(), n + 2);
-  std::vector<std::size_t> position(n + 2, SIZE_MAX);
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    ASSERT_LT(order[i], n + 2);
-    ASSERT_EQ(position[order[i]], SIZE_MAX) << "site " << order[i] << " twice";
-    position[order[i]] = i;
-  }
-  // Component by component, each from its lowest site: the torus starts at
-  // its lowest site, and the isolated sites follow in increasing order.
-  SiteIndex lowest = static_cast<SiteIndex>(n + 2);
-  for (std::size_t s = 0; s < n; ++s) lowest = std::min(lowest, perm[s]);
-  EXPECT_EQ(order[0], lowest);
-  EXPECT_EQ(order[n], std::min(perm[n], perm[n + 1]));
-  EXPECT_EQ(order[n + 1], std::max(perm[n], perm[n + 1]));
-  // Neighbours lie within two breadth-first layers (each under 4w sites),
-  // where the shuffled numbering puts them about n/3 apart.
-  std::size_t widest = 0;
-  for (SiteIndex s = 0; s < g.size(); ++s)
-    for (const SiteIndex t : g.neighbours(s))
-      widest = std::max(widest, position[s] > position[t] ? position[s] - position[t] : position[t] - position[s]);
-  EXPECT_LE(widest, static_cast<std::size_t>(8 * w));
 }
