@@ -52,6 +52,18 @@ double term_minimum_bound(const Energy& e) {
 
 double tolerance(double value) { return 1e-9 * std::max(1.0, std::abs(value)); }
 
+// Adds C labels to model, each with a random α and a Gaussian of mean l and
+// variance 0.5, and returns n observations drawn uniformly from [0, C).
+Eigen::MatrixXd add_random_labels(Model& model, int n, int C, SplitMix64& rng) {
+  Eigen::MatrixXd y(n, 1);
+  for (int l = 0; l < C; ++l) {
+    model.alpha.push_back(rng.uniform());
+    model.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Constant(1, 1, 0.5)});
+  }
+  for (int s = 0; s < n; ++s) y(s, 0) = C * rng.uniform();
+  return y;
+}
+
 }  // namespace
 
 // (C, sign of β, weighted)
@@ -110,12 +122,7 @@ TEST(Trws, ExactOnAChain) {
         const SiteGraph g = SiteGraph(n, pairs, {}).with_weights(w, {});
         Model model;
         model.beta2 = sign * (0.3 + rng.uniform());
-        Eigen::MatrixXd y(n, 1);
-        for (int l = 0; l < C; ++l) {
-          model.alpha.push_back(rng.uniform());
-          model.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Constant(1, 1, 0.5)});
-        }
-        for (int s = 0; s < n; ++s) y(s, 0) = C * rng.uniform();
+        const Eigen::MatrixXd y = add_random_labels(model, n, C, rng);
         const Energy e(g, model, y);
         const double optimum = brute_force_minimum(e);
         const TrwsResult r = trws(e);
@@ -143,12 +150,7 @@ TEST(Trws, ExactOnAPathNumberedOutOfOrder) {
       const SiteGraph g = SiteGraph(n, pairs, {}).with_weights(w, {});
       Model model;
       model.beta2 = 0.5 + rng.uniform();
-      Eigen::MatrixXd y(n, 1);
-      for (int l = 0; l < C; ++l) {
-        model.alpha.push_back(rng.uniform());
-        model.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Constant(1, 1, 0.5)});
-      }
-      for (int s = 0; s < n; ++s) y(s, 0) = C * rng.uniform();
+      const Eigen::MatrixXd y = add_random_labels(model, n, C, rng);
       const Energy e(g, model, y);
       const double optimum = brute_force_minimum(e);
       const TrwsResult r = trws(e, {.max_iterations = 1, .tolerance = 0.0});
@@ -168,12 +170,7 @@ TEST(Trws, UpperBoundIsWhatIsCertified) {
   SplitMix64 rng(5);
   Model model;
   model.beta2 = 0.7;
-  Eigen::MatrixXd y(n, 1);
-  for (int l = 0; l < 3; ++l) {
-    model.alpha.push_back(rng.uniform());
-    model.gaussians.push_back({Eigen::VectorXd::Constant(1, l), Eigen::MatrixXd::Constant(1, 1, 0.5)});
-  }
-  for (int s = 0; s < n; ++s) y(s, 0) = 3 * rng.uniform();
+  const Eigen::MatrixXd y = add_random_labels(model, n, 3, rng);
   const Energy e(g, model, y);
   const double optimum = brute_force_minimum(e);
   // Alone, the run certifies its own (optimal) labelling at once.
