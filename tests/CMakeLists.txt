@@ -29,6 +29,8 @@ meshmrf_test_suite(mesh_adapter_tests mesh_adapter meshmrf::mesh_adapter)
 if(TARGET meshmrf)
   meshmrf_test_suite(cli_tests cli meshmrf::mesh_adapter)
   add_dependencies(cli_tests meshmrf)
+  # The executable's operator new, tested where it is linked the same way.
+  target_sources(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/cli/huge_page_new.cpp)
 endif()
 
 # Package consumers: an installed meshmrf found with find_package (whole, and
