@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <numeric>
 #include <string>
 #include <vector>
 
@@ -28,17 +27,6 @@ namespace {
 
 using FlowGraph = maxflow::Graph<double, double, double>;
 
-detail::HugeVector<SiteIndex> cut_order(const SiteGraph& g) {
-  detail::HugeVector<SiteIndex> order(g.size());
-  if (has_poor_locality(g)) {
-    const std::vector<SiteIndex> bfs = breadth_first_order(g);
-    std::copy(bfs.begin(), bfs.end(), order.begin());
-  } else {
-    std::iota(order.begin(), order.end(), SiteIndex{0});
-  }
-  return order;
-}
-
 [[noreturn]] void flow_failed(const char* message) { throw Error(std::string("minimum cut: ") + message); }
 
 // The Potts model of an Energy, rearranged for α-expansion moves by minimum
@@ -49,63 +37,42 @@ detail::HugeVector<SiteIndex> cut_order(const SiteGraph& g) {
 // The max-flow walks the network through neighbour links; on a graph whose
 // numbering has no locality (has_poor_locality: subdivided, merged or
 // shuffled meshes) every step of that walk would be a cache miss, so such a
-// graph's sites are renumbered breadth first (site_order.hpp; label() has
-// usually done so already, and then the input order is kept). The unary table
-// and the relations (each once, in the row of its earlier endpoint, w_st > 0
-// only) are stored in the internal order.
+// graph's sites are renumbered breadth first (site_order.hpp), and the unary
+// table and the relations (each once, in the row of its earlier endpoint,
+// w_st > 0 only) are copied in that internal order. label() has usually
+// renumbered already: then the internal order is the input's, and the cut
+// reads the Energy's unary table and the graph's own rows, which hold each
+// relation in both endpoints' rows (the later endpoint's entry is skipped),
+// instead of copying them.
 class ExpansionCut {
  public:
   explicit ExpansionCut(const Energy& energy)
-      : n_(energy.graph().size()), labels_(energy.labels()), order_(cut_order(energy.graph())) {
-    const SiteGraph& g = energy.graph();
+      : n_(energy.graph().size()),
+        labels_(energy.labels()),
+        beta_(energy.beta()),
+        beta2_(energy.beta2()),
+        graph_(energy.graph()),
+        unary_(energy.unary_row(0)) {
+    const SiteGraph& g = graph_;
+    const std::size_t relations = g.neighbour_sites().size() / 2;
     if (n_ >= static_cast<std::size_t>(std::numeric_limits<int>::max()) ||
-        g.neighbour_sites().size() / 2 >= static_cast<std::size_t>(std::numeric_limits<int>::max() / 2))
+        relations >= static_cast<std::size_t>(std::numeric_limits<int>::max() / 2))
       throw Error("graph too large for the cut-based optimizers");
-    detail::HugeVector<SiteIndex> position(n_);
-    for (SiteIndex i = 0; i < n_; ++i) position[order_[i]] = i;
-    // Relations are symmetric (SiteGraph sums a relation's clique weights in
-    // clique order from either end), so each is read from the row of its
-    // earlier position, in internal order: the rows are written in sequence.
-    offsets_.resize(n_ + 1);
-    offsets_[0] = 0;
-    later_.reserve(g.neighbour_sites().size() / 2);
-    weights_.reserve(g.neighbour_sites().size() / 2);
-    detail::with_relations(g, [&](const auto* relations) {
-      for (SiteIndex i = 0; i < n_; ++i) {
-        const SiteIndex s = order_[i];
-        const auto neighbours = g.neighbours(s);
-        const auto* cliques = relations + g.neighbour_offsets()[s];
-        const std::size_t row = later_.size();
-        for (std::size_t k = 0; k < neighbours.size(); ++k) {
-          const SiteIndex j = position[neighbours[k]];
-          if (j <= i) continue;
-          const double w = 2.0 * (energy.beta() * cliques[k].triples + energy.beta2() * cliques[k].pairs);
-          if (!(w > 0.0)) continue;
-          // Insertion by later position (rows are short).
-          later_.push_back(j);
-          weights_.push_back(w);
-          for (std::size_t e = later_.size() - 1; e > row && later_[e - 1] > later_[e]; --e)
-            std::swap(later_[e - 1], later_[e]), std::swap(weights_[e - 1], weights_[e]);
-        }
-        offsets_[i + 1] = static_cast<std::uint32_t>(later_.size());
-      }
-    });
-    unary_.resize(n_ * static_cast<std::size_t>(labels_));
-    for (std::size_t i = 0; i < n_; ++i) {
-      const double* row = energy.unary_row(order_[i]);
-      std::copy(row, row + labels_, unary_.begin() + static_cast<std::ptrdiff_t>(i * labels_));
-    }
+    if (has_poor_locality(g)) renumber(energy);
     terminal_.resize(n_);
     moved_.assign(n_, 0);
+    // The arcs past those a move adds are never touched, so sizing the network
+    // for every relation costs address space, not memory.
     if (n_ > 0)
-      graph_ = std::make_unique<FlowGraph>(static_cast<int>(n_), static_cast<int>(std::max<std::size_t>(later_.size(), 1)),
-                                           flow_failed);
+      flow_ = std::make_unique<FlowGraph>(static_cast<int>(n_), static_cast<int>(std::max<std::size_t>(relations, 1)),
+                                          flow_failed);
   }
 
   std::size_t size() const { return n_; }
   // The site at internal position i.
-  SiteIndex site(SiteIndex i) const { return order_[i]; }
+  SiteIndex site(SiteIndex i) const { return order_.empty() ? i : order_[i]; }
   Labelling to_internal(const Labelling& x) const {
+    if (order_.empty()) return x;
     Labelling xi(n_);
     for (std::size_t i = 0; i < n_; ++i) xi[i] = x[order_[i]];
     return xi;
@@ -120,7 +87,7 @@ class ExpansionCut {
   double expand(const Labelling& x, Label alpha, std::vector<SiteIndex>& changed) {
     changed.clear();
     if (n_ == 0) return 0.0;
-    FlowGraph& g = *graph_;
+    FlowGraph& g = *flow_;
     g.reset();
     g.add_node(static_cast<int>(n_));
     // terminal_[i] = E_i(1) − E_i(0), the unary part of the binary energy.
@@ -129,10 +96,8 @@ class ExpansionCut {
     // −w δ(y_i, y_j) as a function of (b_i, b_j), up to a constant.
     for (std::size_t i = 0; i < n_; ++i) {
       const Label p = x[i];
-      for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e) {
-        const SiteIndex j = later_[e];
+      for_each_later(i, [&](SiteIndex j, double w) {
         const Label q = x[j];
-        const double w = weights_[e];
         if (p == alpha) {
           if (q != alpha) terminal_[j] -= w;  // −w b_j
         } else if (q == alpha) {
@@ -145,7 +110,7 @@ class ExpansionCut {
           terminal_[i] -= w;
           g.add_edge(static_cast<int>(i), static_cast<int>(j), 0.0, w);
         }
-      }
+      });
     }
     // Paying E_i(1) means i is on the sink side: the source → i edge is cut.
     for (std::size_t i = 0; i < n_; ++i)
@@ -164,29 +129,103 @@ class ExpansionCut {
     }
     for (std::size_t i = 0; i < n_; ++i) {
       const Label p = x[i], y = moved_[i] ? alpha : p;
-      for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e) {
-        const SiteIndex j = later_[e];
-        if (!moved_[i] && !moved_[j]) continue;
+      for_each_later(i, [&](SiteIndex j, double w) {
+        if (!moved_[i] && !moved_[j]) return;
         const Label q = x[j], z = moved_[j] ? alpha : q;
-        delta += weights_[e] * (static_cast<double>(p == q) - static_cast<double>(y == z));
-      }
+        delta += w * (static_cast<double>(p == q) - static_cast<double>(y == z));
+      });
     }
     for (const SiteIndex i : changed) moved_[i] = 0;
     return delta;
   }
 
  private:
+  // w_st of a relation's multiplicities (NeighbourCliques or NeighbourWeights).
+  template <class R>
+  double weight(const R& r) const {
+    return 2.0 * (beta_ * r.triples + beta2_ * r.pairs);
+  }
+
+  // f(j, w) for every relation of position i with a later position j and
+  // w > 0, by increasing j.
+  template <class F>
+  void for_each_later(std::size_t i, F&& f) const {
+    if (!order_.empty()) {
+      for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e) f(later_[e], weights_[e]);
+      return;
+    }
+    // The graph's rows are sorted by neighbour.
+    const std::uint32_t* offsets = graph_.neighbour_offsets().data();
+    const SiteIndex* neighbours = graph_.neighbour_sites().data();
+    const bool weighted = graph_.weighted();
+    const NeighbourCliques* counts = graph_.neighbour_cliques().data();
+    const NeighbourWeights* sums = graph_.neighbour_weights().data();
+    for (std::uint32_t e = offsets[i]; e < offsets[i + 1]; ++e) {
+      const SiteIndex j = neighbours[e];
+      if (j <= i) continue;
+      const double w = weighted ? weight(sums[e]) : weight(counts[e]);
+      if (w > 0.0) f(j, w);
+    }
+  }
+
+  // The internal order breadth first, with the unary table and the relations
+  // copied in it.
+  void renumber(const Energy& energy) {
+    const SiteGraph& g = graph_;
+    const std::vector<SiteIndex> bfs = breadth_first_order(g);
+    order_.assign(bfs.begin(), bfs.end());
+    detail::HugeVector<SiteIndex> position(n_);
+    for (SiteIndex i = 0; i < n_; ++i) position[order_[i]] = i;
+    // Relations are symmetric (SiteGraph sums a relation's clique weights in
+    // clique order from either end), so each is read from the row of its
+    // earlier position, in internal order: the rows are written in sequence.
+    offsets_.resize(n_ + 1);
+    offsets_[0] = 0;
+    later_.reserve(g.neighbour_sites().size() / 2);
+    weights_.reserve(g.neighbour_sites().size() / 2);
+    detail::with_relations(g, [&](const auto* relations) {
+      for (SiteIndex i = 0; i < n_; ++i) {
+        const SiteIndex s = order_[i];
+        const auto neighbours = g.neighbours(s);
+        const auto* cliques = relations + g.neighbour_offsets()[s];
+        const std::size_t row = later_.size();
+        for (std::size_t k = 0; k < neighbours.size(); ++k) {
+          const SiteIndex j = position[neighbours[k]];
+          if (j <= i) continue;
+          const double w = weight(cliques[k]);
+          if (!(w > 0.0)) continue;
+          // Insertion by later position (rows are short).
+          later_.push_back(j);
+          weights_.push_back(w);
+          for (std::size_t e = later_.size() - 1; e > row && later_[e - 1] > later_[e]; --e)
+            std::swap(later_[e - 1], later_[e]), std::swap(weights_[e - 1], weights_[e]);
+        }
+        offsets_[i + 1] = static_cast<std::uint32_t>(later_.size());
+      }
+    });
+    unary_copy_.resize(n_ * static_cast<std::size_t>(labels_));
+    for (std::size_t i = 0; i < n_; ++i) {
+      const double* row = energy.unary_row(order_[i]);
+      std::copy(row, row + labels_, unary_copy_.begin() + static_cast<std::ptrdiff_t>(i * labels_));
+    }
+    unary_ = unary_copy_.data();
+  }
+
   std::size_t n_;
   int labels_;
+  double beta_, beta2_;
+  const SiteGraph& graph_;
+  const double* unary_;  // n by C, internal order: the Energy's table or unary_copy_
   // Fresh buffers of up to tens of megabytes: huge pages (huge_pages.hpp).
+  // The first five are empty when the internal order is the input's.
   detail::HugeVector<SiteIndex> order_;          // internal position → site
   detail::HugeVector<std::uint32_t> offsets_;    // n + 1: the relations of position i, to later positions
   detail::HugeVector<SiteIndex> later_;          // their later position
   detail::HugeVector<double> weights_;           // their w > 0
-  detail::HugeVector<double> unary_;             // n by C, internal order
+  detail::HugeVector<double> unary_copy_;        // n by C
   detail::HugeVector<double> terminal_;          // n: per-move scratch
   detail::HugeVector<std::uint8_t> moved_;       // n: per-move scratch, all 0 between moves
-  std::unique_ptr<FlowGraph> graph_;      // nodes and arcs allocated once, refilled per move
+  std::unique_ptr<FlowGraph> flow_;       // nodes and arcs allocated once, refilled per move
 };
 
 }  // namespace
