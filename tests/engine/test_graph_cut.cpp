@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <mrf/random.hpp>
+#include <mrf/site_order.hpp>
 
 #include "test_support.hpp"
 
@@ -164,17 +165,28 @@ TEST(GraphCut, RenumberedSitesGiveTheRenumberedLabelling) {
       ASSERT_NEAR(a.energy, b.energy, 1e-9 * std::max(1.0, std::abs(a.energy)));
     }
   // 70 x 70 runs in the input's order; 260 x 260 (over 2^16 sites) shuffled
-  // runs in a breadth-first order of its own, unshuffled in the input's.
-  for (const int C : {2, 3}) {
-    const Planted p = planted(C == 2 ? 70 : 260, C, 0.8, 3 + C);
-    const std::vector<SiteIndex> perm = random_permutation(p.graph.size(), 17);
-    const Renamed r = renamed(p.graph, p.y, perm);
-    const Energy e(p.graph, p.model, p.y), er(r.graph, p.model, r.y);
-    const Labelling start(p.graph.size(), 0);
-    const OptimizeResult a = alpha_expansion(e, start), b = alpha_expansion(er, start);
-    EXPECT_EQ(renamed_labels(a.labels, perm), b.labels) << "C " << C;
-    EXPECT_LT(a.energy, e.total(start));
-    if (C == 2) EXPECT_EQ(renamed_labels(minimize_exact(e).labels, perm), minimize_exact(er).labels);
+  // runs in a breadth-first order of its own (relations copied), unshuffled in
+  // the input's (relations read from the graph), weighted or not.
+  for (const bool weighted : {false, true}) {
+    for (const int C : {2, 3}) {
+      Planted p = planted(C == 2 ? 70 : 260, C, 0.8, 3 + C);
+      if (weighted) {
+        SplitMix64 rng(11 + C);
+        std::vector<double> w3(p.graph.triples().size());
+        for (double& w : w3) w = rng.uniform() < 0.2 ? 0.0 : 3.0 * rng.uniform();
+        p.graph = p.graph.with_weights({}, w3);
+      }
+      const std::vector<SiteIndex> perm = random_permutation(p.graph.size(), 17);
+      const Renamed r = renamed(p.graph, p.y, perm);
+      ASSERT_FALSE(has_poor_locality(p.graph));
+      ASSERT_EQ(has_poor_locality(r.graph), C == 3);
+      const Energy e(p.graph, p.model, p.y), er(r.graph, p.model, r.y);
+      const Labelling start(p.graph.size(), 0);
+      const OptimizeResult a = alpha_expansion(e, start), b = alpha_expansion(er, start);
+      EXPECT_EQ(renamed_labels(a.labels, perm), b.labels) << "C " << C << " weighted " << weighted;
+      EXPECT_LT(a.energy, e.total(start));
+      if (C == 2) EXPECT_EQ(renamed_labels(minimize_exact(e).labels, perm), minimize_exact(er).labels);
+    }
   }
 }
 
