@@ -3,10 +3,17 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <thread>
 #include <bit>
 #include <charconv>
 #include <cstring>
 #include <ostream>
+#include <string>
+#include <vector>
 
 #include <mrf/error.hpp>
 #include <mrf/format.hpp>
@@ -118,18 +125,79 @@ void for_each_input_face(const SurfaceMesh& mesh, std::span<const SkippedFace> s
     for (; next < skipped.size(); ++next) fn(std::span<const std::uint32_t>(skipped[next].vertices), no_site);
 }
 
-// The text of a file section written in fixed chunks of its elements on up
-// to `threads` threads: part(text, first, last) appends elements [first,
-// last) to text. The chunks do not depend on the thread count, nor the text.
-template <typename Part>
-std::vector<std::string> chunked(std::size_t elements, int threads, Part&& part) {
-  const std::size_t chunks = std::max<std::size_t>(1, mrf::detail::chunk_count(elements, face_chunk));
-  std::vector<std::string> texts(chunks);
-  mrf::detail::run_tasks(mrf::detail::worker_count(threads, chunks), chunks, [&](std::size_t task, std::size_t) {
-    const std::size_t first = task * face_chunk;
-    part(texts[task], std::min(first, elements), std::min(elements, first + face_chunk));
-  });
-  return texts;
+// A section of a file: `elements` elements, formatted in fixed chunks of
+// face_chunk elements by part(text, first, last), which appends elements
+// [first, last) to text. The chunks do not depend on the thread count, nor
+// their text. A section of no elements has one empty chunk (which writes the
+// skipped faces of a mesh without faces).
+struct Section {
+  std::size_t elements;
+  std::function<void(std::string&, std::size_t, std::size_t)> part;
+};
+
+// The text of a whole file: its header, then its sections in order.
+struct FileText {
+  std::string header;
+  std::vector<Section> sections;
+};
+
+// Writes a file's text to os: the chunks of its sections are formatted on up
+// to `threads` threads, claimed in file order, while the calling thread
+// writes them in that order as they become ready (formatting one itself when
+// the next is not) and frees each once written. The bytes are those of the
+// chunks concatenated, for any number of threads; the writing overlaps the
+// formatting, and the memory of written chunks is used again for later ones.
+void write_text(std::ostream& os, const FileText& file, int threads) {
+  os.write(file.header.data(), static_cast<std::streamsize>(file.header.size()));
+  struct Chunk {
+    const Section* section;
+    std::size_t first, last;
+  };
+  std::vector<Chunk> chunks;
+  for (const Section& section : file.sections) {
+    const std::size_t count = std::max<std::size_t>(1, mrf::detail::chunk_count(section.elements, face_chunk));
+    for (std::size_t c = 0; c < count; ++c)
+      chunks.push_back({&section, std::min(section.elements, c * face_chunk),
+                        std::min(section.elements, (c + 1) * face_chunk)});
+  }
+  const std::size_t count = chunks.size();
+  if (count == 0) return;
+  std::vector<std::string> texts(count);
+  std::vector<std::exception_ptr> errors(count);
+  const auto ready = std::make_unique<std::atomic<bool>[]>(count);  // value-initialised: false
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  const auto format = [&](std::size_t k) {
+    try {
+      chunks[k].section->part(texts[k], chunks[k].first, chunks[k].last);
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+    ready[k].store(true, std::memory_order_release);
+    ready[k].notify_one();
+  };
+  std::vector<std::jthread> helpers;  // joined before the buffers above go
+  const std::size_t workers = mrf::detail::worker_count(threads, count);
+  for (std::size_t w = 1; w < workers; ++w)
+    helpers.emplace_back([&] {
+      for (std::size_t k; !stop.load(std::memory_order_relaxed) && (k = next.fetch_add(1)) < count;) format(k);
+    });
+  try {
+    for (std::size_t k = 0; k < count; ++k) {
+      while (!ready[k].load(std::memory_order_acquire)) {
+        const std::size_t mine = next.fetch_add(1);
+        if (mine < count) format(mine);
+        else ready[k].wait(false, std::memory_order_acquire);  // a helper has it
+      }
+      if (errors[k]) std::rethrow_exception(errors[k]);
+      os.write(texts[k].data(), static_cast<std::streamsize>(texts[k].size()));
+      std::string().swap(texts[k]);
+    }
+  } catch (...) {
+    stop = true;
+    helpers.clear();
+    throw;
+  }
 }
 
 // What every format writes: the mesh, its skipped faces, the labels, and for
@@ -149,19 +217,12 @@ struct Labelled {
   int threads = 1;
 };
 
-// The text of a whole file: its pieces in order.
-using Pieces = std::vector<std::string>;
-
-void append(Pieces& out, std::vector<std::string>&& pieces) {
-  for (std::string& p : pieces) out.push_back(std::move(p));
-}
-
 // The quality of an element: 0 for no site.
 float quality_of(SiteIndex site, std::span<const double> quality) {
   return site == no_site ? 0.0f : static_cast<float>(quality[site]);
 }
 
-Pieces ply_file(const Labelled& in, bool binary) {
+FileText ply_file(const Labelled& in, bool binary) {
   const SurfaceMesh& mesh = in.mesh;
   const bool vertex_colours = in.kind != SiteKind::face, face_colours = in.kind == SiteKind::face;
   const bool quality = !in.quality.empty();
@@ -179,9 +240,9 @@ Pieces ply_file(const Labelled& in, bool binary) {
     header += "element edge " + std::to_string(in.edge_sites.size()) +
               "\nproperty int vertex1\nproperty int vertex2\n" + colour_label_properties + quality_property;
   header += "end_header\n";
-  Pieces out;
-  out.push_back(std::move(header));
-  append(out, chunked(mesh.number_of_vertices(), in.threads, [&](std::string& text, std::size_t first, std::size_t last) {
+  FileText out{std::move(header), {}};
+  out.sections.push_back({mesh.number_of_vertices(), [&in, &mesh, binary, vertex_colours, quality](
+                                                         std::string& text, std::size_t first, std::size_t last) {
     PlyBody body(binary, text);
     body.reserve((last - first) * 36);
     for (std::size_t i = first; i < last; ++i) {
@@ -191,8 +252,9 @@ Pieces ply_file(const Labelled& in, bool binary) {
       if (vertex_colours && quality) body.put(static_cast<float>(in.vertex_quality[i]));
       body.end_record();
     }
-  }));
-  append(out, chunked(mesh.number_of_faces(), in.threads, [&](std::string& text, std::size_t first, std::size_t last) {
+  }});
+  out.sections.push_back({mesh.number_of_faces(), [&in, &mesh, binary, face_colours, quality](
+                                                      std::string& text, std::size_t first, std::size_t last) {
     PlyBody body(binary, text);
     body.reserve((last - first) * 20);
     for_each_input_face(mesh, in.skipped, in.skipped_before, first, last,
@@ -203,8 +265,9 @@ Pieces ply_file(const Labelled& in, bool binary) {
                           if (face_colours && quality) body.put(quality_of(site, in.quality));
                           body.end_record();
                         });
-  }));
-  append(out, chunked(in.edge_sites.size(), in.threads, [&](std::string& text, std::size_t first, std::size_t last) {
+  }});
+  out.sections.push_back({in.edge_sites.size(), [&in, binary, quality](std::string& text, std::size_t first,
+                                                                       std::size_t last) {
     PlyBody body(binary, text);
     body.reserve((last - first) * 16);
     for (std::size_t i = first; i < last; ++i) {
@@ -214,17 +277,18 @@ Pieces ply_file(const Labelled& in, bool binary) {
       if (quality) body.put(quality_of(in.edge_sites[i], in.quality));
       body.end_record();
     }
-  }));
+  }});
   return out;
 }
 
-Pieces off_file(const Labelled& in) {
+FileText off_file(const Labelled& in) {
   const SurfaceMesh& mesh = in.mesh;
   const bool face_colours = in.kind == SiteKind::face;
-  Pieces out;
-  out.push_back(std::string(face_colours ? "OFF\n" : "COFF\n") + std::to_string(mesh.number_of_vertices()) + ' ' +
-                std::to_string(in.face_count) + " 0\n");
-  append(out, chunked(mesh.number_of_vertices(), in.threads, [&](std::string& text, std::size_t first, std::size_t last) {
+  FileText out{std::string(face_colours ? "OFF\n" : "COFF\n") + std::to_string(mesh.number_of_vertices()) + ' ' +
+                   std::to_string(in.face_count) + " 0\n",
+               {}};
+  out.sections.push_back({mesh.number_of_vertices(), [&in, &mesh, face_colours](std::string& text, std::size_t first,
+                                                                                std::size_t last) {
     text.reserve((last - first) * 64);
     for (std::size_t i = first; i < last; ++i) {
       const Point& p = mesh.point(SurfaceMesh::Vertex_index(static_cast<SurfaceMesh::size_type>(i)));
@@ -235,8 +299,9 @@ Pieces off_file(const Labelled& in) {
       }
       text += '\n';
     }
-  }));
-  append(out, chunked(mesh.number_of_faces(), in.threads, [&](std::string& text, std::size_t first, std::size_t last) {
+  }});
+  out.sections.push_back({mesh.number_of_faces(), [&in, &mesh, face_colours](std::string& text, std::size_t first,
+                                                                             std::size_t last) {
     text.reserve((last - first) * 32);
     for_each_input_face(mesh, in.skipped, in.skipped_before, first, last,
                         [&](std::span<const std::uint32_t> corners, SiteIndex site) {
@@ -246,11 +311,11 @@ Pieces off_file(const Labelled& in) {
                             for (const unsigned c : colour_of(label_of(site, in.labels))) text += ' ', put_number(text, c);
                           text += '\n';
                         });
-  }));
+  }});
   return out;
 }
 
-Pieces obj_file(const Labelled& in) {
+FileText obj_file(const Labelled& in) {
   const SurfaceMesh& mesh = in.mesh;
   const bool face_labels = in.kind == SiteKind::face;
   std::string out = std::string("# meshmrf ") + std::string(to_string(in.kind)) + " labels" +
@@ -278,7 +343,7 @@ Pieces obj_file(const Labelled& in) {
     for (const std::uint32_t c : corners) out += ' ', put_number(out, std::uint64_t{c} + 1);
     out += '\n';
   });
-  return {std::move(out)};
+  return {std::move(out), {}};
 }
 
 void write_labelled(const std::string& path, const SurfaceMesh& mesh, const MeshInput* input, SiteKind kind,
@@ -324,15 +389,10 @@ void write_labelled(const std::string& path, const SurfaceMesh& mesh, const Mesh
     for (std::size_t v = 0; v < count.size(); ++v)
       if (count[v] > 0) in.vertex_quality[v] /= count[v];
   }
-  const Pieces file = format == MeshFormat::ply ? ply_file(in, binary)
-                      : format == MeshFormat::off ? off_file(in)
-                                                  : obj_file(in);
-  write_file_atomically(
-      path,
-      [&](std::ostream& os) {
-        for (const std::string& piece : file) os.write(piece.data(), static_cast<std::streamsize>(piece.size()));
-      },
-      format == MeshFormat::ply);
+  const FileText file = format == MeshFormat::ply ? ply_file(in, binary)
+                        : format == MeshFormat::off ? off_file(in)
+                                                    : obj_file(in);
+  write_file_atomically(path, [&](std::ostream& os) { write_text(os, file, threads); }, format == MeshFormat::ply);
 }
 
 }  // namespace

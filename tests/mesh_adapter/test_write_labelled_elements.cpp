@@ -4,9 +4,12 @@
 
 #include <mrf/mesh/write_labelled_elements.hpp>
 
+#include <tuple>
+
 #include <gtest/gtest.h>
 
 #include <mrf/mesh/element_attribute.hpp>
+#include <mrf/mesh/generate.hpp>
 #include <mrf/mesh/palette.hpp>
 #include <mrf/mesh/read_mesh.hpp>
 #include <mrf/mesh/vertex_attribute.hpp>
@@ -135,6 +138,64 @@ TEST(WriteLabelledElements, SampleMeshFaceLabels) {
   ASSERT_EQ(back.mesh.number_of_vertices(), in.mesh.number_of_vertices());
   const Eigen::MatrixXd label = element_attribute(back, SiteKind::face, "ply:label");
   for (std::size_t f = 0; f < labels.size(); ++f) ASSERT_EQ(label(f, 0), labels[f]) << f;
+}
+
+// A torus of 120,000 vertices and 240,000 faces (several chunks of every
+// section) as OFF text, with a face of a repeated vertex after every 50,000th
+// face, which reading skips: the writers' chunks of mesh faces then hold
+// skipped faces too.
+MeshInput big_mesh_with_skipped_faces() {
+  const SurfaceMesh torus_mesh = torus(3.0, 1.0, 400, 300);
+  std::string off = "OFF\n" + std::to_string(torus_mesh.number_of_vertices()) + " " +
+                    std::to_string(torus_mesh.number_of_faces() + torus_mesh.number_of_faces() / 50000) + " 0\n";
+  for (const auto v : torus_mesh.vertices()) {
+    const auto& p = torus_mesh.point(v);
+    off += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
+  }
+  std::size_t written = 0;
+  for (const auto f : torus_mesh.faces()) {
+    off += "3";
+    for (const auto v : torus_mesh.vertices_around_face(torus_mesh.halfedge(f))) off += " " + std::to_string(v.idx());
+    off += "\n";
+    if (++written % 50000 == 0) off += "3 7 7 8\n";
+  }
+  return read_mesh_data(off, "off", "torus.off");
+}
+
+// The file of any thread count is the file of one thread, and reads back as
+// the mesh, its skipped faces and the labels.
+TEST(WriteLabelledElements, ThreadsWriteTheFileOfOneThread) {
+  const MeshInput in = big_mesh_with_skipped_faces();
+  ASSERT_EQ(in.skipped_faces.size(), 4u);
+  ASSERT_GT(in.mesh.number_of_faces(), 3u << 16);
+  TempDir dir;
+  for (const SiteKind kind : {SiteKind::vertex, SiteKind::face, SiteKind::edge}) {
+    const std::size_t n = site_count(in.mesh, kind);
+    std::vector<std::uint8_t> labels(n);
+    std::vector<double> quality(n);
+    for (std::size_t s = 0; s < n; ++s) labels[s] = static_cast<std::uint8_t>(s * 7 % 5), quality[s] = 0.25 * (s % 4);
+    for (const auto& [format, binary, ext] : {std::tuple{MeshFormat::ply, true, ".ply"},
+                                              std::tuple{MeshFormat::ply, false, ".ply"},
+                                              std::tuple{MeshFormat::off, false, ".off"},
+                                              std::tuple{MeshFormat::obj, false, ".obj"}}) {
+      const std::string one = dir.file(std::string("one") + ext), many = dir.file(std::string("many") + ext);
+      write_labelled_mesh(one, in, kind, labels, format, binary, quality, 1);
+      const std::string expected = slurp(one);
+      for (const int threads : {2, 3, 0}) {
+        write_labelled_mesh(many, in, kind, labels, format, binary, quality, threads);
+        ASSERT_EQ(slurp(many), expected) << to_string(kind) << ext << " binary " << binary << " threads " << threads;
+      }
+      if (format != MeshFormat::ply) continue;
+      const MeshInput back = read_mesh(one);
+      ASSERT_EQ(back.mesh.number_of_vertices(), in.mesh.number_of_vertices());
+      ASSERT_EQ(back.mesh.number_of_faces() + back.skipped_faces.size(),
+                in.mesh.number_of_faces() + in.skipped_faces.size());
+      if (kind != SiteKind::face) continue;
+      // Face j of the file: the skipped ones are labelled -1, the others in order.
+      const Eigen::MatrixXd label = element_attribute(back, SiteKind::face, "ply:label");
+      for (std::size_t f = 0; f < in.mesh.number_of_faces(); ++f) ASSERT_EQ(label(f, 0), labels[f]) << f;
+    }
+  }
 }
 
 }  // namespace
