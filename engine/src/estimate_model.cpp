@@ -11,6 +11,8 @@
 #include <mrf/energy.hpp>
 #include <mrf/error.hpp>
 
+#include <mrf/detail/parallel.hpp>
+
 #include "clique_relations.hpp"
 
 namespace mrf {
@@ -37,15 +39,25 @@ void estimate_spatial_prior(const SiteGraph& graph, const Eigen::MatrixXd& y, in
   PseudoLikelihoodOptions po = o.pseudo_likelihood;
   const std::vector<double> alpha = o.alpha.value_or(std::vector<double>(static_cast<std::size_t>(C), po.alpha1));
   po.alpha = alpha;
-  const Eigen::MatrixXd logd = gaussian_log_densities(y, out.model.gaussians);
+  // The classification by fixed chunks of sites, on threads: a site's
+  // log-densities do not depend on the other rows given with them, and the
+  // n-by-C table is never held whole (its fresh memory costs more than the
+  // densities).
   Labelling cls(n);
-  for (std::size_t s = 0; s < n; ++s) {
-    int best = 0;
-    for (int l = 1; l < C; ++l)
-      if (logd(static_cast<Eigen::Index>(s), l) - alpha[l] > logd(static_cast<Eigen::Index>(s), best) - alpha[best])
-        best = l;
-    cls[s] = static_cast<Label>(best);
-  }
+  const std::vector<Gaussian>& gaussians = out.model.gaussians;
+  if (n == 0) gaussian_log_densities(y, gaussians);  // its checks of the components
+  constexpr std::size_t chunk = std::size_t{1} << 14;
+  const std::size_t workers = detail::worker_count(in.threads, detail::chunk_count(n, chunk));
+  detail::for_chunks(n, chunk, workers, [&](std::size_t begin, std::size_t end, std::size_t, std::size_t) {
+    const auto rows = static_cast<Eigen::Index>(end - begin);
+    const Eigen::MatrixXd logd = gaussian_log_densities(y.middleRows(static_cast<Eigen::Index>(begin), rows), gaussians);
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      int best = 0;
+      for (int l = 1; l < C; ++l)
+        if (logd(r, l) - alpha[l] > logd(r, best) - alpha[best]) best = l;
+      cls[begin + static_cast<std::size_t>(r)] = static_cast<Label>(best);
+    }
+  });
   cls = filter_labels(graph, std::move(cls), C, in.filter, in.filter_passes, in.threads);
   PriorEstimate& prior = out.report.prior;
   prior = estimate_prior_mpl(graph, cls, C, po);

@@ -4,12 +4,18 @@
 #include <mrf/estimate_model.hpp>
 #include <mrf/smooth_observations.hpp>
 
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <cstdlib>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include <mrf/error.hpp>
 #include <mrf/label.hpp>
+#include <mrf/mixture.hpp>
 #include <mrf/select_labels.hpp>
 
 #include "test_support.hpp"
@@ -47,6 +53,61 @@ TEST(EstimateModel, IsTheModelOfLabel) {
     EXPECT_EQ(m.model.alpha, r.model.alpha) << to_string(e);
     EXPECT_EQ(m.model.gaussians[1].mean, r.model.gaussians[1].mean) << to_string(e);
     EXPECT_EQ(m.report.beta_scale, r.beta_scale) << to_string(e);
+  }
+}
+
+// spatial classifies the sites in chunks of rows: a row's log-densities do not
+// depend on the rows given with it, for one and more dimensions.
+TEST(GaussianLogDensities, ARowDoesNotDependOnTheRowsAroundIt) {
+  for (const Eigen::Index d : {1, 2, 3}) {
+    std::srand(static_cast<unsigned>(d));
+    const Eigen::MatrixXd y = Eigen::MatrixXd::Random(40000, d) * 3.0;
+    std::vector<Gaussian> g;
+    for (int l = 0; l < 3; ++l) {
+      const Eigen::MatrixXd a = Eigen::MatrixXd::Random(d, d);
+      g.push_back({Eigen::VectorXd::Random(d), a * a.transpose() + 0.1 * Eigen::MatrixXd::Identity(d, d)});
+    }
+    const Eigen::MatrixXd whole = gaussian_log_densities(y, g);
+    for (const Eigen::Index block : {1, 1000, 16384}) {
+      for (Eigen::Index begin = 0; begin < y.rows(); begin += block) {
+        const Eigen::Index rows = std::min(block, y.rows() - begin);
+        const Eigen::MatrixXd part = gaussian_log_densities(y.middleRows(begin, rows), g);
+        for (Eigen::Index r = 0; r < rows; ++r)
+          for (int l = 0; l < 3; ++l)
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(part(r, l)), std::bit_cast<std::uint64_t>(whole(begin + r, l)))
+                << "d " << d << " block " << block << " row " << begin + r;
+      }
+    }
+  }
+}
+
+// spatial's model on a graph of several chunks of sites is the same on any
+// number of threads.
+TEST(EstimateModel, SpatialIsTheSameOnAnyThreadCount) {
+  const SiteGraph g = test::torus_grid(300, 200);
+  Labelling truth(g.size());
+  for (std::size_t s = 0; s < g.size(); ++s) truth[s] = static_cast<Label>((s % 300) / 100);
+  const Eigen::MatrixXd y1 = test::planted_observations(truth, {0.0, 1.0, 2.5}, 1.0, 4);
+  Eigen::MatrixXd y2(y1.rows(), 2);
+  y2 << y1, test::planted_observations(truth, {1.0, 0.0, -1.0}, 0.7, 5);
+  for (const Eigen::MatrixXd* y : std::vector<const Eigen::MatrixXd*>{&y1, &y2}) {
+    EstimationOptions o;
+    o.strategy = Estimation::spatial;
+    EstimationInputs one;
+    one.threads = 1;
+    const Labelling start = truth;
+    const EstimatedModel expected = estimate_model(g, *y, start, 3, o, one);
+    EXPECT_GT(expected.model.beta, 0.0);
+    for (const int threads : {2, 3, 0}) {
+      EstimationInputs in;
+      in.threads = threads;
+      const EstimatedModel m = estimate_model(g, *y, start, 3, o, in);
+      EXPECT_EQ(m.model.beta, expected.model.beta) << threads;
+      EXPECT_EQ(m.model.beta2, expected.model.beta2) << threads;
+      EXPECT_EQ(m.model.alpha, expected.model.alpha) << threads;
+      EXPECT_EQ(m.report.beta_scale, expected.report.beta_scale) << threads;
+      EXPECT_EQ(m.report.prior.beta, expected.report.prior.beta) << threads;
+    }
   }
 }
 

@@ -132,7 +132,8 @@ struct EstimationInputs {
   /// em: the mixture fitted to the observations, whose μ_l, Σ_l and α_l = −ln w_l
   /// the model takes (required for em; not owned, read during the call only).
   const MixtureResult* mixture = nullptr;
-  /// Threads of the filter; 0 = all cores. The result does not depend on it.
+  /// Threads of the filter and of spatial's per-site classification; 0 = all
+  /// cores. The result does not depend on it.
   int threads = 1;
 };
 
