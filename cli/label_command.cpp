@@ -300,13 +300,14 @@ LabelledMesh label_mesh(const LabelArgs& a, const mrf::LabelOptions& options, co
   // Region growing (§7): connected regions of equal label, small ones merged
   // into their largest neighbour; the merged labels are the ones written.
   if (want_regions) {
-    const std::size_t before = mrf::find_regions(graph, result.labels).count();
+    m.regions = mrf::find_regions(graph, result.labels);
+    const std::size_t before = m.regions.count();
     if (a.min_region > 1) {
       result.labels = mrf::merge_small_regions(graph, std::move(result.labels), a.min_region);
       result.label_counts = mrf::label_counts(result.labels, m.run.options.labels);
       if (!result.confidence.empty()) result.confidence = mrf::label_confidence(result.marginals, result.labels);
+      m.regions = mrf::find_regions(graph, result.labels);
     }
-    m.regions = mrf::find_regions(graph, result.labels);
     m.regions_json = {{"count", m.regions.count()},
                       {"count_before_merge", before},
                       {"min_region", a.min_region},
