@@ -3,11 +3,7 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
-#include <exception>
 #include <functional>
-#include <memory>
-#include <thread>
 #include <bit>
 #include <charconv>
 #include <cstring>
@@ -141,12 +137,12 @@ struct FileText {
   std::vector<Section> sections;
 };
 
-// Writes a file's text to os: the chunks of its sections are formatted on up
-// to `threads` threads, claimed in file order, while the calling thread
-// writes them in that order as they become ready (formatting one itself when
-// the next is not) and frees each once written. The bytes are those of the
-// chunks concatenated, for any number of threads; the writing overlaps the
-// formatting, and the memory of written chunks is used again for later ones.
+// Writes a file's text to os: its chunks in batches of a few per thread,
+// each batch formatted on up to `threads` threads and then written in order
+// into the same strings as the batch before, so the text never costs more
+// than a batch of fresh memory (on a virtual machine, filling fresh pages
+// costs more than formatting into them). The bytes are those of the chunks
+// concatenated, for any number of threads.
 void write_text(std::ostream& os, const FileText& file, int threads) {
   os.write(file.header.data(), static_cast<std::streamsize>(file.header.size()));
   struct Chunk {
@@ -160,43 +156,16 @@ void write_text(std::ostream& os, const FileText& file, int threads) {
       chunks.push_back({&section, std::min(section.elements, c * face_chunk),
                         std::min(section.elements, (c + 1) * face_chunk)});
   }
-  const std::size_t count = chunks.size();
-  if (count == 0) return;
-  std::vector<std::string> texts(count);
-  std::vector<std::exception_ptr> errors(count);
-  const auto ready = std::make_unique<std::atomic<bool>[]>(count);  // value-initialised: false
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
-  const auto format = [&](std::size_t k) {
-    try {
-      chunks[k].section->part(texts[k], chunks[k].first, chunks[k].last);
-    } catch (...) {
-      errors[k] = std::current_exception();
-    }
-    ready[k].store(true, std::memory_order_release);
-    ready[k].notify_one();
-  };
-  std::vector<std::jthread> helpers;  // joined before the buffers above go
-  const std::size_t workers = mrf::detail::worker_count(threads, count);
-  for (std::size_t w = 1; w < workers; ++w)
-    helpers.emplace_back([&] {
-      for (std::size_t k; !stop.load(std::memory_order_relaxed) && (k = next.fetch_add(1)) < count;) format(k);
+  const std::size_t workers = mrf::detail::worker_count(threads, chunks.size());
+  std::vector<std::string> texts(std::min(chunks.size(), 4 * workers));
+  for (std::size_t first = 0; first < chunks.size(); first += texts.size()) {
+    const std::size_t batch = std::min(texts.size(), chunks.size() - first);
+    mrf::detail::run_tasks(workers, batch, [&](std::size_t t, std::size_t) {
+      const Chunk& c = chunks[first + t];
+      texts[t].clear();
+      c.section->part(texts[t], c.first, c.last);
     });
-  try {
-    for (std::size_t k = 0; k < count; ++k) {
-      while (!ready[k].load(std::memory_order_acquire)) {
-        const std::size_t mine = next.fetch_add(1);
-        if (mine < count) format(mine);
-        else ready[k].wait(false, std::memory_order_acquire);  // a helper has it
-      }
-      if (errors[k]) std::rethrow_exception(errors[k]);
-      os.write(texts[k].data(), static_cast<std::streamsize>(texts[k].size()));
-      std::string().swap(texts[k]);
-    }
-  } catch (...) {
-    stop = true;
-    helpers.clear();
-    throw;
+    for (std::size_t t = 0; t < batch; ++t) os.write(texts[t].data(), static_cast<std::streamsize>(texts[t].size()));
   }
 }
 
