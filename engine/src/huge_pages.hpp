@@ -21,10 +21,12 @@ namespace mrf::detail {
 /// aligned to 2 MiB and advised for transparent huge pages, so that filling
 /// them costs one page fault per 2 MiB instead of one per 4 KiB (on virtual
 /// machines a fault costs about 5 µs: 10 MB of fresh buffers cost 12 ms in
-/// faults, several times the work done in them). std::vector's own blocks
-/// cannot get this: malloc aligns them to 16 bytes, and a same-sized block
-/// freed and allocated again is mapped anew each time. Smaller blocks, and
-/// every block off Linux, come from std::allocator.
+/// faults, several times the work done in them). The library cannot count on
+/// its host's operator new for this (the meshmrf executable's advises the
+/// blocks malloc returns, cli/huge_page_new.cpp; a program embedding the
+/// library has its own), so these buffers take mappings of their own, whole
+/// huge pages from the first byte. Smaller blocks, and every block off Linux,
+/// come from std::allocator.
 template <class T>
 struct HugePageAllocator {
   using value_type = T;
