@@ -9,7 +9,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${MESHMRF_BUILD_DIR:-$ROOT/build}"
 JOBS="${MESHMRF_JOBS:-$(nproc)}"
 
-packages=(cmake g++ ninja-build libboost-graph-dev libeigen3-dev libmaxflow-dev libcgal-dev libgtest-dev
+packages=(cmake g++ ninja-build libboost-graph-dev libeigen3-dev libcgal-dev libgtest-dev
           libcli11-dev nlohmann-json3-dev libpng-dev libembree-dev python3 python3-numpy python3-meshio
           pybind11-dev python3-dev python3-pytest python3-dask python3-distributed)
 missing=()

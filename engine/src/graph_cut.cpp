@@ -10,40 +10,31 @@
 #include <string>
 #include <vector>
 
-// Kolmogorov's max-flow (libmaxflow-dev) is a class template whose
-// definitions come as a source file: they are instantiated for double
-// capacities in this file only, so the library needs no link dependency.
-#include <maxflow/graph.h>
-#include <maxflow/graph.cpp>
-
 #include <mrf/error.hpp>
 #include <mrf/site_order.hpp>
 
 #include "clique_relations.hpp"
 #include "huge_pages.hpp"
+#include "min_cut.hpp"
 
 namespace mrf {
 namespace {
-
-using FlowGraph = maxflow::Graph<double, double, double>;
-
-[[noreturn]] void flow_failed(const char* message) { throw Error(std::string("minimum cut: ") + message); }
 
 // The Potts model of an Energy, rearranged for α-expansion moves by minimum
 // cut: U(x) = Σ_s u_s(x_s) − Σ_{s<t} w_st δ(x_s, x_t) + constant, with
 // w_st = 2 (β T_st + β₂ P_st) ≥ 0, T_st, P_st the (weighted) multiplicities of
 // the relation (see Energy).
 //
-// The max-flow walks the network through neighbour links; on a graph whose
-// numbering has no locality (has_poor_locality: subdivided, merged or
+// The network of a move has an arc for every entry of the graph's rows
+// (min_cut.hpp), so its shape is fixed and only its capacities change from
+// move to move. The max-flow walks it through neighbour links; on a graph
+// whose numbering has no locality (has_poor_locality: subdivided, merged or
 // shuffled meshes) every step of that walk would be a cache miss, so such a
 // graph's sites are renumbered breadth first (site_order.hpp), and the unary
-// table and the relations (each once, in the row of its earlier endpoint,
-// w_st > 0 only) are copied in that internal order. label() has usually
+// table and the rows are copied in that internal order. label() has usually
 // renumbered already: then the internal order is the input's, and the cut
-// reads the Energy's unary table and the graph's own rows, which hold each
-// relation in both endpoints' rows (the later endpoint's entry is skipped),
-// instead of copying them.
+// reads the Energy's unary table and the graph's own rows instead of copying
+// them.
 class ExpansionCut {
  public:
   explicit ExpansionCut(const Energy& energy)
@@ -52,20 +43,28 @@ class ExpansionCut {
         beta_(energy.beta()),
         beta2_(energy.beta2()),
         graph_(energy.graph()),
-        unary_(energy.unary_row(0)) {
+        unary_(energy.unary_row(0)),
+        offsets_(graph_.neighbour_offsets().data()),
+        heads_(graph_.neighbour_sites().data()) {
     const SiteGraph& g = graph_;
-    const std::size_t relations = g.neighbour_sites().size() / 2;
     if (n_ >= static_cast<std::size_t>(std::numeric_limits<int>::max()) ||
-        relations >= static_cast<std::size_t>(std::numeric_limits<int>::max() / 2))
+        g.neighbour_sites().size() >= static_cast<std::size_t>(std::numeric_limits<int>::max()))
       throw Error("graph too large for the cut-based optimizers");
     if (has_poor_locality(g)) renumber(energy);
-    terminal_.resize(n_);
+    // Rows are sorted by neighbour: each arc's reverse is found by bisection.
+    const std::size_t entries = n_ == 0 ? 0 : offsets_[n_];
+    mates_.resize(entries);
+    for (std::size_t i = 0; i < n_; ++i)
+      for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e) {
+        const SiteIndex j = heads_[e];
+        if (j < i) continue;
+        const SiteIndex* row = heads_ + offsets_[j];
+        const SiteIndex* f = std::lower_bound(row, heads_ + offsets_[j + 1], static_cast<SiteIndex>(i));
+        mates_[e] = static_cast<std::uint32_t>(f - heads_);
+        mates_[mates_[e]] = e;
+      }
     moved_.assign(n_, 0);
-    // The arcs past those a move adds are never touched, so sizing the network
-    // for every relation costs address space, not memory.
-    if (n_ > 0)
-      flow_ = std::make_unique<FlowGraph>(static_cast<int>(n_), static_cast<int>(std::max<std::size_t>(relations, 1)),
-                                          flow_failed);
+    cut_ = std::make_unique<detail::MinCut>(n_, offsets_, heads_, mates_.data());
   }
 
   std::size_t size() const { return n_; }
@@ -87,39 +86,39 @@ class ExpansionCut {
   double expand(const Labelling& x, Label alpha, std::vector<SiteIndex>& changed) {
     changed.clear();
     if (n_ == 0) return 0.0;
-    FlowGraph& g = *flow_;
-    g.reset();
-    g.add_node(static_cast<int>(n_));
-    // terminal_[i] = E_i(1) − E_i(0), the unary part of the binary energy.
+    double* capacity = cut_->residual();
+    // terminal[i] = E_i(1) − E_i(0), the unary part of the binary energy;
+    // paying E_i(1) means i is on the sink side, cutting the source → i arc.
+    double* terminal = cut_->terminal();
     for (std::size_t i = 0; i < n_; ++i)
-      terminal_[i] = x[i] == alpha ? 0.0 : unary_[i * labels_ + alpha] - unary_[i * labels_ + x[i]];
-    // −w δ(y_i, y_j) as a function of (b_i, b_j), up to a constant.
+      terminal[i] = x[i] == alpha ? 0.0 : unary_[i * labels_ + alpha] - unary_[i * labels_ + x[i]];
+    // −w δ(y_i, y_j) as a function of (b_i, b_j), up to a constant; each
+    // site's row in order of neighbour, so that the sums are taken in the
+    // same order whatever the row it is read from.
     for (std::size_t i = 0; i < n_; ++i) {
       const Label p = x[i];
-      for_each_later(i, [&](SiteIndex j, double w) {
+      for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e) {
+        const SiteIndex j = heads_[e];
         const Label q = x[j];
-        if (p == alpha) {
-          if (q != alpha) terminal_[j] -= w;  // −w b_j
-        } else if (q == alpha) {
-          terminal_[i] -= w;  // −w b_i
+        const double w = weight(e);
+        capacity[e] = 0.0;
+        if (p == alpha || !(w > 0.0)) continue;
+        if (q == alpha) {
+          terminal[i] -= w;  // −w b_i
         } else if (p == q) {
-          g.add_edge(static_cast<int>(i), static_cast<int>(j), w, w);  // w [b_i ≠ b_j]
+          capacity[e] = w;  // w [b_i ≠ b_j], both ways
+        } else if (j > i) {
+          // −w b_i b_j = −w b_i + w b_i (1 − b_j): the arc j → i is cut when
+          // j keeps its label (source side) and i takes α (sink side).
+          terminal[i] -= w;
         } else {
-          // −w b_i b_j = −w b_i + w b_i (1 − b_j): the edge j → i is cut
-          // when j keeps its label (source side) and i takes α (sink side).
-          terminal_[i] -= w;
-          g.add_edge(static_cast<int>(i), static_cast<int>(j), 0.0, w);
+          capacity[e] = w;  // the arc from the later site to the earlier
         }
-      });
+      }
     }
-    // Paying E_i(1) means i is on the sink side: the source → i edge is cut.
+    cut_->solve();
     for (std::size_t i = 0; i < n_; ++i)
-      if (const double d = terminal_[i]; d != 0.0)
-        g.add_tweights(static_cast<int>(i), std::max(d, 0.0), std::max(-d, 0.0));
-    g.maxflow();
-    for (std::size_t i = 0; i < n_; ++i)
-      if (x[i] != alpha && g.what_segment(static_cast<int>(i), FlowGraph::SINK) == FlowGraph::SINK)
-        changed.push_back(static_cast<SiteIndex>(i));
+      if (x[i] != alpha && cut_->sink_side(i)) changed.push_back(static_cast<SiteIndex>(i));
     if (changed.empty()) return 0.0;
 
     double delta = 0.0;
@@ -129,11 +128,14 @@ class ExpansionCut {
     }
     for (std::size_t i = 0; i < n_; ++i) {
       const Label p = x[i], y = moved_[i] ? alpha : p;
-      for_each_later(i, [&](SiteIndex j, double w) {
-        if (!moved_[i] && !moved_[j]) return;
+      for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e) {
+        const SiteIndex j = heads_[e];
+        if (j <= i || (!moved_[i] && !moved_[j])) continue;
+        const double w = weight(e);
+        if (!(w > 0.0)) continue;
         const Label q = x[j], z = moved_[j] ? alpha : q;
         delta += w * (static_cast<double>(p == q) - static_cast<double>(y == z));
-      });
+      }
     }
     for (const SiteIndex i : changed) moved_[i] = 0;
     return delta;
@@ -142,34 +144,17 @@ class ExpansionCut {
  private:
   // w_st of a relation's multiplicities (NeighbourCliques or NeighbourWeights).
   template <class R>
-  double weight(const R& r) const {
+  double weight_of(const R& r) const {
     return 2.0 * (beta_ * r.triples + beta2_ * r.pairs);
   }
-
-  // f(j, w) for every relation of position i with a later position j and
-  // w > 0, by increasing j.
-  template <class F>
-  void for_each_later(std::size_t i, F&& f) const {
-    if (!order_.empty()) {
-      for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e) f(later_[e], weights_[e]);
-      return;
-    }
-    // The graph's rows are sorted by neighbour.
-    const std::uint32_t* offsets = graph_.neighbour_offsets().data();
-    const SiteIndex* neighbours = graph_.neighbour_sites().data();
-    const bool weighted = graph_.weighted();
-    const NeighbourCliques* counts = graph_.neighbour_cliques().data();
-    const NeighbourWeights* sums = graph_.neighbour_weights().data();
-    for (std::uint32_t e = offsets[i]; e < offsets[i + 1]; ++e) {
-      const SiteIndex j = neighbours[e];
-      if (j <= i) continue;
-      const double w = weighted ? weight(sums[e]) : weight(counts[e]);
-      if (w > 0.0) f(j, w);
-    }
+  // w_st of row entry e.
+  double weight(std::uint32_t e) const {
+    if (!order_.empty()) return weights_[e];
+    return graph_.weighted() ? weight_of(graph_.neighbour_weights()[e]) : weight_of(graph_.neighbour_cliques()[e]);
   }
 
-  // The internal order breadth first, with the unary table and the relations
-  // copied in it.
+  // The internal order breadth first, with the rows (sorted by position) and
+  // the unary table copied in it.
   void renumber(const Energy& energy) {
     const SiteGraph& g = graph_;
     const std::vector<SiteIndex> bfs = breadth_first_order(g);
@@ -177,32 +162,30 @@ class ExpansionCut {
     detail::HugeVector<SiteIndex> position(n_);
     for (SiteIndex i = 0; i < n_; ++i) position[order_[i]] = i;
     // Relations are symmetric (SiteGraph sums a relation's clique weights in
-    // clique order from either end), so each is read from the row of its
-    // earlier position, in internal order: the rows are written in sequence.
-    offsets_.resize(n_ + 1);
-    offsets_[0] = 0;
-    later_.reserve(g.neighbour_sites().size() / 2);
-    weights_.reserve(g.neighbour_sites().size() / 2);
+    // clique order from either end), so a relation has the same weight in
+    // both its rows.
+    own_offsets_.resize(n_ + 1);
+    own_offsets_[0] = 0;
+    own_heads_.reserve(g.neighbour_sites().size());
+    weights_.reserve(g.neighbour_sites().size());
     detail::with_relations(g, [&](const auto* relations) {
       for (SiteIndex i = 0; i < n_; ++i) {
         const SiteIndex s = order_[i];
         const auto neighbours = g.neighbours(s);
         const auto* cliques = relations + g.neighbour_offsets()[s];
-        const std::size_t row = later_.size();
+        const std::size_t row = own_heads_.size();
         for (std::size_t k = 0; k < neighbours.size(); ++k) {
-          const SiteIndex j = position[neighbours[k]];
-          if (j <= i) continue;
-          const double w = weight(cliques[k]);
-          if (!(w > 0.0)) continue;
-          // Insertion by later position (rows are short).
-          later_.push_back(j);
-          weights_.push_back(w);
-          for (std::size_t e = later_.size() - 1; e > row && later_[e - 1] > later_[e]; --e)
-            std::swap(later_[e - 1], later_[e]), std::swap(weights_[e - 1], weights_[e]);
+          // Insertion by position (rows are short).
+          own_heads_.push_back(position[neighbours[k]]);
+          weights_.push_back(weight_of(cliques[k]));
+          for (std::size_t e = own_heads_.size() - 1; e > row && own_heads_[e - 1] > own_heads_[e]; --e)
+            std::swap(own_heads_[e - 1], own_heads_[e]), std::swap(weights_[e - 1], weights_[e]);
         }
-        offsets_[i + 1] = static_cast<std::uint32_t>(later_.size());
+        own_offsets_[i + 1] = static_cast<std::uint32_t>(own_heads_.size());
       }
     });
+    offsets_ = own_offsets_.data();
+    heads_ = own_heads_.data();
     unary_copy_.resize(n_ * static_cast<std::size_t>(labels_));
     for (std::size_t i = 0; i < n_; ++i) {
       const double* row = energy.unary_row(order_[i]);
@@ -215,17 +198,19 @@ class ExpansionCut {
   int labels_;
   double beta_, beta2_;
   const SiteGraph& graph_;
-  const double* unary_;  // n by C, internal order: the Energy's table or unary_copy_
+  const double* unary_;            // n by C, internal order: the Energy's table or unary_copy_
+  const std::uint32_t* offsets_;   // n + 1, internal order: the graph's rows or own_offsets_
+  const SiteIndex* heads_;         // their entries: the graph's or own_heads_
   // Fresh buffers of up to tens of megabytes: huge pages (huge_pages.hpp).
   // The first five are empty when the internal order is the input's.
   detail::HugeVector<SiteIndex> order_;          // internal position → site
-  detail::HugeVector<std::uint32_t> offsets_;    // n + 1: the relations of position i, to later positions
-  detail::HugeVector<SiteIndex> later_;          // their later position
-  detail::HugeVector<double> weights_;           // their w > 0
+  detail::HugeVector<std::uint32_t> own_offsets_;
+  detail::HugeVector<SiteIndex> own_heads_;
+  detail::HugeVector<double> weights_;           // w_st of each entry of own rows
   detail::HugeVector<double> unary_copy_;        // n by C
-  detail::HugeVector<double> terminal_;          // n: per-move scratch
+  detail::HugeVector<std::uint32_t> mates_;      // the entry of each entry's reverse
   detail::HugeVector<std::uint8_t> moved_;       // n: per-move scratch, all 0 between moves
-  std::unique_ptr<FlowGraph> flow_;       // nodes and arcs allocated once, refilled per move
+  std::unique_ptr<detail::MinCut> cut_;          // the network, refilled per move
 };
 
 }  // namespace

@@ -9,8 +9,8 @@
 /// is submodular, so for C = 2 one s–t minimum cut gives the global minimum
 /// (Greig, Porteous & Seheult 1989), and for C > 2 each α-expansion move is a
 /// minimum cut (Boykov, Veksler & Zabih 2001), reaching a local minimum within
-/// a factor 2 of the optimum in the Potts prior part. Cuts are computed with
-/// Kolmogorov's max-flow in a breadth-first order of the sites; of several
+/// a factor 2 of the optimum in the Potts prior part. Cuts are computed by
+/// the Boykov–Kolmogorov max-flow in a breadth-first order of the sites; of several
 /// minimum cuts the one that moves the most sites to α is taken, so the result
 /// does not depend on how the sites are numbered (up to rounding between moves
 /// of equal energy). See docs/algorithm.md.

@@ -1,0 +1,198 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "min_cut.hpp"
+
+#include <algorithm>
+
+namespace mrf::detail {
+
+MinCut::MinCut(std::size_t nodes, const std::uint32_t* offsets, const std::uint32_t* heads, const std::uint32_t* mates)
+    : n_(nodes), offsets_(offsets), heads_(heads), mates_(mates), terminal_(nodes), nodes_(nodes) {
+  residual_.resize(nodes == 0 ? 0 : offsets[nodes]);
+}
+
+void MinCut::activate(std::uint32_t i) {
+  Node& v = nodes_[i];
+  if (v.next != kNone) return;
+  v.next = i;
+  if (last_ == kNone)
+    first_ = i;
+  else
+    nodes_[last_].next = i;
+  last_ = i;
+}
+
+std::uint32_t MinCut::next_active() {
+  while (first_ != kNone) {
+    const std::uint32_t i = first_;
+    Node& v = nodes_[i];
+    first_ = v.next == i ? kNone : v.next;
+    if (first_ == kNone) last_ = kNone;
+    v.next = kNone;
+    if (v.tree != kFree) return i;
+  }
+  return kNone;
+}
+
+void MinCut::make_orphan(std::uint32_t i) {
+  nodes_[i].parent = kOrphan;
+  orphans_.push_back(i);
+}
+
+std::uint32_t MinCut::grow(std::uint32_t i) {
+  const Node& v = nodes_[i];
+  const std::uint8_t t = v.tree;
+  for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e) {
+    // Flow leaves the source side: from i into j in the source tree, from j
+    // into i in the sink tree.
+    if (!((t == kSourceTree ? residual_[e] : residual_[mates_[e]]) > 0.0)) continue;
+    const std::uint32_t j = heads_[e];
+    Node& w = nodes_[j];
+    if (w.tree == kFree) {
+      w.tree = t;
+      w.parent = mates_[e];
+      w.stamp = v.stamp;
+      w.dist = v.dist + 1;
+      activate(j);
+    } else if (w.tree != t) {
+      return t == kSourceTree ? e : mates_[e];
+    } else if (w.stamp <= v.stamp && w.dist > v.dist) {
+      // A shorter way to the terminal for j.
+      w.parent = mates_[e];
+      w.stamp = v.stamp;
+      w.dist = v.dist + 1;
+    }
+  }
+  return kNone;
+}
+
+void MinCut::augment(std::uint32_t bridge) {
+  // The bottleneck of source → … → s —bridge→ t → … → sink.
+  const std::uint32_t s = mates_[bridge] == kNone ? kNone : heads_[mates_[bridge]];
+  const std::uint32_t t = heads_[bridge];
+  double flow = residual_[bridge];
+  std::uint32_t i = s;
+  for (std::uint32_t a; (a = nodes_[i].parent) != kTerminal; i = heads_[a]) flow = std::min(flow, residual_[mates_[a]]);
+  flow = std::min(flow, terminal_[i]);
+  for (i = t; nodes_[i].parent != kTerminal; i = heads_[nodes_[i].parent])
+    flow = std::min(flow, residual_[nodes_[i].parent]);
+  flow = std::min(flow, -terminal_[i]);
+
+  // Push it; the arcs it saturates leave their child nodes orphans.
+  residual_[bridge] -= flow;
+  residual_[mates_[bridge]] += flow;
+  for (i = s;;) {
+    const std::uint32_t a = nodes_[i].parent;
+    if (a == kTerminal) {
+      terminal_[i] -= flow;
+      if (!(terminal_[i] > 0.0)) make_orphan(i);
+      break;
+    }
+    residual_[a] += flow;
+    residual_[mates_[a]] -= flow;
+    if (!(residual_[mates_[a]] > 0.0)) make_orphan(i);
+    i = heads_[a];
+  }
+  for (i = t;;) {
+    const std::uint32_t a = nodes_[i].parent;
+    if (a == kTerminal) {
+      terminal_[i] += flow;
+      if (!(terminal_[i] < 0.0)) make_orphan(i);
+      break;
+    }
+    residual_[mates_[a]] += flow;
+    residual_[a] -= flow;
+    if (!(residual_[a] > 0.0)) make_orphan(i);
+    i = heads_[a];
+  }
+}
+
+void MinCut::adopt() {
+  ++time_;
+  for (std::size_t k = 0; k < orphans_.size(); ++k) {
+    const std::uint32_t i = orphans_[k];
+    Node& v = nodes_[i];
+    const std::uint8_t t = v.tree;
+    // The neighbour of t that carries flow to i and lies closest to the
+    // terminal through a chain of parents free of orphans.
+    std::uint32_t best = kNone, best_dist = kNone;
+    for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e) {
+      if (!carries(t, e)) continue;
+      std::uint32_t j = heads_[e];
+      if (nodes_[j].tree != t) continue;
+      std::uint32_t d = 0;
+      for (;;) {
+        Node& w = nodes_[j];
+        if (w.stamp == time_) {
+          d += w.dist;
+          break;
+        }
+        ++d;
+        if (w.parent == kTerminal) {
+          w.stamp = time_;
+          w.dist = 1;
+          break;
+        }
+        if (w.parent == kOrphan) {
+          d = kNone;
+          break;
+        }
+        j = heads_[w.parent];
+      }
+      if (d == kNone) continue;
+      if (d < best_dist) best = e, best_dist = d;
+      // The chain is sound: remember the distances along it.
+      for (j = heads_[e]; nodes_[j].stamp != time_; j = heads_[nodes_[j].parent]) {
+        nodes_[j].stamp = time_;
+        nodes_[j].dist = d--;
+      }
+    }
+    if (best != kNone) {
+      v.parent = best;
+      v.stamp = time_;
+      v.dist = best_dist + 1;
+      continue;
+    }
+    // None: i leaves its tree. Neighbours that could reach it again become
+    // active; its children become orphans.
+    v.tree = kFree;
+    v.parent = kNone;
+    for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e) {
+      const std::uint32_t j = heads_[e];
+      Node& w = nodes_[j];
+      if (w.tree != t) continue;
+      if (carries(t, e)) activate(j);
+      if (w.parent != kTerminal && w.parent != kOrphan && heads_[w.parent] == i) make_orphan(j);
+    }
+  }
+  orphans_.clear();
+}
+
+void MinCut::solve() {
+  first_ = last_ = kNone;
+  time_ = 0;
+  orphans_.clear();
+  for (std::uint32_t i = 0; i < n_; ++i) {
+    Node& v = nodes_[i];
+    v.next = kNone;
+    v.stamp = 0;
+    v.dist = 1;
+    if (terminal_[i] > 0.0 || terminal_[i] < 0.0) {
+      v.tree = terminal_[i] > 0.0 ? kSourceTree : kSinkTree;
+      v.parent = kTerminal;
+      activate(i);
+    } else {
+      v.tree = kFree;
+      v.parent = kNone;
+    }
+  }
+  for (std::uint32_t i; (i = next_active()) != kNone;) {
+    // Grow from i until its arcs are exhausted, augmenting at every path
+    // found; i stays in its tree unless an adoption frees it.
+    for (std::uint32_t bridge; nodes_[i].tree != kFree && (bridge = grow(i)) != kNone;) {
+      augment(bridge);
+      adopt();
+    }
+  }
+}
+
+}  // namespace mrf::detail

@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "huge_pages.hpp"
+
+namespace mrf::detail {
+
+// Minimum s–t cut of a network over a symmetric adjacency in compressed rows,
+// by augmenting paths in two search trees grown from the terminals and kept
+// between augmentations (Boykov & Kolmogorov, "An experimental comparison of
+// min-cut/max-flow algorithms for energy minimization in vision", PAMI 2004).
+//
+// The network: nodes 0..n−1; node i's arcs are the entries e in
+// [offsets[i], offsets[i + 1]), arc e going from i to heads[e], and mates[e]
+// the entry of the reverse arc (heads[e] → i). The caller sets, before
+// solve():
+//   residual()[e] ≥ 0  the capacity of arc e;
+//   terminal()[i]      > 0: capacity of source → i; < 0: capacity of i → sink.
+// solve() pushes a maximum flow, leaving the residual capacities in both
+// arrays, and sink_side(i) then tells whether i lies outside the set of nodes
+// the source reaches in the residual network: that set is the same for every
+// maximum flow, so the cut is the one whose sink side is largest.
+//
+// The arrays are the network's only memory besides 32 bytes per node: the
+// adjacency is the caller's (a SiteGraph's rows serve unchanged), and both
+// arrays are reused from one solve to the next.
+class MinCut {
+ public:
+  MinCut(std::size_t nodes, const std::uint32_t* offsets, const std::uint32_t* heads, const std::uint32_t* mates);
+
+  double* residual() { return residual_.data(); }
+  double* terminal() { return terminal_.data(); }
+  void solve();
+  bool sink_side(std::size_t i) const { return nodes_[i].tree != kSourceTree; }
+
+ private:
+  static constexpr std::uint8_t kFree = 0, kSourceTree = 1, kSinkTree = 2;
+  static constexpr std::uint32_t kNone = 0xffffffffu, kTerminal = 0xfffffffeu, kOrphan = 0xfffffffdu;
+
+  struct Node {
+    std::uint32_t parent;  // the entry of the arc to the parent (i → parent), kTerminal, kOrphan or kNone
+    std::uint32_t next;    // the active queue's link: kNone when not queued, itself when last
+    std::uint32_t stamp;   // the augmentation at which dist was last known true
+    std::uint32_t dist;    // the number of arcs to the terminal, as of stamp
+    std::uint8_t tree;
+  };
+
+  void activate(std::uint32_t i);
+  std::uint32_t next_active();
+  // The arc from the source tree to the sink tree found by growing from i,
+  // or kNone when i's arcs offer none.
+  std::uint32_t grow(std::uint32_t i);
+  void augment(std::uint32_t bridge);
+  void adopt();
+  void make_orphan(std::uint32_t i);
+  // Whether arc e of a node of tree t can carry flow away from the source
+  // side: for the source tree, from heads[e] into the node (e's mate), for
+  // the sink tree, from the node into heads[e].
+  bool carries(std::uint8_t t, std::uint32_t e) const {
+    return (t == kSourceTree ? residual_[mates_[e]] : residual_[e]) > 0.0;
+  }
+
+  std::size_t n_;
+  const std::uint32_t* offsets_;
+  const std::uint32_t* heads_;
+  const std::uint32_t* mates_;
+  HugeVector<double> residual_;
+  HugeVector<double> terminal_;
+  HugeVector<Node> nodes_;
+  std::uint32_t first_ = kNone, last_ = kNone;  // the active queue
+  HugeVector<std::uint32_t> orphans_;
+  std::uint32_t time_ = 0;
+};
+
+}  // namespace mrf::detail

@@ -1,0 +1,200 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The minimum cut against enumeration of every cut (tiny networks) and
+// against shortest augmenting paths (larger ones), with integer capacities so
+// that every comparison is exact.
+
+#include "min_cut.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <deque>
+#include <limits>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <mrf/random.hpp>
+
+using mrf::detail::MinCut;
+
+namespace {
+
+// A symmetric network in compressed rows, sorted by neighbour, with random
+// integer capacities in [0, max_capacity] each way and terminal capacities in
+// [−max_terminal, max_terminal].
+struct Network {
+  std::size_t n = 0;
+  std::vector<std::uint32_t> offsets, heads, mates;
+  std::vector<double> capacity, terminal;
+};
+
+Network random_network(std::uint64_t seed, std::size_t n, std::size_t edges, int max_capacity, int max_terminal) {
+  mrf::SplitMix64 rng(seed);
+  std::set<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  for (std::size_t k = 0; k < edges && n > 1; ++k) {
+    const auto i = static_cast<std::uint32_t>(rng.next() % n), j = static_cast<std::uint32_t>(rng.next() % n);
+    if (i != j) pairs.insert({std::min(i, j), std::max(i, j)});
+  }
+  std::vector<std::vector<std::uint32_t>> rows(n);
+  for (const auto& [i, j] : pairs) rows[i].push_back(j), rows[j].push_back(i);
+  Network net;
+  net.n = n;
+  net.offsets.push_back(0);
+  for (auto& row : rows) {
+    std::sort(row.begin(), row.end());
+    net.heads.insert(net.heads.end(), row.begin(), row.end());
+    net.offsets.push_back(static_cast<std::uint32_t>(net.heads.size()));
+  }
+  net.mates.resize(net.heads.size());
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t e = net.offsets[i]; e < net.offsets[i + 1]; ++e) {
+      const std::uint32_t j = net.heads[e];
+      const auto f = std::lower_bound(net.heads.begin() + net.offsets[j], net.heads.begin() + net.offsets[j + 1], i);
+      net.mates[e] = static_cast<std::uint32_t>(f - net.heads.begin());
+    }
+  for (std::size_t e = 0; e < net.heads.size(); ++e)
+    net.capacity.push_back(static_cast<double>(rng.next() % static_cast<std::uint64_t>(max_capacity + 1)));
+  for (std::size_t i = 0; i < n; ++i)
+    net.terminal.push_back(static_cast<double>(static_cast<int>(rng.next() % (2 * max_terminal + 1)) - max_terminal));
+  return net;
+}
+
+// The cut's sink side by MinCut, on a fresh object or on `cut`.
+std::vector<bool> sink_side(const Network& net, MinCut& cut) {
+  std::copy(net.capacity.begin(), net.capacity.end(), cut.residual());
+  std::copy(net.terminal.begin(), net.terminal.end(), cut.terminal());
+  cut.solve();
+  std::vector<bool> sink(net.n);
+  for (std::size_t i = 0; i < net.n; ++i) sink[i] = cut.sink_side(i);
+  return sink;
+}
+
+std::vector<bool> sink_side(const Network& net) {
+  MinCut cut(net.n, net.offsets.data(), net.heads.data(), net.mates.data());
+  return sink_side(net, cut);
+}
+
+double cut_cost(const Network& net, const std::vector<bool>& sink) {
+  double cost = 0.0;
+  for (std::size_t i = 0; i < net.n; ++i) {
+    cost += sink[i] ? std::max(net.terminal[i], 0.0) : std::max(-net.terminal[i], 0.0);
+    for (std::uint32_t e = net.offsets[i]; e < net.offsets[i + 1]; ++e)
+      if (!sink[i] && sink[net.heads[e]]) cost += net.capacity[e];
+  }
+  return cost;
+}
+
+// The union of all minimum cuts' sink sides (minimum cuts are closed under
+// union), by enumeration.
+std::vector<bool> enumerated_sink_side(const Network& net) {
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<bool> largest(net.n, false);
+  for (std::uint32_t mask = 0; mask < (1u << net.n); ++mask) {
+    std::vector<bool> sink(net.n);
+    for (std::size_t i = 0; i < net.n; ++i) sink[i] = (mask >> i) & 1u;
+    const double cost = cut_cost(net, sink);
+    if (cost < best) best = cost, largest.assign(net.n, false);
+    if (cost == best)
+      for (std::size_t i = 0; i < net.n; ++i) largest[i] = largest[i] || sink[i];
+  }
+  return largest;
+}
+
+// Shortest augmenting paths (Edmonds–Karp) from a super-source: the sink side is what the source cannot reach at the end.
+std::vector<bool> augmenting_paths_sink_side(const Network& net) {
+  std::vector<double> residual = net.capacity, source(net.n), sink(net.n);
+  for (std::size_t i = 0; i < net.n; ++i) {
+    source[i] = std::max(net.terminal[i], 0.0);
+    sink[i] = std::max(-net.terminal[i], 0.0);
+  }
+  constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  for (;;) {
+    // Breadth first from every node with residual source capacity.
+    std::vector<std::uint32_t> via(net.n, none);  // the entry the node was reached by
+    std::vector<bool> seen(net.n, false);
+    std::deque<std::uint32_t> queue;
+    for (std::uint32_t i = 0; i < net.n; ++i)
+      if (source[i] > 0.0) seen[i] = true, queue.push_back(i);
+    std::uint32_t end = none;
+    while (!queue.empty() && end == none) {
+      const std::uint32_t i = queue.front();
+      queue.pop_front();
+      if (sink[i] > 0.0) {
+        end = i;
+        break;
+      }
+      for (std::uint32_t e = net.offsets[i]; e < net.offsets[i + 1]; ++e)
+        if (residual[e] > 0.0 && !seen[net.heads[e]]) {
+          seen[net.heads[e]] = true;
+          via[net.heads[e]] = e;
+          queue.push_back(net.heads[e]);
+        }
+    }
+    if (end == none) {
+      std::vector<bool> outside(net.n);
+      for (std::size_t i = 0; i < net.n; ++i) outside[i] = !seen[i];
+      return outside;
+    }
+    double flow = sink[end];
+    std::uint32_t i = end;
+    for (; via[i] != none; i = net.heads[net.mates[via[i]]]) flow = std::min(flow, residual[via[i]]);
+    flow = std::min(flow, source[i]);
+    sink[end] -= flow;
+    for (i = end; via[i] != none; i = net.heads[net.mates[via[i]]]) {
+      residual[via[i]] -= flow;
+      residual[net.mates[via[i]]] += flow;
+    }
+    source[i] -= flow;
+  }
+}
+
+TEST(MinCut, LargestMinimumCutOfTinyNetworksByEnumeration) {
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    const std::size_t n = 1 + seed % 11;
+    // Small integer capacities make ties between cuts common.
+    const Network net = random_network(seed, n, 2 * n, 3, 4);
+    const std::vector<bool> expected = enumerated_sink_side(net);
+    ASSERT_EQ(sink_side(net), expected) << "seed " << seed;
+  }
+}
+
+TEST(MinCut, AgreesWithShortestAugmentingPathsOnLargerNetworks) {
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const std::size_t n = 200 + 97 * seed;
+    const Network net = random_network(seed * 7919, n, 3 * n, 20, 25);
+    const std::vector<bool> cut = sink_side(net);
+    ASSERT_EQ(cut, augmenting_paths_sink_side(net)) << "seed " << seed;
+    EXPECT_GT(std::count(cut.begin(), cut.end(), true), 0);
+    EXPECT_LT(std::count(cut.begin(), cut.end(), true), static_cast<long>(n));
+  }
+}
+
+TEST(MinCut, SolvesAgainFromScratchWithNewCapacities) {
+  Network net = random_network(5, 300, 900, 10, 12);
+  MinCut cut(net.n, net.offsets.data(), net.heads.data(), net.mates.data());
+  for (std::uint64_t round = 0; round < 5; ++round) {
+    // Same shape, new capacities.
+    mrf::SplitMix64 rng(round);
+    for (double& c : net.capacity) c = static_cast<double>(rng.next() % 11);
+    for (double& t : net.terminal) t = static_cast<double>(static_cast<int>(rng.next() % 25) - 12);
+    ASSERT_EQ(sink_side(net, cut), augmenting_paths_sink_side(net)) << "round " << round;
+  }
+}
+
+TEST(MinCut, EmptyAndArcFreeNetworks) {
+  const std::vector<std::uint32_t> offsets{0, 0, 0, 0};
+  MinCut none(0, offsets.data(), nullptr, nullptr);
+  none.solve();
+  MinCut isolated(3, offsets.data(), nullptr, nullptr);
+  isolated.terminal()[0] = 2.0;   // source side
+  isolated.terminal()[1] = -1.0;  // sink side
+  isolated.terminal()[2] = 0.0;   // free: sink side
+  isolated.solve();
+  EXPECT_FALSE(isolated.sink_side(0));
+  EXPECT_TRUE(isolated.sink_side(1));
+  EXPECT_TRUE(isolated.sink_side(2));
+}
+
+}  // namespace
