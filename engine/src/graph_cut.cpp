@@ -64,7 +64,6 @@ class ExpansionCut {
         mates_[mates_[e]] = e;
       }
     moved_.assign(n_, 0);
-    cut_ = std::make_unique<detail::MinCut>(n_, offsets_, heads_, mates_.data());
   }
 
   std::size_t size() const { return n_; }
@@ -86,39 +85,26 @@ class ExpansionCut {
   double expand(const Labelling& x, Label alpha, std::vector<SiteIndex>& changed) {
     changed.clear();
     if (n_ == 0) return 0.0;
-    double* capacity = cut_->residual();
-    // terminal[i] = E_i(1) − E_i(0), the unary part of the binary energy;
-    // paying E_i(1) means i is on the sink side, cutting the source → i arc.
-    double* terminal = cut_->terminal();
-    for (std::size_t i = 0; i < n_; ++i)
-      terminal[i] = x[i] == alpha ? 0.0 : unary_[i * labels_ + alpha] - unary_[i * labels_ + x[i]];
-    // −w δ(y_i, y_j) as a function of (b_i, b_j), up to a constant; each
-    // site's row in order of neighbour, so that the sums are taken in the
-    // same order whatever the row it is read from.
-    for (std::size_t i = 0; i < n_; ++i) {
-      const Label p = x[i];
-      for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e) {
-        const SiteIndex j = heads_[e];
-        const Label q = x[j];
-        const double w = weight(e);
-        capacity[e] = 0.0;
-        if (p == alpha || !(w > 0.0)) continue;
-        if (q == alpha) {
-          terminal[i] -= w;  // −w b_i
-        } else if (p == q) {
-          capacity[e] = w;  // w [b_i ≠ b_j], both ways
-        } else if (j > i) {
-          // −w b_i b_j = −w b_i + w b_i (1 − b_j): the arc j → i is cut when
-          // j keeps its label (source side) and i takes α (sink side).
-          terminal[i] -= w;
-        } else {
-          capacity[e] = w;  // the arc from the later site to the earlier
-        }
+    if (moves_.empty()) moves_.resize(static_cast<std::size_t>(labels_));
+    Move& move = moves_[alpha];
+    if (!move.cut) {
+      move.cut = std::make_unique<detail::MinCut>(n_, offsets_, heads_, mates_.data());
+      double* capacity = move.cut->residual();
+      double* terminal = move.cut->terminal();
+      for (std::size_t i = 0; i < n_; ++i) {
+        terminal[i] = terminal_capacity(x, i, alpha);
+        for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e)
+          capacity[e] = arc_capacity(x, i, heads_[e], weight(e), alpha);
       }
+      move.cut->solve();
+    } else {
+      update(x, alpha, move);
+      move.cut->solve_again();
     }
-    cut_->solve();
+    move.labels = x;
+    detail::MinCut& cut = *move.cut;
     for (std::size_t i = 0; i < n_; ++i)
-      if (x[i] != alpha && cut_->sink_side(i)) changed.push_back(static_cast<SiteIndex>(i));
+      if (x[i] != alpha && cut.sink_side(i)) changed.push_back(static_cast<SiteIndex>(i));
     if (changed.empty()) return 0.0;
 
     double delta = 0.0;
@@ -142,6 +128,14 @@ class ExpansionCut {
   }
 
  private:
+  // Each label's move network, kept from one cycle to the next: its flow is
+  // a maximum flow for `labels`, the labelling it was last solved for, and
+  // the next move of the label starts from it, changed where the labelling
+  // changed since (most sites keep their labels after the first cycle).
+  struct Move {
+    std::unique_ptr<detail::MinCut> cut;
+    Labelling labels;
+  };
   // w_st of a relation's multiplicities (NeighbourCliques or NeighbourWeights).
   template <class R>
   double weight_of(const R& r) const {
@@ -151,6 +145,64 @@ class ExpansionCut {
   double weight(std::uint32_t e) const {
     if (!order_.empty()) return weights_[e];
     return graph_.weighted() ? weight_of(graph_.neighbour_weights()[e]) : weight_of(graph_.neighbour_cliques()[e]);
+  }
+
+  // The capacities of a move's network for labelling x (b_i = 1: i takes α,
+  // on the sink side). terminal_capacity is E_i(1) − E_i(0), the part of the
+  // binary energy that depends on b_i alone: paying E_i(1) cuts source → i.
+  // The pair term −w δ(y_i, y_j) is, up to a constant, nothing if both are α;
+  // −w b_i if only j is; w [b_i ≠ b_j] (capacity w each way) if both keep
+  // one label; and −w b_i b_j = −w b_i + w b_i (1 − b_j) if all three labels
+  // differ, for i the earlier site: a terminal term of i and capacity w on
+  // j → i, cut when j keeps its label (source side) and i takes α. Each sum
+  // runs along the row in order of neighbour.
+  double terminal_capacity(const Labelling& x, std::size_t i, Label alpha) const {
+    const Label p = x[i];
+    if (p == alpha) return 0.0;
+    double t = unary_[i * labels_ + alpha] - unary_[i * labels_ + p];
+    for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e) {
+      const SiteIndex j = heads_[e];
+      const Label q = x[j];
+      const double w = weight(e);
+      if (w > 0.0 && (q == alpha || (p != q && j > i))) t -= w;
+    }
+    return t;
+  }
+  // The capacity of the arc i → j of weight w.
+  static double arc_capacity(const Labelling& x, std::size_t i, SiteIndex j, double w, Label alpha) {
+    const Label p = x[i], q = x[j];
+    if (p == alpha || q == alpha || !(w > 0.0)) return 0.0;
+    return p == q || j < i ? w : 0.0;
+  }
+
+  // A move's network as of labelling `move.labels`, changed to x: the sites
+  // whose label changed and their neighbours have new terminal capacities,
+  // the arcs at the changed sites new capacities.
+  void update(const Labelling& x, Label alpha, Move& move) {
+    const Labelling& old = move.labels;
+    detail::MinCut& cut = *move.cut;
+    touched_.clear();
+    const auto touch = [&](SiteIndex i) {
+      if (!moved_[i]) moved_[i] = 1, touched_.push_back(i);
+    };
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (x[i] == old[i]) continue;
+      touch(static_cast<SiteIndex>(i));
+      for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e) {
+        const SiteIndex j = heads_[e];
+        touch(j);
+        if (x[j] != old[j] && j < i) continue;  // done from j's row
+        const double w = weight(e);
+        const double de = arc_capacity(x, i, j, w, alpha) - arc_capacity(old, i, j, w, alpha);
+        const double dm = arc_capacity(x, j, i, w, alpha) - arc_capacity(old, j, i, w, alpha);
+        if (de != 0.0 || dm != 0.0) cut.change_arc(e, de, dm);
+      }
+    }
+    for (const SiteIndex i : touched_) {
+      moved_[i] = 0;
+      const double d = terminal_capacity(x, i, alpha) - terminal_capacity(old, i, alpha);
+      if (d != 0.0) cut.change_terminal(i, d);
+    }
   }
 
   // The internal order breadth first, with the rows (sorted by position) and
@@ -210,7 +262,8 @@ class ExpansionCut {
   detail::HugeVector<double> unary_copy_;        // n by C
   detail::HugeVector<std::uint32_t> mates_;      // the entry of each entry's reverse
   detail::HugeVector<std::uint8_t> moved_;       // n: per-move scratch, all 0 between moves
-  std::unique_ptr<detail::MinCut> cut_;          // the network, refilled per move
+  std::vector<Move> moves_;
+  std::vector<SiteIndex> touched_;               // update() scratch
 };
 
 }  // namespace

@@ -111,6 +111,7 @@ void MinCut::adopt() {
   for (std::size_t k = 0; k < orphans_.size(); ++k) {
     const std::uint32_t i = orphans_[k];
     Node& v = nodes_[i];
+    if (v.parent != kOrphan) continue;  // made a root since
     const std::uint8_t t = v.tree;
     // The neighbour of t that carries flow to i and lies closest to the
     // terminal through a chain of parents free of orphans.
@@ -171,11 +172,13 @@ void MinCut::solve() {
   first_ = last_ = kNone;
   time_ = 0;
   orphans_.clear();
+  marked_.clear();
   for (std::uint32_t i = 0; i < n_; ++i) {
     Node& v = nodes_[i];
     v.next = kNone;
     v.stamp = 0;
     v.dist = 1;
+    v.marked = 0;
     if (terminal_[i] > 0.0 || terminal_[i] < 0.0) {
       v.tree = terminal_[i] > 0.0 ? kSourceTree : kSinkTree;
       v.parent = kTerminal;
@@ -185,6 +188,10 @@ void MinCut::solve() {
       v.parent = kNone;
     }
   }
+  run();
+}
+
+void MinCut::run() {
   for (std::uint32_t i; (i = next_active()) != kNone;) {
     // Grow from i until its arcs are exhausted, augmenting at every path
     // found; i stays in its tree unless an adoption frees it.
@@ -193,6 +200,76 @@ void MinCut::solve() {
       adopt();
     }
   }
+}
+
+void MinCut::mark(std::uint32_t i) {
+  if (nodes_[i].marked) return;
+  nodes_[i].marked = 1;
+  marked_.push_back(i);
+}
+
+void MinCut::change_terminal(std::uint32_t i, double delta) {
+  terminal_[i] += delta;
+  mark(i);
+}
+
+void MinCut::change_arc(std::uint32_t e, double de, double dm) {
+  const std::uint32_t m = mates_[e], i = heads_[m], j = heads_[e];
+  double re = residual_[e] + de, rm = residual_[m] + dm;
+  // Capacity γ more on i → j and γ less on j → i change the cost of a cut by
+  // γ (b_j − b_i), which γ more on source → i and on j → sink cancel up to
+  // the constant γ: so a negative residual is lifted to zero.
+  if (re < 0.0) {
+    terminal_[i] -= re;
+    terminal_[j] += re;
+    rm += re;
+    re = 0.0;
+  } else if (rm < 0.0) {
+    terminal_[j] -= rm;
+    terminal_[i] += rm;
+    re += rm;
+    rm = 0.0;
+  }
+  residual_[e] = re;
+  residual_[m] = rm;
+  mark(i);
+  mark(j);
+}
+
+void MinCut::solve_again() {
+  // Every changed node is made a root of the tree its terminal capacity
+  // points to, or an orphan when it has none: that covers every changed arc,
+  // both of whose ends are marked. A node changing trees leaves its unmarked
+  // children orphans and wakes its neighbours.
+  ++time_;
+  for (const std::uint32_t i : marked_) {
+    Node& v = nodes_[i];
+    activate(i);
+    const double t = terminal_[i];
+    if (!(t > 0.0 || t < 0.0)) {
+      if (v.tree != kFree && v.parent != kOrphan) make_orphan(i);
+      continue;
+    }
+    const std::uint8_t tree = t > 0.0 ? kSourceTree : kSinkTree;
+    if (v.tree != tree)
+      for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e) {
+        const std::uint32_t j = heads_[e];
+        Node& w = nodes_[j];
+        if (w.tree == kFree) continue;
+        if (!w.marked && v.tree != kFree && w.tree == v.tree && w.parent == mates_[e]) make_orphan(j);
+        // A passive node only has residual arcs to its own tree; i joins
+        // the other one, so its neighbours look again.
+        activate(j);
+      }
+    v.tree = tree;
+    v.parent = kTerminal;
+    v.stamp = time_;
+    v.dist = 1;
+  }
+  for (const std::uint32_t i : marked_) nodes_[i].marked = 0;
+  marked_.clear();
+  adopt();
+  run();
 }
 
 }  // namespace mrf::detail

@@ -24,7 +24,7 @@ namespace mrf::detail {
 // the source reaches in the residual network: that set is the same for every
 // maximum flow, so the cut is the one whose sink side is largest.
 //
-// The arrays are the network's only memory besides 32 bytes per node: the
+// The arrays are the network's only memory besides 28 bytes per node: the
 // adjacency is the caller's (a SiteGraph's rows serve unchanged), and both
 // arrays are reused from one solve to the next.
 class MinCut {
@@ -36,6 +36,20 @@ class MinCut {
   void solve();
   bool sink_side(std::size_t i) const { return nodes_[i].tree != kSourceTree; }
 
+  // After a solve, the network changed by small amounts, solved again from
+  // the flow and search trees of the last (Kohli & Torr, "Dynamic graph cuts
+  // for efficient inference in Markov random fields", PAMI 2007):
+  // change_terminal and change_arc add to the capacities, then solve_again()
+  // gives the same cut as solve() on the changed network.
+  //
+  // change_arc(e, de, dm) adds de to the capacity of arc e and dm to that of
+  // its reverse (the sums must stay ≥ 0). Where the flow already on an arc
+  // exceeds its new capacity, the excess is moved onto the two end nodes'
+  // terminal capacities, which changes every cut by the same constant.
+  void change_terminal(std::uint32_t i, double delta);
+  void change_arc(std::uint32_t e, double de, double dm);
+  void solve_again();
+
  private:
   static constexpr std::uint8_t kFree = 0, kSourceTree = 1, kSinkTree = 2;
   static constexpr std::uint32_t kNone = 0xffffffffu, kTerminal = 0xfffffffeu, kOrphan = 0xfffffffdu;
@@ -46,6 +60,7 @@ class MinCut {
     std::uint32_t stamp;   // the augmentation at which dist was last known true
     std::uint32_t dist;    // the number of arcs to the terminal, as of stamp
     std::uint8_t tree;
+    std::uint8_t marked;   // changed since the last solve
   };
 
   void activate(std::uint32_t i);
@@ -56,6 +71,9 @@ class MinCut {
   void augment(std::uint32_t bridge);
   void adopt();
   void make_orphan(std::uint32_t i);
+  void mark(std::uint32_t i);
+  // Grows the trees from the active nodes until no path is left.
+  void run();
   // Whether arc e of a node of tree t can carry flow away from the source
   // side: for the source tree, from heads[e] into the node (e's mate), for
   // the sink tree, from the node into heads[e].
@@ -72,6 +90,7 @@ class MinCut {
   HugeVector<Node> nodes_;
   std::uint32_t first_ = kNone, last_ = kNone;  // the active queue
   HugeVector<std::uint32_t> orphans_;
+  HugeVector<std::uint32_t> marked_;
   std::uint32_t time_ = 0;
 };
 

@@ -198,3 +198,55 @@ TEST(MinCut, EmptyAndArcFreeNetworks) {
 }
 
 }  // namespace
+
+namespace {
+
+// Random changes to some arcs and terminals, applied to `net` and to `cut`
+// (already solved for net).
+void change_randomly(Network& net, MinCut& cut, std::uint64_t seed, std::size_t changes) {
+  mrf::SplitMix64 rng(seed);
+  for (std::size_t k = 0; k < changes; ++k) {
+    if (rng.next() % 2 == 0 && !net.heads.empty()) {
+      const auto e = static_cast<std::uint32_t>(rng.next() % net.heads.size()), m = net.mates[e];
+      const double ce = static_cast<double>(rng.next() % 11), cm = static_cast<double>(rng.next() % 11);
+      cut.change_arc(e, ce - net.capacity[e], cm - net.capacity[m]);
+      net.capacity[e] = ce;
+      net.capacity[m] = cm;
+    } else {
+      const auto i = static_cast<std::uint32_t>(rng.next() % net.n);
+      const double t = static_cast<double>(static_cast<int>(rng.next() % 25) - 12);
+      cut.change_terminal(i, t - net.terminal[i]);
+      net.terminal[i] = t;
+    }
+  }
+}
+
+TEST(MinCut, SolvedAgainAfterChangesAgreesWithAFreshSolve) {
+  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+    const std::size_t n = 2 + seed % 10;
+    Network net = random_network(seed, n, 2 * n, 3, 4);
+    MinCut cut(net.n, net.offsets.data(), net.heads.data(), net.mates.data());
+    sink_side(net, cut);
+    for (std::uint64_t round = 0; round < 4; ++round) {
+      change_randomly(net, cut, seed * 10 + round, 1 + round);
+      cut.solve_again();
+      std::vector<bool> again(net.n);
+      for (std::size_t i = 0; i < net.n; ++i) again[i] = cut.sink_side(i);
+      ASSERT_EQ(again, enumerated_sink_side(net)) << "seed " << seed << " round " << round;
+    }
+  }
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    Network net = random_network(seed * 31, 2000, 6000, 10, 12);
+    MinCut cut(net.n, net.offsets.data(), net.heads.data(), net.mates.data());
+    sink_side(net, cut);
+    for (std::uint64_t round = 0; round < 5; ++round) {
+      change_randomly(net, cut, seed * 100 + round, 5 + 40 * round);
+      cut.solve_again();
+      std::vector<bool> again(net.n);
+      for (std::size_t i = 0; i < net.n; ++i) again[i] = cut.sink_side(i);
+      ASSERT_EQ(again, augmenting_paths_sink_side(net)) << "seed " << seed << " round " << round;
+    }
+  }
+}
+
+}  // namespace
