@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <mrf/error.hpp>
+#include <mrf/detail/parallel.hpp>
 #include <mrf/site_order.hpp>
 
 #include "clique_relations.hpp"
@@ -37,8 +38,9 @@ namespace {
 // them.
 class ExpansionCut {
  public:
-  explicit ExpansionCut(const Energy& energy)
+  ExpansionCut(const Energy& energy, int threads)
       : n_(energy.graph().size()),
+        threads_(threads),
         labels_(energy.labels()),
         beta_(energy.beta()),
         beta2_(energy.beta2()),
@@ -91,11 +93,14 @@ class ExpansionCut {
       move.cut = std::make_unique<detail::MinCut>(n_, offsets_, heads_, mates_.data());
       double* capacity = move.cut->residual();
       double* terminal = move.cut->terminal();
-      for (std::size_t i = 0; i < n_; ++i) {
-        terminal[i] = terminal_capacity(x, i, alpha);
-        for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e)
-          capacity[e] = arc_capacity(x, i, heads_[e], weight(e), alpha);
-      }
+      const std::size_t workers = detail::worker_count(threads_, n_ / kChunk + 1);
+      detail::for_chunks(n_, kChunk, workers, [&](std::size_t begin, std::size_t end, std::size_t, std::size_t) {
+        for (std::size_t i = begin; i < end; ++i) {
+          terminal[i] = terminal_capacity(x, i, alpha);
+          for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e)
+            capacity[e] = arc_capacity(x, i, heads_[e], weight(e), alpha);
+        }
+      });
       move.cut->solve();
     } else {
       update(x, alpha, move);
@@ -128,6 +133,7 @@ class ExpansionCut {
   }
 
  private:
+  static constexpr std::size_t kChunk = 16384;
   // Each label's move network, kept from one cycle to the next: its flow is
   // a maximum flow for `labels`, the labelling it was last solved for, and
   // the next move of the label starts from it, changed where the labelling
@@ -247,6 +253,7 @@ class ExpansionCut {
   }
 
   std::size_t n_;
+  int threads_;
   int labels_;
   double beta_, beta2_;
   const SiteGraph& graph_;
@@ -274,7 +281,7 @@ void check_cut_representable(const Energy& energy) {
                 std::to_string(energy.beta()) + ", beta2 = " + std::to_string(energy.beta2()));
 }
 
-OptimizeResult minimize_exact(const Energy& energy) {
+OptimizeResult minimize_exact(const Energy& energy, int threads) {
   check_cut_representable(energy);
   const int C = energy.labels();
   if (C > 2)
@@ -284,7 +291,7 @@ OptimizeResult minimize_exact(const Energy& energy) {
   result.labels.assign(n, 0);
   if (C == 2) {
     // The two-label problem is the expansion of label 1 from all 0.
-    ExpansionCut cut(energy);
+    ExpansionCut cut(energy, threads);
     std::vector<SiteIndex> ones;
     cut.expand(Labelling(n, 0), 1, ones);
     for (const SiteIndex i : ones) result.labels[cut.site(i)] = 1;
@@ -301,7 +308,7 @@ OptimizeResult alpha_expansion(const Energy& energy, Labelling x, const Expansio
   const int C = energy.labels();
   OptimizeResult result;
   double current = energy.total(x);
-  ExpansionCut cut(energy);
+  ExpansionCut cut(energy, o.threads);
   Labelling xi = cut.to_internal(x);
   std::vector<SiteIndex> changed;
   // An α-expansion of x from which no α-move improves stays so until x

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <memory>
 #include <new>
+#include <utility>
 #include <vector>
 
 #if defined(__linux__)
@@ -66,6 +67,19 @@ struct HugePageAllocator {
     std::allocator<T>().deallocate(p, n);
   }
 
+  // resize() and the sizing constructor default-initialise: elements of a
+  // trivial type are left as the mapping gives them, not zeroed, so that the
+  // first touch of each page happens where the buffer is first filled (on
+  // as many threads as fill it) instead of in one pass of zeroes.
+  template <class U>
+  void construct(U* p) noexcept(noexcept(U())) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+
   template <class U>
   bool operator==(const HugePageAllocator<U>&) const {
     return true;
@@ -75,7 +89,8 @@ struct HugePageAllocator {
   static std::size_t rounded(std::size_t bytes) { return (bytes + huge - 1) & ~(huge - 1); }
 };
 
-/// A vector of large fresh buffers (HugePageAllocator).
+/// A vector of large fresh buffers (HugePageAllocator), whose elements start
+/// uninitialised: every one is written before it is read.
 template <class T>
 using HugeVector = std::vector<T, HugePageAllocator<T>>;
 

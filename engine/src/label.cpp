@@ -321,7 +321,7 @@ void certify(const Energy& energy, const OptimizeResult& result, const LabelOpti
   const double final_energy = result.energy;
   double bound = 0.0;
   if (energy.labels() <= 2 && energy.beta() >= 0.0 && energy.beta2() >= 0.0) {
-    r.optimum = minimize_exact(energy).energy;
+    r.optimum = minimize_exact(energy, o.optimizer.schedule.threads).energy;
     bound = *r.optimum;
   } else if (result.lower_bound) {
     bound = *result.lower_bound;

@@ -67,7 +67,7 @@ std::uint32_t MinCut::grow(std::uint32_t i) {
 
 void MinCut::augment(std::uint32_t bridge) {
   // The bottleneck of source → … → s —bridge→ t → … → sink.
-  const std::uint32_t s = mates_[bridge] == kNone ? kNone : heads_[mates_[bridge]];
+  const std::uint32_t s = heads_[mates_[bridge]];
   const std::uint32_t t = heads_[bridge];
   double flow = residual_[bridge];
   std::uint32_t i = s;
@@ -158,6 +158,8 @@ void MinCut::adopt() {
     v.tree = kFree;
     v.parent = kNone;
     for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e) {
+      // Through an arc empty both ways j can neither reach i nor hang from it.
+      if (!(residual_[e] > 0.0) && !(residual_[mates_[e]] > 0.0)) continue;
       const std::uint32_t j = heads_[e];
       Node& w = nodes_[j];
       if (w.tree != t) continue;

@@ -53,7 +53,7 @@ OptimizeResult run(const Energy& energy, Labelling labels, const OptimizeOptions
     }
     case Optimizer::icm: return icm(energy, std::move(labels), IcmOptions{o.max_icm_sweeps, o.schedule.on_sweep});
     case Optimizer::exact: {
-      OptimizeResult r = minimize_exact(energy);
+      OptimizeResult r = minimize_exact(energy, o.schedule.threads);
       r.lower_bound = r.energy;
       return r;
     }
@@ -71,7 +71,7 @@ OptimizeResult run(const Energy& energy, Labelling labels, const OptimizeOptions
       return r;
     }
     case Optimizer::expansion:
-      return alpha_expansion(energy, std::move(labels), ExpansionOptions{o.max_expansion_cycles, o.schedule.on_sweep});
+      return alpha_expansion(energy, std::move(labels), ExpansionOptions{o.max_expansion_cycles, o.schedule.on_sweep, o.schedule.threads});
     case Optimizer::automatic: break;  // resolved before
   }
   throw Error("unknown optimizer");

@@ -186,6 +186,13 @@ TEST(GraphCut, RenumberedSitesGiveTheRenumberedLabelling) {
       EXPECT_EQ(renamed_labels(a.labels, perm), b.labels) << "C " << C << " weighted " << weighted;
       EXPECT_LT(a.energy, e.total(start));
       if (C == 2) EXPECT_EQ(renamed_labels(minimize_exact(e).labels, perm), minimize_exact(er).labels);
+      // The networks filled on several threads: the same moves, bit for bit.
+      for (const int threads : {2, 3}) {
+        const OptimizeResult t = alpha_expansion(er, start, {.threads = threads});
+        EXPECT_EQ(t.labels, b.labels) << "threads " << threads;
+        EXPECT_EQ(t.trace, b.trace) << "threads " << threads;
+        if (C == 2) EXPECT_EQ(minimize_exact(er, threads).labels, minimize_exact(er).labels);
+      }
     }
   }
 }

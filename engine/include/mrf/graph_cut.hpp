@@ -24,15 +24,19 @@ namespace mrf {
 /// β ≥ 0 and β₂ ≥ 0.
 void check_cut_representable(const Energy& energy);
 
-/// The global minimum of U for C = 2 (C = 1 is trivial).
+/// The global minimum of U for C = 2 (C = 1 is trivial); `threads` fill the
+/// network (0 = all cores), with the same result for any number.
 /// \throws mrf::Error if C > 2 or β < 0 or β₂ < 0
-OptimizeResult minimize_exact(const Energy& energy);
+OptimizeResult minimize_exact(const Energy& energy, int threads = 1);
 
 struct ExpansionOptions {
   /// Cycles over all labels at most; stops after a cycle without improvement.
   int max_cycles = 20;
   /// Called after every cycle (sweep = cycle).
   SweepCallback on_sweep;
+  /// Threads filling each label's network the first time (0 = all cores);
+  /// the result is the same for any number.
+  int threads = 1;
 };
 
 /// α-expansion from `labels` (n entries, each < C); never increases U.
