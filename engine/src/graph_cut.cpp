@@ -87,10 +87,11 @@ class ExpansionCut {
   double expand(const Labelling& x, Label alpha, std::vector<SiteIndex>& changed) {
     changed.clear();
     if (n_ == 0) return 0.0;
-    if (moves_.empty()) moves_.resize(static_cast<std::size_t>(labels_));
-    Move& move = moves_[alpha];
-    if (!move.cut) {
-      move.cut = std::make_unique<detail::MinCut>(n_, offsets_, heads_, mates_.data());
+    if (moves_.empty()) moves_.resize(std::min<std::size_t>(static_cast<std::size_t>(labels_), kKept + 1));
+    const bool kept = alpha < kKept;
+    Move& move = moves_[kept ? alpha : kKept];
+    if (!kept || !move.cut) {
+      if (!move.cut) move.cut = std::make_unique<detail::MinCut>(n_, offsets_, heads_, mates_.data());
       double* capacity = move.cut->residual();
       double* terminal = move.cut->terminal();
       const std::size_t workers = detail::worker_count(threads_, n_ / kChunk + 1);
@@ -106,7 +107,7 @@ class ExpansionCut {
       update(x, alpha, move);
       move.cut->solve_again();
     }
-    move.labels = x;
+    if (kept) move.labels = x;
     detail::MinCut& cut = *move.cut;
     for (std::size_t i = 0; i < n_; ++i)
       if (x[i] != alpha && cut.sink_side(i)) changed.push_back(static_cast<SiteIndex>(i));
@@ -138,6 +139,9 @@ class ExpansionCut {
   // a maximum flow for `labels`, the labelling it was last solved for, and
   // the next move of the label starts from it, changed where the labelling
   // changed since (most sites keep their labels after the first cycle).
+  // Labels from kKept on share one network, refilled for every move, so that
+  // the cut's memory stays within kKept + 1 networks whatever C.
+  static constexpr Label kKept = 4;
   struct Move {
     std::unique_ptr<detail::MinCut> cut;
     Labelling labels;

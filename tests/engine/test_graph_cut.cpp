@@ -122,7 +122,7 @@ Planted planted(int w, int C, double sigma, std::uint64_t seed) {
 TEST(GraphCut, EveryExpansionMoveIsTheBestOfAllMoves) {
   int compared = 0, moved = 0;
   for (const bool weighted : {false, true})
-    for (const int C : {2, 3, 4})
+    for (const int C : {2, 3, 4, 6})  // 6: labels beyond those whose networks are kept
       for (std::uint64_t seed = 1; seed <= 30; ++seed) {
         const int n = 7 + static_cast<int>(seed % 3);
         const test::RandomModel m = test::random_model(seed * 104729 + C, n, C, weighted);
