@@ -221,15 +221,17 @@ void MinCut::change_arc(std::uint32_t e, double de, double dm) {
   // Capacity γ more on i → j and γ less on j → i change the cost of a cut by
   // γ (b_j − b_i), which γ more on source → i and on j → sink cancel up to
   // the constant γ: so a negative residual is lifted to zero.
+  // (The sum of the two, the pair's total capacity, is ≥ 0 but may round
+  // below it.)
   if (re < 0.0) {
     terminal_[i] -= re;
     terminal_[j] += re;
-    rm += re;
+    rm = std::max(rm + re, 0.0);
     re = 0.0;
   } else if (rm < 0.0) {
     terminal_[j] -= rm;
     terminal_[i] += rm;
-    re += rm;
+    re = std::max(re + rm, 0.0);
     rm = 0.0;
   }
   residual_[e] = re;
@@ -239,6 +241,12 @@ void MinCut::change_arc(std::uint32_t e, double de, double dm) {
 }
 
 void MinCut::solve_again() {
+  // The distance stamps count augmentations since the last solve(): well
+  // before they could wrap, the trees are grown afresh from the current flow.
+  if (time_ > kRestart) {
+    solve();
+    return;
+  }
   // Every changed node is made a root of the tree its terminal capacity
   // points to, or an orphan when it has none: that covers every changed arc,
   // both of whose ends are marked. A node changing trees leaves its unmarked

@@ -53,6 +53,7 @@ class MinCut {
  private:
   static constexpr std::uint8_t kFree = 0, kSourceTree = 1, kSinkTree = 2;
   static constexpr std::uint32_t kNone = 0xffffffffu, kTerminal = 0xfffffffeu, kOrphan = 0xfffffffdu;
+  static constexpr std::uint32_t kRestart = 0x80000000u;  // augmentations before solve_again() grows new trees
 
   struct Node {
     std::uint32_t parent;  // the entry of the arc to the parent (i → parent), kTerminal, kOrphan or kNone
