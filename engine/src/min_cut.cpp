@@ -111,7 +111,6 @@ void MinCut::adopt() {
   for (std::size_t k = 0; k < orphans_.size(); ++k) {
     const std::uint32_t i = orphans_[k];
     Node& v = nodes_[i];
-    if (v.parent != kOrphan) continue;  // made a root since
     const std::uint8_t t = v.tree;
     // The neighbour of t that carries flow to i and lies closest to the
     // terminal through a chain of parents free of orphans.
@@ -250,14 +249,15 @@ void MinCut::solve_again() {
   // Every changed node is made a root of the tree its terminal capacity
   // points to, or an orphan when it has none: that covers every changed arc,
   // both of whose ends are marked. A node changing trees leaves its unmarked
-  // children orphans and wakes its neighbours.
+  // children orphans (the marked ones take their own turn, so no orphan is
+  // ever made a root before adopt() reaches it) and wakes its neighbours.
   ++time_;
   for (const std::uint32_t i : marked_) {
     Node& v = nodes_[i];
     activate(i);
     const double t = terminal_[i];
     if (!(t > 0.0 || t < 0.0)) {
-      if (v.tree != kFree && v.parent != kOrphan) make_orphan(i);
+      if (v.tree != kFree) make_orphan(i);
       continue;
     }
     const std::uint8_t tree = t > 0.0 ? kSourceTree : kSinkTree;

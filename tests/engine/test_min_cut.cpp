@@ -61,14 +61,19 @@ Network random_network(std::uint64_t seed, std::size_t n, std::size_t edges, int
   return net;
 }
 
+// The sink side of `cut`'s last solve.
+std::vector<bool> sink_side_of(const MinCut& cut, std::size_t n) {
+  std::vector<bool> sink(n);
+  for (std::size_t i = 0; i < n; ++i) sink[i] = cut.sink_side(i);
+  return sink;
+}
+
 // The cut's sink side by MinCut, on a fresh object or on `cut`.
 std::vector<bool> sink_side(const Network& net, MinCut& cut) {
   std::copy(net.capacity.begin(), net.capacity.end(), cut.residual());
   std::copy(net.terminal.begin(), net.terminal.end(), cut.terminal());
   cut.solve();
-  std::vector<bool> sink(net.n);
-  for (std::size_t i = 0; i < net.n; ++i) sink[i] = cut.sink_side(i);
-  return sink;
+  return sink_side_of(cut, net.n);
 }
 
 std::vector<bool> sink_side(const Network& net) {
@@ -230,9 +235,7 @@ TEST(MinCut, SolvedAgainAfterChangesAgreesWithAFreshSolve) {
     for (std::uint64_t round = 0; round < 4; ++round) {
       change_randomly(net, cut, seed * 10 + round, 1 + round);
       cut.solve_again();
-      std::vector<bool> again(net.n);
-      for (std::size_t i = 0; i < net.n; ++i) again[i] = cut.sink_side(i);
-      ASSERT_EQ(again, enumerated_sink_side(net)) << "seed " << seed << " round " << round;
+      ASSERT_EQ(sink_side_of(cut, net.n), enumerated_sink_side(net)) << "seed " << seed << " round " << round;
     }
   }
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
@@ -247,9 +250,7 @@ TEST(MinCut, SolvedAgainAfterChangesAgreesWithAFreshSolve) {
         cut.solve();
       else
         cut.solve_again();
-      std::vector<bool> again(net.n);
-      for (std::size_t i = 0; i < net.n; ++i) again[i] = cut.sink_side(i);
-      ASSERT_EQ(again, augmenting_paths_sink_side(net)) << "seed " << seed << " round " << round;
+      ASSERT_EQ(sink_side_of(cut, net.n), augmenting_paths_sink_side(net)) << "seed " << seed << " round " << round;
     }
   }
 }
