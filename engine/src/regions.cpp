@@ -3,41 +3,43 @@
 
 #include <algorithm>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <queue>
 #include <string>
 
-#include <boost/graph/connected_components.hpp>
-#include <boost/graph/filtered_graph.hpp>
-
 #include <mrf/error.hpp>
 
-#include "boost_site_graph.hpp"
-
 namespace mrf {
-namespace {
-
-struct SameLabel {
-  const Labelling* labels = nullptr;
-  bool operator()(const detail::NeighbourEdge& e) const { return (*labels)[e.source] == (*labels)[e.target]; }
-};
-
-}  // namespace
 
 Regions find_regions(const SiteGraph& graph, const Labelling& labels) {
   check_labelling_size(labels, graph.size());
-  // The neighbour graph stores both directions of every relation, so the
-  // depth-first components of the directed graph are the undirected ones.
-  boost::filtered_graph<SiteGraph, SameLabel> same(graph, SameLabel{&labels});
+  // A flood from each site not yet reached, in site order, so that regions
+  // are numbered by their lowest site. The neighbour lists hold both
+  // directions of every relation, so each flood is a whole region.
+  constexpr std::uint32_t unreached = std::numeric_limits<std::uint32_t>::max();
   Regions r;
-  r.region.resize(graph.size());
-  const auto count = boost::connected_components(
-      same, boost::make_iterator_property_map(r.region.begin(), get(boost::vertex_index, graph)));
-  r.sizes.assign(static_cast<std::size_t>(count), 0);
-  r.labels.assign(static_cast<std::size_t>(count), 0);
-  for (std::size_t s = 0; s < graph.size(); ++s) {
-    ++r.sizes[r.region[s]];
-    r.labels[r.region[s]] = labels[s];
+  r.region.assign(graph.size(), unreached);
+  std::vector<SiteIndex> stack;
+  for (SiteIndex s = 0; s < graph.size(); ++s) {
+    if (r.region[s] != unreached) continue;
+    const auto id = static_cast<std::uint32_t>(r.sizes.size());
+    const Label label = labels[s];
+    std::size_t size = 0;
+    r.region[s] = id;
+    stack.push_back(s);
+    while (!stack.empty()) {
+      const SiteIndex u = stack.back();
+      stack.pop_back();
+      ++size;
+      for (const SiteIndex t : graph.neighbours(u))
+        if (r.region[t] == unreached && labels[t] == label) {
+          r.region[t] = id;
+          stack.push_back(t);
+        }
+    }
+    r.sizes.push_back(size);
+    r.labels.push_back(label);
   }
   return r;
 }

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <mrf/regions.hpp>
 
+#include <algorithm>
+#include <numeric>
+
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
@@ -55,4 +58,45 @@ TEST(Regions, IsolatedComponentIsKept) {
   const Regions r = find_regions(g, merged);
   EXPECT_EQ(r.count(), 2u);
   EXPECT_EQ(merged[0], merged[1]);
+}
+
+TEST(Regions, MatchUnionFindOverEveryCliqueOnRandomGraphs) {
+  // Reference: union-find over the sites of each pair and triple that share a
+  // label; regions numbered by their lowest site.
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const int n = 5 + static_cast<int>(seed * 7 % 120), C = 1 + static_cast<int>(seed % 4);
+    const test::RandomModel m = test::random_model(seed, n, C);
+    SplitMix64 rng(seed + 1000);
+    Labelling x(static_cast<std::size_t>(n));
+    for (Label& l : x) l = static_cast<Label>(rng.next() % static_cast<std::uint64_t>(C));
+    std::vector<std::size_t> parent(x.size());
+    std::iota(parent.begin(), parent.end(), std::size_t{0});
+    auto find = [&](std::size_t a) {
+      while (parent[a] != a) a = parent[a];
+      return a;
+    };
+    auto join = [&](SiteIndex a, SiteIndex b) {
+      if (x[a] == x[b]) parent[std::max(find(a), find(b))] = std::min(find(a), find(b));
+    };
+    for (const Pair& p : m.graph.pairs()) join(p[0], p[1]);
+    for (const Triple& t : m.graph.triples()) {
+      join(t[0], t[1]);
+      join(t[1], t[2]);
+      join(t[0], t[2]);
+    }
+    std::vector<std::uint32_t> number(x.size(), 0), expected(x.size());
+    std::uint32_t count = 0;
+    for (std::size_t s = 0; s < x.size(); ++s) {
+      const std::size_t root = find(s);  // the lowest site of its region
+      if (root == s) number[s] = count++;
+      expected[s] = number[root];
+    }
+    const Regions r = find_regions(m.graph, x);
+    ASSERT_EQ(r.count(), count) << "seed " << seed;
+    EXPECT_EQ(r.region, expected) << "seed " << seed;
+    for (std::size_t s = 0; s < x.size(); ++s) EXPECT_EQ(r.labels[r.region[s]], x[s]);
+    std::vector<std::size_t> sizes(count, 0);
+    for (const std::uint32_t id : expected) ++sizes[id];
+    EXPECT_EQ(r.sizes, sizes) << "seed " << seed;
+  }
 }

@@ -24,7 +24,7 @@ struct Regions {
 };
 
 /// Connected components of the neighbour graph restricted to edges whose two
-/// sites have the same label (Boost.Graph connected_components).
+/// sites have the same label.
 /// \param labels n labels
 Regions find_regions(const SiteGraph& graph, const Labelling& labels);
 
