@@ -102,7 +102,7 @@ class ExpansionCut {
             capacity[e] = arc_capacity(x, i, heads_[e], weight(e), alpha);
         }
       });
-      move.cut->solve();
+      move.cut->solve(threads_);
     } else {
       update(x, alpha, move);
       move.cut->solve_again();

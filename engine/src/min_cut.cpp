@@ -2,13 +2,36 @@
 #include "min_cut.hpp"
 
 #include <algorithm>
+#include <utility>
+#include <vector>
+
+#include <mrf/detail/parallel.hpp>
 
 namespace mrf::detail {
 
 MinCut::MinCut(std::size_t nodes, const std::uint32_t* offsets, const std::uint32_t* heads, const std::uint32_t* mates)
-    : n_(nodes), offsets_(offsets), heads_(heads), mates_(mates), terminal_(nodes), nodes_(nodes) {
-  residual_.resize(nodes == 0 ? 0 : offsets[nodes]);
-}
+    : n_(nodes),
+      offsets_(offsets),
+      heads_(heads),
+      mates_(mates),
+      residual_store_(nodes == 0 ? 0 : offsets[nodes]),
+      terminal_store_(nodes),
+      node_store_(nodes),
+      residual_(residual_store_.data()),
+      terminal_(terminal_store_.data()),
+      nodes_(node_store_.data()),
+      end_(static_cast<std::uint32_t>(nodes)) {}
+
+MinCut::MinCut(MinCut& network, std::uint32_t begin, std::uint32_t end)
+    : n_(network.n_),
+      offsets_(network.offsets_),
+      heads_(network.heads_),
+      mates_(network.mates_),
+      residual_(network.residual_),
+      terminal_(network.terminal_),
+      nodes_(network.nodes_),
+      begin_(begin),
+      end_(end) {}
 
 void MinCut::activate(std::uint32_t i) {
   Node& v = nodes_[i];
@@ -174,7 +197,7 @@ void MinCut::solve() {
   time_ = 0;
   orphans_.clear();
   marked_.clear();
-  for (std::uint32_t i = 0; i < n_; ++i) {
+  for (std::uint32_t i = begin_; i < end_; ++i) {
     Node& v = nodes_[i];
     v.next = kNone;
     v.stamp = 0;
@@ -190,6 +213,45 @@ void MinCut::solve() {
     }
   }
   run();
+}
+
+void MinCut::solve(int threads, std::size_t part_nodes) {
+  const std::size_t parts = n_ / std::max<std::size_t>(part_nodes, 1);
+  if (parts < 2) {
+    solve();
+    return;
+  }
+  const auto bound = [&](std::size_t p) { return static_cast<std::uint32_t>(n_ * p / parts); };
+  const std::size_t workers = worker_count(threads, parts);
+  // Every arc between two ranges is set to zero before any range is solved:
+  // a search reads the reverse residual of its boundary arcs, which lie in
+  // the other range's rows. At zero both ways, no search crosses them, so
+  // the searches touch disjoint nodes and arcs.
+  std::vector<std::vector<std::pair<std::uint32_t, double>>> held(parts);
+  run_tasks(workers, parts, [&](std::size_t p, std::size_t) {
+    const std::uint32_t begin = bound(p), end = bound(p + 1);
+    for (std::uint32_t i = begin; i < end; ++i)
+      for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e)
+        if (heads_[e] < begin || heads_[e] >= end) {
+          held[p].emplace_back(e, residual_[e]);
+          residual_[e] = 0.0;
+        }
+  });
+  std::vector<std::uint32_t> times(parts);
+  run_tasks(workers, parts, [&](std::size_t p, std::size_t) {
+    MinCut part(*this, bound(p), bound(p + 1));
+    part.solve();
+    times[p] = part.time_;
+  });
+  // The searches' trees and flows together are those of the network without
+  // the held arcs; giving them back is a change that solve_again() takes up.
+  first_ = last_ = kNone;
+  orphans_.clear();
+  marked_.clear();
+  time_ = *std::max_element(times.begin(), times.end());
+  for (const auto& arcs : held)
+    for (const auto& [e, capacity] : arcs) change_arc(e, capacity, 0.0);
+  solve_again();
 }
 
 void MinCut::run() {

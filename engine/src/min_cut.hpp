@@ -31,9 +31,19 @@ class MinCut {
  public:
   MinCut(std::size_t nodes, const std::uint32_t* offsets, const std::uint32_t* heads, const std::uint32_t* mates);
 
-  double* residual() { return residual_.data(); }
-  double* terminal() { return terminal_.data(); }
+  double* residual() { return residual_; }
+  double* terminal() { return terminal_; }
   void solve();
+  // The same cut as solve(), the nodes split into ranges of consecutive
+  // indices of about part_nodes each (none below 2 part_nodes nodes): every range's flow is pushed alone,
+  // `threads` ranges at a time, with the arcs between ranges held at zero;
+  // then those arcs get their capacities back and solve_again() finishes.
+  // Where the numbering has locality (neighbours close in index, as after a
+  // breadth-first renumbering) few arcs join ranges and most of the work is
+  // parallel. The ranges depend on the node count only, so the flow, and the
+  // rounding it leaves for later solves, is the same on any number of threads.
+  static constexpr std::size_t default_part_nodes = std::size_t{1} << 18;
+  void solve(int threads, std::size_t part_nodes = default_part_nodes);
   bool sink_side(std::size_t i) const { return nodes_[i].tree != kSourceTree; }
 
   // After a solve, the network changed by small amounts, solved again from
@@ -64,6 +74,9 @@ class MinCut {
     std::uint8_t marked;   // changed since the last solve
   };
 
+  // A search of nodes [begin, end) of `network`'s arrays, for solve(threads).
+  MinCut(MinCut& network, std::uint32_t begin, std::uint32_t end);
+
   void activate(std::uint32_t i);
   std::uint32_t next_active();
   // The arc from the source tree to the sink tree found by growing from i,
@@ -86,9 +99,15 @@ class MinCut {
   const std::uint32_t* offsets_;
   const std::uint32_t* heads_;
   const std::uint32_t* mates_;
-  HugeVector<double> residual_;
-  HugeVector<double> terminal_;
-  HugeVector<Node> nodes_;
+  HugeVector<double> residual_store_;
+  HugeVector<double> terminal_store_;
+  HugeVector<Node> node_store_;
+  // The arrays: this object's own, or those of the network a part search
+  // works in.
+  double* residual_;
+  double* terminal_;
+  Node* nodes_;
+  std::uint32_t begin_ = 0, end_;  // the nodes solve() starts from
   std::uint32_t first_ = kNone, last_ = kNone;  // the active queue
   HugeVector<std::uint32_t> orphans_;
   HugeVector<std::uint32_t> marked_;

@@ -256,3 +256,59 @@ TEST(MinCut, SolvedAgainAfterChangesAgreesWithAFreshSolve) {
 }
 
 }  // namespace
+
+namespace {
+
+// The cut solved by ranges of part_nodes nodes on `threads` threads.
+std::vector<bool> sink_side_by_parts(const Network& net, MinCut& cut, int threads, std::size_t part_nodes) {
+  std::copy(net.capacity.begin(), net.capacity.end(), cut.residual());
+  std::copy(net.terminal.begin(), net.terminal.end(), cut.terminal());
+  cut.solve(threads, part_nodes);
+  return sink_side_of(cut, net.n);
+}
+
+TEST(MinCut, SolvedByPartsCutsAsEnumerationOnTinyNetworks) {
+  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+    const std::size_t n = 2 + seed % 10;
+    const Network net = random_network(seed, n, 2 * n, 3, 4);
+    const std::vector<bool> expected = enumerated_sink_side(net);
+    for (const std::size_t part_nodes : {1, 2, 3}) {
+      MinCut cut(net.n, net.offsets.data(), net.heads.data(), net.mates.data());
+      ASSERT_EQ(sink_side_by_parts(net, cut, 1 + static_cast<int>(seed % 3), part_nodes), expected)
+          << "seed " << seed << " parts of " << part_nodes;
+    }
+  }
+}
+
+TEST(MinCut, SolvedByPartsGivesOneFlowForAnyThreadCountAndSolvesAgain) {
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    Network net = random_network(seed * 131, 3000, 9000, 10, 12);
+    const std::vector<bool> expected = augmenting_paths_sink_side(net);
+    std::vector<double> first_residual, first_terminal;
+    for (const int threads : {1, 2, 3}) {
+      MinCut cut(net.n, net.offsets.data(), net.heads.data(), net.mates.data());
+      ASSERT_EQ(sink_side_by_parts(net, cut, threads, 100 + 50 * seed), expected) << "seed " << seed;
+      const std::vector<double> residual(cut.residual(), cut.residual() + net.heads.size());
+      const std::vector<double> terminal(cut.terminal(), cut.terminal() + net.n);
+      if (threads == 1) {
+        first_residual = residual;
+        first_terminal = terminal;
+      } else {
+        EXPECT_EQ(residual, first_residual) << "seed " << seed << ", " << threads << " threads";
+        EXPECT_EQ(terminal, first_terminal) << "seed " << seed << ", " << threads << " threads";
+      }
+    }
+    // Dynamic solves continue from a flow pushed by parts.
+    Network changed = net;
+    MinCut cut(changed.n, changed.offsets.data(), changed.heads.data(), changed.mates.data());
+    sink_side_by_parts(changed, cut, 2, 500);
+    for (std::uint64_t round = 0; round < 3; ++round) {
+      change_randomly(changed, cut, seed * 100 + round, 20 + 40 * round);
+      cut.solve_again();
+      ASSERT_EQ(sink_side_of(cut, changed.n), augmenting_paths_sink_side(changed))
+          << "seed " << seed << " round " << round;
+    }
+  }
+}
+
+}  // namespace
