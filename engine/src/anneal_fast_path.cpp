@@ -58,29 +58,36 @@ bool CountedMetropolis::applies(const Energy& energy, const AnnealOptions& optio
 CountedMetropolis::CountedMetropolis(const Energy& energy, Labelling& x, const AnnealOptions& options, bool shared)
     : energy_(energy), x_(x), seed_(options.seed), shared_(shared), C_(static_cast<unsigned>(energy.labels())),
       two_beta_(2.0 * energy.beta()), packed_(energy.labels()) {
-  offsets_ = energy.graph().neighbour_offsets().data();
-  neighbours_ = energy.graph().neighbour_sites().data();
-  cliques_ = energy.graph().neighbour_cliques().data();
-
-  const std::vector<SiteIndex>& sites = energy.graph().colour_classes().sites;
+  const SiteGraph& graph = energy.graph();
+  const std::span<const SiteIndex> offsets = graph.neighbour_offsets(), neighbours = graph.neighbour_sites();
+  const std::span<const NeighbourCliques> cliques = graph.neighbour_cliques();
+  const std::vector<SiteIndex>& sites = graph.colour_classes().sites;
   const std::size_t n = sites.size();
   const std::size_t workers = worker_count(options.threads, n);
   constexpr std::size_t chunk = std::size_t{1} << 15;
-  position_.resize(n);
+  std::vector<SiteIndex> position(n);  // site → its position in the colour order
+  rows_.resize(n + 1);
+  rows_[0] = 0;
+  for (std::size_t p = 0; p < n; ++p) rows_[p + 1] = rows_[p] + (offsets[sites[p] + 1] - offsets[sites[p]]);
+  neighbours_.resize(rows_[n]);
   words_.resize(n);
   unary_.resize(n * C_);
   for_chunks(n, chunk, workers, [&](std::size_t p, std::size_t end, std::size_t, std::size_t) {
     for (; p < end; ++p) {
-      position_[sites[p]] = static_cast<SiteIndex>(p);
+      position[sites[p]] = static_cast<SiteIndex>(p);
       std::copy_n(energy.unary_row(sites[p]), C_, unary_.data() + p * C_);
     }
   });
-  for_chunks(n, chunk, workers, [&](std::size_t s, std::size_t end, std::size_t, std::size_t) {
-    for (; s < end; ++s) {
+  for_chunks(n, chunk, workers, [&](std::size_t p, std::size_t end, std::size_t, std::size_t) {
+    for (; p < end; ++p) {
+      const SiteIndex s = sites[p];
       std::uint64_t word = 0;
-      for (SiteIndex e = offsets_[s]; e < offsets_[s + 1]; ++e)
-        word += cliques_[e].triples * packed_.unit(x_[neighbours_[e]]);
-      words_[position_[s]] = word;
+      Neighbour* row = neighbours_.data() + rows_[p];
+      for (SiteIndex e = offsets[s]; e < offsets[s + 1]; ++e, ++row) {
+        word += cliques[e].triples * packed_.unit(x_[neighbours[e]]);
+        *row = {position[neighbours[e]], cliques[e].triples};
+      }
+      words_[p] = word;
     }
   });
 }
@@ -89,7 +96,8 @@ BlockResult CountedMetropolis::run(const SiteIndex* sites, std::size_t first, st
                                    double inv_t) const {
   Label* const x = x_.data();  // locals: the label stores may alias any member
   std::uint64_t* const words = words_.data();
-  const SiteIndex* const position = position_.data();
+  const SiteIndex* const rows = rows_.data() + first;
+  const Neighbour* const neighbours = neighbours_.data();
   const double* const unary = unary_.data() + first * C_;
   const AcceptTable& table = accept_table();
   const std::uint64_t key = stream_key(seed_, static_cast<std::uint64_t>(sweep));
@@ -109,9 +117,9 @@ BlockResult CountedMetropolis::run(const SiteIndex* sites, std::size_t first, st
     out.delta += delta;
     ++out.changes;
     const std::uint64_t move = packed_.unit(static_cast<Label>(prop)) - packed_.unit(static_cast<Label>(cur));
-    for (SiteIndex e = offsets_[s]; e < offsets_[s + 1]; ++e) {
-      std::uint64_t& w = words[position[neighbours_[e]]];
-      const std::uint64_t add = cliques_[e].triples * move;
+    for (SiteIndex e = rows[i]; e < rows[i + 1]; ++e) {
+      std::uint64_t& w = words[neighbours[e].position];
+      const std::uint64_t add = neighbours[e].triples * move;
       if (shared_)
         std::atomic_ref<std::uint64_t>(w).fetch_add(add, std::memory_order_relaxed);
       else

@@ -60,10 +60,17 @@ class CountedMetropolis {
   const unsigned C_;
   const double two_beta_;
   const PackedCounts packed_;
-  const SiteIndex* offsets_;
-  const SiteIndex* neighbours_;
-  const NeighbourCliques* cliques_;
-  std::vector<SiteIndex> position_;                // site → its position in the colour order
+  // A neighbour relation as an accepted move updates it: the neighbour's
+  // position in the colour order and the 3-site cliques the two share.
+  struct Neighbour {
+    SiteIndex position;
+    std::uint32_t triples;
+  };
+  // The neighbour rows, by position like the words: the row of position p is
+  // [rows_[p], rows_[p + 1]) of neighbours_. A block reads its sites' rows in
+  // the order it updates them, instead of through each site's index.
+  std::vector<SiteIndex> rows_;
+  std::vector<Neighbour> neighbours_;
   mutable std::vector<std::uint64_t> words_;       // by position
   std::vector<double> unary_;                      // the unary rows by position (n by C)
 };
