@@ -221,18 +221,21 @@ void MinCut::solve(int threads, std::size_t part_nodes) {
     solve();
     return;
   }
-  const auto bound = [&](std::size_t p) { return static_cast<std::uint32_t>(n_ * p / parts); };
+  const auto bound = [&](std::size_t p) {
+    return static_cast<std::uint32_t>(static_cast<std::uint64_t>(n_) * p / parts);
+  };
   const std::size_t workers = worker_count(threads, parts);
-  // Every arc between two ranges is set to zero before any range is solved:
-  // a search reads the reverse residual of its boundary arcs, which lie in
-  // the other range's rows. At zero both ways, no search crosses them, so
-  // the searches touch disjoint nodes and arcs.
+  // Every arc between two ranges is at zero before any range is solved (the
+  // ones of positive capacity are held): a search reads the reverse residual
+  // of its boundary arcs, which lie in the other range's rows. At zero both
+  // ways, no search crosses them, so the searches touch disjoint nodes and
+  // arcs.
   std::vector<std::vector<std::pair<std::uint32_t, double>>> held(parts);
   run_tasks(workers, parts, [&](std::size_t p, std::size_t) {
     const std::uint32_t begin = bound(p), end = bound(p + 1);
     for (std::uint32_t i = begin; i < end; ++i)
       for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e)
-        if (heads_[e] < begin || heads_[e] >= end) {
+        if ((heads_[e] < begin || heads_[e] >= end) && residual_[e] > 0.0) {
           held[p].emplace_back(e, residual_[e]);
           residual_[e] = 0.0;
         }

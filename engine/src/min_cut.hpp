@@ -30,18 +30,24 @@ namespace mrf::detail {
 class MinCut {
  public:
   MinCut(std::size_t nodes, const std::uint32_t* offsets, const std::uint32_t* heads, const std::uint32_t* mates);
+  MinCut(const MinCut&) = delete;  // a copy's array pointers would point into the original
+  MinCut& operator=(const MinCut&) = delete;
 
   double* residual() { return residual_; }
   double* terminal() { return terminal_; }
   void solve();
-  // The same cut as solve(), the nodes split into ranges of consecutive
-  // indices of about part_nodes each (none below 2 part_nodes nodes): every range's flow is pushed alone,
-  // `threads` ranges at a time, with the arcs between ranges held at zero;
-  // then those arcs get their capacities back and solve_again() finishes.
-  // Where the numbering has locality (neighbours close in index, as after a
-  // breadth-first renumbering) few arcs join ranges and most of the work is
-  // parallel. The ranges depend on the node count only, so the flow, and the
-  // rounding it leaves for later solves, is the same on any number of threads.
+  // The cut of solve(), the nodes split into ranges of consecutive indices
+  // of about part_nodes each (none below 2 part_nodes nodes): every range's
+  // flow is pushed alone, `threads` ranges at a time, with the arcs between
+  // ranges held at zero; then those arcs get their capacities back and
+  // solve_again() finishes. Where the numbering has locality (neighbours
+  // close in index, as after a breadth-first renumbering) few arcs join
+  // ranges and most of the work is parallel. The flow differs from solve()'s,
+  // so with inexact capacities the two cuts may differ where their costs tie
+  // to within rounding; the ranges depend on the node count only, so the
+  // flow, and the rounding it leaves for later solves, is the same on any
+  // number of threads. If it throws (out of memory), the capacities must be
+  // set again before the next solve.
   static constexpr std::size_t default_part_nodes = std::size_t{1} << 18;
   void solve(int threads, std::size_t part_nodes = default_part_nodes);
   bool sink_side(std::size_t i) const { return nodes_[i].tree != kSourceTree; }

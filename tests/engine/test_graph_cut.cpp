@@ -197,6 +197,28 @@ TEST(GraphCut, RenumberedSitesGiveTheRenumberedLabelling) {
   }
 }
 
+TEST(GraphCut, FirstCutsInPartsGiveTheSameMovesOnAnyThreadCount) {
+  // 725 x 725 = 525,625 sites: each network's first cut is pushed in two
+  // ranges (min_cut.hpp); in the input's order and, shuffled, in a
+  // breadth-first order of the cut's own, the same labelling.
+  const Planted p = planted(725, 3, 0.8, 29);
+  const std::vector<SiteIndex> perm = random_permutation(p.graph.size(), 31);
+  const Renamed r = renamed(p.graph, p.y, perm);
+  const Energy e(p.graph, p.model, p.y), er(r.graph, p.model, r.y);
+  const Labelling start(p.graph.size(), 0);
+  const OptimizeResult a = alpha_expansion(e, start), b = alpha_expansion(er, start);
+  EXPECT_EQ(renamed_labels(a.labels, perm), b.labels);
+  EXPECT_LT(a.energy, e.total(start));
+  for (const int threads : {2, 3}) {
+    const OptimizeResult t = alpha_expansion(e, start, {.threads = threads});
+    EXPECT_EQ(t.labels, a.labels) << "threads " << threads;
+    EXPECT_EQ(t.trace, a.trace) << "threads " << threads;
+  }
+  const OptimizeResult t = alpha_expansion(er, start, {.threads = 2});
+  EXPECT_EQ(t.labels, b.labels);
+  EXPECT_EQ(t.trace, b.trace);
+}
+
 TEST(GraphCut, EmptyAndOneLabelModels) {
   const SiteGraph empty(0, {}, {});
   Model m;

@@ -311,4 +311,74 @@ TEST(MinCut, SolvedByPartsGivesOneFlowForAnyThreadCountAndSolvesAgain) {
   }
 }
 
+// A w × h grid of 8-neighbour arcs in row-major order (neighbours close in
+// index, as in a breadth-first numbering), with real capacities in [0, 10)
+// (a fifth of them 0) and terminal capacities in [−12, 12).
+Network grid_network(std::uint64_t seed, std::uint32_t w, std::uint32_t h) {
+  mrf::SplitMix64 rng(seed);
+  Network net;
+  net.n = std::size_t{w} * h;
+  net.offsets.push_back(0);
+  for (std::uint32_t y = 0; y < h; ++y)
+    for (std::uint32_t x = 0; x < w; ++x) {
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto nx = static_cast<std::int64_t>(x) + dx, ny = static_cast<std::int64_t>(y) + dy;
+          if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+          net.heads.push_back(static_cast<std::uint32_t>(ny * w + nx));  // ascending: rows sorted
+        }
+      net.offsets.push_back(static_cast<std::uint32_t>(net.heads.size()));
+    }
+  net.mates.resize(net.heads.size());
+  for (std::uint32_t i = 0; i < net.n; ++i)
+    for (std::uint32_t e = net.offsets[i]; e < net.offsets[i + 1]; ++e) {
+      const std::uint32_t j = net.heads[e];
+      const auto f = std::lower_bound(net.heads.begin() + net.offsets[j], net.heads.begin() + net.offsets[j + 1], i);
+      net.mates[e] = static_cast<std::uint32_t>(f - net.heads.begin());
+    }
+  for (std::size_t e = 0; e < net.heads.size(); ++e)
+    net.capacity.push_back(rng.uniform() < 0.2 ? 0.0 : 10.0 * rng.uniform());
+  for (std::size_t i = 0; i < net.n; ++i) net.terminal.push_back(24.0 * rng.uniform() - 12.0);
+  return net;
+}
+
+TEST(MinCut, SolvedByPartsOnAGridCutsAsAWholeSolveAndSolvesAgain) {
+  // Real capacities: the flows of the two ways round differently, and the
+  // cuts agree where no two cut costs tie (with random reals, none do).
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    Network net = grid_network(seed, 90, 70);
+    const std::vector<bool> whole = sink_side(net);
+    std::vector<double> first_residual;
+    for (const int threads : {1, 2, 3}) {
+      MinCut cut(net.n, net.offsets.data(), net.heads.data(), net.mates.data());
+      ASSERT_EQ(sink_side_by_parts(net, cut, threads, 1000 + 300 * seed), whole) << "seed " << seed;
+      const std::vector<double> residual(cut.residual(), cut.residual() + net.heads.size());
+      if (threads == 1)
+        first_residual = residual;
+      else
+        EXPECT_EQ(residual, first_residual) << "seed " << seed << ", " << threads << " threads";
+    }
+    // Changes across the ranges' borders too, solved again from the flow of
+    // the parts and compared with a whole solve of the changed network.
+    MinCut cut(net.n, net.offsets.data(), net.heads.data(), net.mates.data());
+    sink_side_by_parts(net, cut, 2, 1500);
+    for (std::uint64_t round = 0; round < 3; ++round) {
+      mrf::SplitMix64 rng(seed * 10 + round);
+      for (int k = 0; k < 300; ++k) {
+        const auto i = static_cast<std::uint32_t>(1400 + rng.next() % 400);  // about the first border
+        const std::uint32_t e = net.offsets[i] + static_cast<std::uint32_t>(rng.next() % (net.offsets[i + 1] - net.offsets[i]));
+        const double ce = 10.0 * rng.uniform(), cm = 10.0 * rng.uniform();
+        cut.change_arc(e, ce - net.capacity[e], cm - net.capacity[net.mates[e]]);
+        net.capacity[e] = ce;
+        net.capacity[net.mates[e]] = cm;
+        const double t = 24.0 * rng.uniform() - 12.0;
+        cut.change_terminal(i, t - net.terminal[i]);
+        net.terminal[i] = t;
+      }
+      cut.solve_again();
+      ASSERT_EQ(sink_side_of(cut, net.n), sink_side(net)) << "seed " << seed << " round " << round;
+    }
+  }
+}
+
 }  // namespace
