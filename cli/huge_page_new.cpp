@@ -1,24 +1,29 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The executable's global operator new: a block of 4 MiB or more is advised
-// for transparent huge pages (madvise MADV_HUGEPAGE) before anything touches
-// it, so that filling it costs one page fault per 2 MiB instead of one per
-// 4 KiB. On a virtual machine a fault costs several microseconds, and a
-// million-vertex command fills about a gigabyte of fresh buffers (the mesh's
-// property arrays, the file's text, the site graph): `meshmrf label` on
-// 1.7 million vertices spends about a quarter of its time in page faults
-// without this. The blocks come from malloc as with the default operator new,
-// so the default operator delete (free) releases them; where the kernel runs
-// huge pages always or never, or off Linux, the advice changes nothing.
-// Under AddressSanitizer the sanitizer's own operator new stays, so that it
-// keeps checking that blocks are freed as they were allocated.
-// This file belongs to the executable only: a program that embeds the
-// library chooses its own allocation policy (with glibc, the environment
-// variable GLIBC_TUNABLES=glibc.malloc.hugetlb=1 has the same effect).
+// The executable's global operator new and delete. A block of 4 MiB or more
+// is a region of memory mapped for it alone: aligned to 2 MiB and advised for
+// transparent huge pages before anything touches it, so that filling it costs
+// one page fault per 2 MiB instead of one per 4 KiB. When such a block is
+// freed its region stays mapped, and later large blocks take it (whole or in
+// part) instead of new memory: the kernel zeroes every page it gives a
+// process, and on a virtual machine that zeroing is a quarter to a third of
+// `meshmrf label` on a mesh of a million vertices or more, which frees the
+// file's text and the face soup after reading and the stages' scratch arrays
+// after each stage, then fills the cut's networks. Regions are never unmapped
+// before the process ends: the command's peak is what it needs at once, plus
+// the gaps no later block fits in.
+//
+// Smaller blocks come from malloc as with the default operator new, and go
+// back to free. Under AddressSanitizer the sanitizer's own operators stay, so
+// that it keeps checking that blocks are freed as they were allocated. This
+// file belongs to the executable only: a program that embeds the library
+// chooses its own allocation policy.
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <new>
+#include <thread>
 
 #if defined(__SANITIZE_ADDRESS__)
 #define MESHMRF_KEEP_OPERATOR_NEW 1
@@ -28,52 +33,180 @@
 #endif
 #endif
 
-#if !defined(MESHMRF_KEEP_OPERATOR_NEW)
+#if !defined(MESHMRF_KEEP_OPERATOR_NEW) && defined(__linux__)
 
-#if defined(__linux__)
 #include <sys/mman.h>
-#include <unistd.h>
-#endif
 
 namespace {
 
-constexpr std::size_t advised = std::size_t{4} << 20;
+constexpr std::size_t large = std::size_t{4} << 20;  // blocks from the pool
+constexpr std::size_t huge = std::size_t{2} << 20;   // the pool's granule and alignment
 
-void advise_huge_pages([[maybe_unused]] void* block, [[maybe_unused]] std::size_t bytes) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  static const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
-  const auto begin = reinterpret_cast<std::uintptr_t>(block) & ~(page - 1);
-  const auto end = reinterpret_cast<std::uintptr_t>(block) + bytes;
-  madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice: failure is harmless
-#endif
+// The regions the pool has mapped, in address order, each held by one block
+// or free; neighbouring free regions are merged. Constant-initialised and
+// trivially destructible, so that it serves allocations before main and
+// frees after the static destructors. A full table leaves further blocks to
+// malloc.
+struct Region {
+  std::uintptr_t begin;
+  std::size_t length;
+  bool used;
+};
+
+struct Pool {
+  static constexpr std::size_t capacity = 4096;
+  Region regions[capacity];
+  std::size_t count;
+  std::atomic_flag busy;
+};
+
+constinit Pool pool{};
+
+class Lock {
+ public:
+  Lock() {
+    while (pool.busy.test_and_set(std::memory_order_acquire)) std::this_thread::yield();
+  }
+  ~Lock() { pool.busy.clear(std::memory_order_release); }
+  Lock(const Lock&) = delete;
+  Lock& operator=(const Lock&) = delete;
+};
+
+void insert_region(std::size_t at, Region r) {
+  for (std::size_t i = pool.count; i > at; --i) pool.regions[i] = pool.regions[i - 1];
+  pool.regions[at] = r;
+  ++pool.count;
 }
 
-// Blocks from `allocate` (malloc or aligned_alloc, as libstdc++'s defaults,
-// whose operator delete frees them), the new handler called in between
+void erase_region(std::size_t at) {
+  for (std::size_t i = at; i + 1 < pool.count; ++i) pool.regions[i] = pool.regions[i + 1];
+  --pool.count;
+}
+
+// The first index whose region starts at or after `address`.
+std::size_t lower_bound(std::uintptr_t address) {
+  std::size_t lo = 0, hi = pool.count;
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (pool.regions[mid].begin < address)
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  return lo;
+}
+
+// A free region of at least `length` bytes, the smallest, its front split off
+// for the block; 0 if none.
+std::uintptr_t take_free(std::size_t length) {
+  std::size_t best = pool.count;
+  for (std::size_t i = 0; i < pool.count; ++i) {
+    const Region& r = pool.regions[i];
+    if (!r.used && r.length >= length && (best == pool.count || r.length < pool.regions[best].length)) best = i;
+  }
+  if (best == pool.count) return 0;
+  Region& r = pool.regions[best];
+  if (r.length > length) {
+    if (pool.count == Pool::capacity) return 0;
+    const Region rest{r.begin + length, r.length - length, false};
+    r.length = length;
+    insert_region(best + 1, rest);
+  }
+  pool.regions[best].used = true;
+  return pool.regions[best].begin;
+}
+
+// A new region of `length` bytes (a multiple of 2 MiB) aligned to 2 MiB and
+// advised for huge pages, or 0 if it cannot be mapped.
+std::uintptr_t map_region(std::size_t length) {
+  void* p = mmap(nullptr, length + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (p == MAP_FAILED) return 0;
+  const auto start = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t aligned = (start + huge - 1) & ~(huge - 1);
+  if (aligned > start) munmap(p, aligned - start);
+  if (start + huge > aligned) munmap(reinterpret_cast<void*>(aligned + length), start + huge - aligned);
+#if defined(MADV_HUGEPAGE)
+  madvise(reinterpret_cast<void*>(aligned), length, MADV_HUGEPAGE);  // advice: failure is harmless
+#endif
+  return aligned;
+}
+
+// A block of `bytes` ≥ large from the pool, or null when the pool cannot
+// give one (no memory to map, or its table full).
+void* pool_allocate(std::size_t bytes) {
+  if (bytes > SIZE_MAX - huge) return nullptr;
+  const std::size_t length = (bytes + huge - 1) & ~(huge - 1);
+  {
+    Lock lock;
+    if (const std::uintptr_t p = take_free(length)) return reinterpret_cast<void*>(p);
+    if (pool.count == Pool::capacity) return nullptr;
+  }
+  const std::uintptr_t p = map_region(length);
+  if (p == 0) return nullptr;
+  Lock lock;
+  if (pool.count == Pool::capacity) {
+    munmap(reinterpret_cast<void*>(p), length);
+    return nullptr;
+  }
+  insert_region(lower_bound(p), {p, length, true});
+  return reinterpret_cast<void*>(p);
+}
+
+// Frees a block of the pool; false if `block` is not one.
+bool pool_free(void* block) {
+  const auto p = reinterpret_cast<std::uintptr_t>(block);
+  if (p % huge != 0) return false;
+  Lock lock;
+  std::size_t i = lower_bound(p);
+  if (i == pool.count || pool.regions[i].begin != p || !pool.regions[i].used) return false;
+  pool.regions[i].used = false;
+  const auto joins = [](const Region& a, const Region& b) { return !a.used && !b.used && a.begin + a.length == b.begin; };
+  if (i + 1 < pool.count && joins(pool.regions[i], pool.regions[i + 1])) {
+    pool.regions[i].length += pool.regions[i + 1].length;
+    erase_region(i + 1);
+  }
+  if (i > 0 && joins(pool.regions[i - 1], pool.regions[i])) {
+    pool.regions[i - 1].length += pool.regions[i].length;
+    erase_region(i);
+  }
+  return true;
+}
+
+// Blocks from the pool where it gives one, else from `allocate` (malloc or
+// aligned_alloc, as libstdc++'s defaults), the new handler called in between
 // failures as the standard asks.
 template <class Allocate>
-void* allocate_advised(std::size_t bytes, Allocate allocate) {
+void* allocate(std::size_t bytes, std::size_t alignment, Allocate fallback) {
   for (;;) {
-    if (void* block = allocate(bytes == 0 ? 1 : bytes)) {
-      if (bytes >= advised) advise_huge_pages(block, bytes);
-      return block;
-    }
+    if (bytes >= large && alignment <= huge)
+      if (void* block = pool_allocate(bytes)) return block;
+    if (void* block = fallback(bytes == 0 ? 1 : bytes)) return block;
     const std::new_handler handler = std::get_new_handler();
     if (!handler) throw std::bad_alloc();
     handler();
   }
 }
 
+void release(void* block) noexcept {
+  if (block && !pool_free(block)) std::free(block);
+}
+
 }  // namespace
 
-void* operator new(std::size_t bytes) { return allocate_advised(bytes, [](std::size_t n) { return std::malloc(n); }); }
+void* operator new(std::size_t bytes) {
+  return allocate(bytes, alignof(std::max_align_t), [](std::size_t n) { return std::malloc(n); });
+}
 
 void* operator new(std::size_t bytes, std::align_val_t alignment) {
   const auto a = static_cast<std::size_t>(alignment);
   // aligned_alloc wants a multiple of the alignment.
-  return allocate_advised(bytes, [a](std::size_t n) -> void* {
+  return allocate(bytes, a, [a](std::size_t n) -> void* {
     return n > SIZE_MAX - a ? nullptr : std::aligned_alloc(a, (n + a - 1) / a * a);
   });
 }
 
-#endif  // !MESHMRF_KEEP_OPERATOR_NEW
+// libstdc++'s other forms (arrays, nothrow, sized) call these.
+void operator delete(void* block) noexcept { release(block); }
+void operator delete(void* block, std::align_val_t) noexcept { release(block); }
+
+#endif  // !MESHMRF_KEEP_OPERATOR_NEW && __linux__

@@ -18,16 +18,16 @@
 
 namespace mrf::detail {
 
-/// An allocator whose blocks of 1 MiB and more are mappings of their own,
-/// aligned to 2 MiB and advised for transparent huge pages, so that filling
-/// them costs one page fault per 2 MiB instead of one per 4 KiB (on virtual
-/// machines a fault costs about 5 µs: 10 MB of fresh buffers cost 12 ms in
-/// faults, several times the work done in them). The library cannot count on
-/// its host's operator new for this (the meshmrf executable's advises the
-/// blocks malloc returns, cli/huge_page_new.cpp; a program embedding the
-/// library has its own), so these buffers take mappings of their own, whole
-/// huge pages from the first byte. Smaller blocks, and every block off Linux,
-/// come from std::allocator.
+/// An allocator whose blocks of 1 MiB and more are whole huge pages: aligned
+/// to 2 MiB, a multiple of 2 MiB long and advised for transparent huge pages,
+/// so that filling them costs one page fault per 2 MiB instead of one per
+/// 4 KiB (on virtual machines a fault costs about 5 µs: 10 MB of fresh
+/// buffers cost 12 ms in faults, several times the work done in them). The
+/// blocks come from the host's aligned operator new and are advised here, so
+/// the library does not count on that operator new to advise them; the
+/// meshmrf executable's (cli/huge_page_new.cpp) also gives them memory that
+/// earlier large blocks freed, already paged in. Smaller blocks, and every
+/// block off Linux, come from std::allocator.
 template <class T>
 struct HugePageAllocator {
   using value_type = T;
@@ -36,22 +36,16 @@ struct HugePageAllocator {
   HugePageAllocator(const HugePageAllocator<U>&) {}
 
   static constexpr std::size_t huge = std::size_t{2} << 20;
-  static constexpr std::size_t own_mapping = std::size_t{1} << 20;
+  static constexpr std::size_t whole_pages = std::size_t{1} << 20;
 
   T* allocate(std::size_t n) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
     const std::size_t bytes = n * sizeof(T);
-    if (n <= (std::size_t(-1) >> 1) / sizeof(T) && bytes >= own_mapping) {
+    if (n <= (std::size_t(-1) >> 1) / sizeof(T) && bytes >= whole_pages) {
       const std::size_t length = rounded(bytes);
-      // Over-map by one huge page, then unmap the slack on both sides.
-      void* p = mmap(nullptr, length + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-      if (p == MAP_FAILED) throw std::bad_alloc();
-      const auto start = reinterpret_cast<std::uintptr_t>(p);
-      const auto aligned = (start + huge - 1) & ~(huge - 1);
-      if (aligned > start) munmap(p, aligned - start);
-      if (start + huge > aligned) munmap(reinterpret_cast<void*>(aligned + length), start + huge - aligned);
-      madvise(reinterpret_cast<void*>(aligned), length, MADV_HUGEPAGE);
-      return reinterpret_cast<T*>(aligned);
+      void* p = ::operator new(length, std::align_val_t{huge});
+      madvise(p, length, MADV_HUGEPAGE);  // advice: failure is harmless
+      return static_cast<T*>(p);
     }
 #endif
     return std::allocator<T>().allocate(n);
@@ -59,8 +53,8 @@ struct HugePageAllocator {
 
   void deallocate(T* p, std::size_t n) noexcept {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-    if (n * sizeof(T) >= own_mapping) {
-      munmap(p, rounded(n * sizeof(T)));
+    if (n * sizeof(T) >= whole_pages) {
+      ::operator delete(p, std::align_val_t{huge});
       return;
     }
 #endif

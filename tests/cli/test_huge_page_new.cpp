@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The executable's operator new (cli/huge_page_new.cpp, linked into this test
-// as into meshmrf): large blocks advised for transparent huge pages, every
-// block usable and freed by the default operator delete, the new handler
-// honoured.
+// The executable's operator new and delete (cli/huge_page_new.cpp, linked
+// into this test as into meshmrf): large blocks advised for transparent huge
+// pages and their memory reused once freed, every block usable, the new
+// handler honoured.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -10,8 +10,11 @@
 #include <fstream>
 #include <memory>
 #include <new>
+#include <set>
+#include <utility>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -63,6 +66,50 @@ TEST(HugePageNew, LargeBlocksAreAdvisedForHugePages) {
   auto lines = std::make_unique<Line[]>(n / sizeof(Line));
   EXPECT_EQ(reinterpret_cast<std::uintptr_t>(lines.get()) % 64, 0u);
   EXPECT_TRUE(advised_for_huge_pages(lines.get() + n / sizeof(Line) / 2));
+}
+
+TEST(HugePageNew, FreedLargeBlocksAreReusedWholeOrInPart) {
+  if (!replaced) GTEST_SKIP() << "AddressSanitizer keeps its own operator new";
+  constexpr std::size_t MiB = std::size_t{1} << 20;
+  // Sizes above any other test's blocks, so that the pool's best fit for
+  // them is the region freed here whatever ran before in this process.
+  char* a = static_cast<char*>(::operator new(302 * MiB - 5));
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(a) % (2 * MiB), 0u);
+  a[0] = 1;
+  a[302 * MiB - 6] = 2;
+  ::operator delete(a);
+  char* b = static_cast<char*>(::operator new(301 * MiB));  // rounds up to the same 302 MiB
+  EXPECT_EQ(b, a);
+  ::operator delete(b);
+  // In part: two blocks from the front of the free region, one after the other.
+  char* c = static_cast<char*>(::operator new(150 * MiB));
+  char* d = static_cast<char*>(::operator new(150 * MiB, std::align_val_t{4096}));
+  EXPECT_EQ(c, a);
+  EXPECT_EQ(d, a + 150 * MiB);
+  std::memset(c, 3, 150 * MiB);  // each block usable to its end without touching the other
+  std::memset(d, 4, 150 * MiB);
+  EXPECT_EQ(c[150 * MiB - 1], 3);
+  EXPECT_EQ(d[0], 4);
+  // Freed in either order, the parts join again into one region.
+  ::operator delete(c);
+  ::operator delete(d, std::align_val_t{4096});
+  char* e = static_cast<char*>(::operator new(302 * MiB));
+  EXPECT_EQ(e, a);
+  // Live blocks never share memory.
+  std::set<std::pair<std::uintptr_t, std::size_t>> spans;  // start, size
+  std::vector<std::unique_ptr<char[]>> blocks;
+  for (int i = 0; i < 20; ++i) {
+    const std::size_t size = (5 + i % 3) * MiB;
+    blocks.push_back(std::make_unique_for_overwrite<char[]>(size));
+    spans.insert({reinterpret_cast<std::uintptr_t>(blocks.back().get()), size});
+  }
+  EXPECT_EQ(spans.size(), blocks.size());
+  std::uintptr_t previous_end = 0;
+  for (const auto& [start, size] : spans) {
+    EXPECT_GE(start, previous_end);
+    previous_end = start + size;
+  }
+  ::operator delete(e);
 }
 
 TEST(HugePageNew, SmallBlocksAreOrdinary) {
