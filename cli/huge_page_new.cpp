@@ -8,9 +8,10 @@
 // process, and on a virtual machine that zeroing is a quarter to a third of
 // `meshmrf label` on a mesh of a million vertices or more, which frees the
 // file's text and the face soup after reading and the stages' scratch arrays
-// after each stage, then fills the cut's networks. Regions are never unmapped
-// before the process ends: the command's peak is what it needs at once, plus
-// the gaps no later block fits in.
+// after each stage, then fills the cut's networks. Free regions stay mapped
+// unless memory runs out (then they are unmapped before an allocation fails):
+// the command's peak is what it needs at once, plus the gaps no later block
+// fits in.
 //
 // Smaller blocks come from malloc as with the default operator new, and go
 // back to free. Under AddressSanitizer the sanitizer's own operators stay, so
@@ -117,18 +118,41 @@ std::uintptr_t take_free(std::size_t length) {
 }
 
 // A new region of `length` bytes (a multiple of 2 MiB) aligned to 2 MiB and
-// advised for huge pages, or 0 if it cannot be mapped.
+// advised for huge pages, or 0 if it cannot be mapped. The kernel usually
+// places a large mapping on a 2 MiB boundary, next to the last one: then it
+// is taken as it is, so that regions mapped one after another lie side by
+// side and join when freed; otherwise the mapping is made 2 MiB longer and
+// trimmed to the boundary.
 std::uintptr_t map_region(std::size_t length) {
-  void* p = mmap(nullptr, length + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  void* p = mmap(nullptr, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   if (p == MAP_FAILED) return 0;
-  const auto start = reinterpret_cast<std::uintptr_t>(p);
-  const std::uintptr_t aligned = (start + huge - 1) & ~(huge - 1);
-  if (aligned > start) munmap(p, aligned - start);
-  if (start + huge > aligned) munmap(reinterpret_cast<void*>(aligned + length), start + huge - aligned);
+  std::uintptr_t aligned = reinterpret_cast<std::uintptr_t>(p);
+  if (aligned % huge != 0) {
+    munmap(p, length);
+    p = mmap(nullptr, length + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (p == MAP_FAILED) return 0;
+    const auto start = reinterpret_cast<std::uintptr_t>(p);
+    aligned = (start + huge - 1) & ~(huge - 1);
+    if (aligned > start) munmap(p, aligned - start);
+    if (start + huge > aligned) munmap(reinterpret_cast<void*>(aligned + length), start + huge - aligned);
+  }
 #if defined(MADV_HUGEPAGE)
   madvise(reinterpret_cast<void*>(aligned), length, MADV_HUGEPAGE);  // advice: failure is harmless
 #endif
   return aligned;
+}
+
+// Unmaps every free region; false if there was none.
+bool unmap_free_regions() {
+  Lock lock;
+  bool any = false;
+  for (std::size_t i = pool.count; i-- > 0;)
+    if (!pool.regions[i].used) {
+      munmap(reinterpret_cast<void*>(pool.regions[i].begin), pool.regions[i].length);
+      erase_region(i);
+      any = true;
+    }
+  return any;
 }
 
 // A block of `bytes` ≥ large from the pool, or null when the pool cannot
@@ -172,19 +196,33 @@ bool pool_free(void* block) {
   return true;
 }
 
-// Blocks from the pool where it gives one, else from `allocate` (malloc or
-// aligned_alloc, as libstdc++'s defaults), the new handler called in between
-// failures as the standard asks.
+// Blocks from the pool where it gives one, else from `fallback` (malloc or
+// aligned_alloc, as libstdc++'s defaults). When both fail, the pool's free
+// regions are given back to the system and both tried again, then the new
+// handler is called in between failures as the standard asks.
 template <class Allocate>
 void* allocate(std::size_t bytes, std::size_t alignment, Allocate fallback) {
   for (;;) {
     if (bytes >= large && alignment <= huge)
       if (void* block = pool_allocate(bytes)) return block;
     if (void* block = fallback(bytes == 0 ? 1 : bytes)) return block;
+    if (unmap_free_regions()) continue;
     const std::new_handler handler = std::get_new_handler();
     if (!handler) throw std::bad_alloc();
     handler();
   }
+}
+
+void* allocate_default(std::size_t bytes) {
+  return allocate(bytes, alignof(std::max_align_t), [](std::size_t n) { return std::malloc(n); });
+}
+
+void* allocate_aligned(std::size_t bytes, std::align_val_t alignment) {
+  const auto a = static_cast<std::size_t>(alignment);
+  // aligned_alloc wants a multiple of the alignment.
+  return allocate(bytes, a, [a](std::size_t n) -> void* {
+    return n > SIZE_MAX - a ? nullptr : std::aligned_alloc(a, (n + a - 1) / a * a);
+  });
 }
 
 void release(void* block) noexcept {
@@ -193,20 +231,43 @@ void release(void* block) noexcept {
 
 }  // namespace
 
-void* operator new(std::size_t bytes) {
-  return allocate(bytes, alignof(std::max_align_t), [](std::size_t n) { return std::malloc(n); });
+// Every replaceable form is defined here, so that none reaches another
+// allocator (one preloaded, say) with a block of the pool.
+void* operator new(std::size_t bytes) { return allocate_default(bytes); }
+void* operator new[](std::size_t bytes) { return allocate_default(bytes); }
+void* operator new(std::size_t bytes, std::align_val_t a) { return allocate_aligned(bytes, a); }
+void* operator new[](std::size_t bytes, std::align_val_t a) { return allocate_aligned(bytes, a); }
+
+void* operator new(std::size_t bytes, const std::nothrow_t&) noexcept {
+  try {
+    return allocate_default(bytes);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new[](std::size_t bytes, const std::nothrow_t& t) noexcept { return ::operator new(bytes, t); }
+void* operator new(std::size_t bytes, std::align_val_t a, const std::nothrow_t&) noexcept {
+  try {
+    return allocate_aligned(bytes, a);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new[](std::size_t bytes, std::align_val_t a, const std::nothrow_t& t) noexcept {
+  return ::operator new(bytes, a, t);
 }
 
-void* operator new(std::size_t bytes, std::align_val_t alignment) {
-  const auto a = static_cast<std::size_t>(alignment);
-  // aligned_alloc wants a multiple of the alignment.
-  return allocate(bytes, a, [a](std::size_t n) -> void* {
-    return n > SIZE_MAX - a ? nullptr : std::aligned_alloc(a, (n + a - 1) / a * a);
-  });
-}
-
-// libstdc++'s other forms (arrays, nothrow, sized) call these.
 void operator delete(void* block) noexcept { release(block); }
+void operator delete[](void* block) noexcept { release(block); }
+void operator delete(void* block, std::size_t) noexcept { release(block); }
+void operator delete[](void* block, std::size_t) noexcept { release(block); }
+void operator delete(void* block, const std::nothrow_t&) noexcept { release(block); }
+void operator delete[](void* block, const std::nothrow_t&) noexcept { release(block); }
 void operator delete(void* block, std::align_val_t) noexcept { release(block); }
+void operator delete[](void* block, std::align_val_t) noexcept { release(block); }
+void operator delete(void* block, std::size_t, std::align_val_t) noexcept { release(block); }
+void operator delete[](void* block, std::size_t, std::align_val_t) noexcept { release(block); }
+void operator delete(void* block, std::align_val_t, const std::nothrow_t&) noexcept { release(block); }
+void operator delete[](void* block, std::align_val_t, const std::nothrow_t&) noexcept { release(block); }
 
 #endif  // !MESHMRF_KEEP_OPERATOR_NEW && __linux__

@@ -25,9 +25,9 @@ namespace mrf::detail {
 /// buffers cost 12 ms in faults, several times the work done in them). The
 /// blocks come from the host's aligned operator new and are advised here, so
 /// the library does not count on that operator new to advise them; the
-/// meshmrf executable's (cli/huge_page_new.cpp) also gives them memory that
-/// earlier large blocks freed, already paged in. Smaller blocks, and every
-/// block off Linux, come from std::allocator.
+/// meshmrf executable's (cli/huge_page_new.cpp) gives blocks of 4 MiB and
+/// more memory that earlier large blocks freed, already paged in. Smaller
+/// blocks, and every block off Linux, come from std::allocator.
 template <class T>
 struct HugePageAllocator {
   using value_type = T;
@@ -62,9 +62,10 @@ struct HugePageAllocator {
   }
 
   // resize() and the sizing constructor default-initialise: elements of a
-  // trivial type are left as the mapping gives them, not zeroed, so that the
-  // first touch of each page happens where the buffer is first filled (on
-  // as many threads as fill it) instead of in one pass of zeroes.
+  // trivial type are left as the memory holds them (fresh pages, or a freed
+  // block's contents), not zeroed, so that the first touch of a fresh page
+  // happens where the buffer is first filled (on as many threads as fill it)
+  // instead of in one pass of zeroes.
   template <class U>
   void construct(U* p) noexcept(noexcept(U())) {
     ::new (static_cast<void*>(p)) U;
@@ -83,7 +84,7 @@ struct HugePageAllocator {
   static std::size_t rounded(std::size_t bytes) { return (bytes + huge - 1) & ~(huge - 1); }
 };
 
-/// A vector of large fresh buffers (HugePageAllocator), whose elements start
+/// A vector of large buffers (HugePageAllocator), whose elements start
 /// uninitialised: every one is written before it is read.
 template <class T>
 using HugeVector = std::vector<T, HugePageAllocator<T>>;

@@ -18,8 +18,15 @@
 
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
+// As in cli/huge_page_new.cpp: replaced on Linux, except under AddressSanitizer.
+#if defined(__SANITIZE_ADDRESS__) || !defined(__linux__)
 constexpr bool replaced = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool replaced = false;
+#else
+constexpr bool replaced = true;
+#endif
 #else
 constexpr bool replaced = true;
 #endif
@@ -90,18 +97,21 @@ TEST(HugePageNew, FreedLargeBlocksAreReusedWholeOrInPart) {
   std::memset(d, 4, 150 * MiB);
   EXPECT_EQ(c[150 * MiB - 1], 3);
   EXPECT_EQ(d[0], 4);
-  // Freed in either order, the parts join again into one region.
+  // Freed, the parts join again into one region.
   ::operator delete(c);
   ::operator delete(d, std::align_val_t{4096});
   char* e = static_cast<char*>(::operator new(302 * MiB));
   EXPECT_EQ(e, a);
-  // Live blocks never share memory.
+  ::operator delete(e);
+  // Blocks cut from free regions never share memory, and freed in any order
+  // they join again.
   std::set<std::pair<std::uintptr_t, std::size_t>> spans;  // start, size
-  std::vector<std::unique_ptr<char[]>> blocks;
-  for (int i = 0; i < 20; ++i) {
-    const std::size_t size = (5 + i % 3) * MiB;
-    blocks.push_back(std::make_unique_for_overwrite<char[]>(size));
-    spans.insert({reinterpret_cast<std::uintptr_t>(blocks.back().get()), size});
+  std::vector<char*> blocks;
+  for (int i = 0; i < 30; ++i) {
+    const std::size_t size = (5 + i % 4) * MiB;
+    blocks.push_back(static_cast<char*>(::operator new(size)));
+    std::memset(blocks.back(), i, size);
+    spans.insert({reinterpret_cast<std::uintptr_t>(blocks.back()), size});
   }
   EXPECT_EQ(spans.size(), blocks.size());
   std::uintptr_t previous_end = 0;
@@ -109,7 +119,12 @@ TEST(HugePageNew, FreedLargeBlocksAreReusedWholeOrInPart) {
     EXPECT_GE(start, previous_end);
     previous_end = start + size;
   }
-  ::operator delete(e);
+  for (int i = 0; i < 30; ++i) EXPECT_EQ(blocks[i][0], static_cast<char>(i)) << "block " << i;
+  for (std::size_t i = 0; i < blocks.size(); i += 2) ::operator delete(blocks[i]);
+  for (std::size_t i = 1; i < blocks.size(); i += 2) ::operator delete(blocks[i], (5 + i % 4) * MiB);  // sized
+  char* f = static_cast<char*>(::operator new(302 * MiB));
+  EXPECT_EQ(f, a);
+  ::operator delete(f, 302 * MiB);
 }
 
 TEST(HugePageNew, SmallBlocksAreOrdinary) {
